@@ -1,0 +1,68 @@
+# Buffy: a RenderMan shader development environment.
+# One library target per module folder; executables (buffy, giles) land in build/bin/.
+cmake_minimum_required(VERSION 3.20)
+project(buffy VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(BUFFY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BUFFY_WERROR "Treat warnings as errors in our own code" ON)
+option(BUFFY_BUILD_VIEWER "Build the GUI (needs GLFW, ImGui, OpenGL)" ON)
+option(BUFFY_BUILD_BENCH "Build the benchmarks" ON)
+
+# Warnings for our own targets only (foreign headers are included as SYSTEM).
+add_library(buffy_warnings INTERFACE)
+target_compile_options(buffy_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter
+  $<$<BOOL:${BUFFY_WERROR}>:-Werror>)
+if(BUFFY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- dependencies (see ../shared/deps.md; two Debian packaging faults are worked around) ----
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Imath REQUIRED)
+find_package(TBB REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(GTest REQUIRED)
+# OpenImageIO's CMake config lists /usr/include/opencv4 (not shipped): use pkg-config instead.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# OpenSubdiv's CMake config references libosdGPU.a (not shipped): make our own imported target.
+find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
+find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+add_library(buffy_opensubdiv INTERFACE)
+target_link_libraries(buffy_opensubdiv INTERFACE ${OSD_CPU_LIBRARY})
+target_include_directories(buffy_opensubdiv SYSTEM INTERFACE ${OSD_INCLUDE_DIR})
+if(BUFFY_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()
+if(BUFFY_BUILD_VIEWER)
+  find_package(glfw3 REQUIRED)
+  find_package(OpenGL REQUIRED)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+endif()
+
+enable_testing()
+
+add_subdirectory(ribparse)
+add_subdirectory(giles)
+add_subdirectory(slander)
+add_subdirectory(dice)
+add_subdirectory(viewer)
+add_subdirectory(scenes)
+add_subdirectory(tests)

@@ -1,0 +1,1 @@
+# ribparse: see its module helper; targets are added as the module lands.

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Sets Buffy up on Debian bookworm: installs every dependency with apt-get, configures and builds
+# (build/, RelWithDebInfo), then renders the default scene to default.png.
+#   ./setup.sh             everything
+#   ./setup.sh --no-render install and build only
+set -euo pipefail
+cd "$(dirname "$0")"
+render=1
+[ "${1:-}" = "--no-render" ] && render=0
+
+packages=(
+  cmake g++ make pkg-config git zlib1g-dev
+  libembree-dev libopenimageio-dev openimageio-tools libosd-dev libtbb-dev libimath-dev
+  libfmt-dev libcli11-dev nlohmann-json3-dev
+  libglfw3-dev libimgui-dev libgl-dev
+  libgtest-dev googletest libbenchmark-dev
+  xvfb xauth clang libclang-rt-14-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo > build.log 2>&1 || { cat build.log; exit 1; }
+cmake --build build -j2 2>&1 | tee -a build.log | grep -E "error|warning|Error" || true
+[ "${PIPESTATUS[0]}" -eq 0 ] || { tail -40 build.log; exit 1; }
+echo "setup: built build/bin/buffy and build/bin/giles"
+
+if [ $render -eq 1 ]; then
+  ./build/bin/buffy render scenes/default.rib -o default.png
+  echo "setup: rendered scenes/default.rib to default.png"
+fi

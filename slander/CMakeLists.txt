@@ -1,0 +1,1 @@
+# slander: see its module helper; targets are added as the module lands.

@@ -1,0 +1,33 @@
+// The buffy command line is a set of subcommands (render, view, shade, catrib, disasm, compare, ...).
+// Each lives in its own viewer/cmd_<name>.cpp and registers itself here with a static
+// CommandRegistration; main.cpp builds the CLI11 app from the registry and runs the chosen one.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace buffy {
+
+// Adds the subcommand's options to `sub` and returns the function that runs it (its exit code).
+using CommandSetup = std::function<std::function<int()>(CLI::App& sub)>;
+
+struct CommandInfo {
+  std::string name;
+  std::string help;
+  CommandSetup setup;
+};
+
+std::vector<CommandInfo>& command_registry();
+
+struct CommandRegistration {
+  CommandRegistration(std::string name, std::string help, CommandSetup setup) {
+    command_registry().push_back({std::move(name), std::move(help), std::move(setup)});
+  }
+};
+
+}  // namespace buffy
