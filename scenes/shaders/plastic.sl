@@ -1,0 +1,18 @@
+/*
+ * plastic: the standard plastic surface (RISpec 3.2.1 Appendix A.2.5).
+ * Diffuse in the surface colour plus a specular highlight in specularcolor.
+ */
+surface
+plastic(
+    float Ka = 1;
+    float Kd = .5;
+    float Ks = .5;
+    float roughness = .1;
+    color specularcolor = 1;)
+{
+    normal Nf = faceforward(normalize(N), I);
+    vector V = -normalize(I);
+    Oi = Os;
+    Ci = Os * (Cs * (Ka * ambient() + Kd * diffuse(Nf)) +
+               specularcolor * Ks * specular(Nf, V, roughness));
+}
