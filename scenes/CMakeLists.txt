@@ -13,7 +13,7 @@ set(BUFFY_STANDARD_SHADERS
 
 set(BUFFY_EXAMPLE_SHADERS
   fbm_turbulence marble wood brick stripes toon orennayar ripples
-  functions_demo glow)
+  polkadots checker)
 
 set(BUFFY_SHADER_OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${BUFFY_SHADER_OUTPUT_DIR})
