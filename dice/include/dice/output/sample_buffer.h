@@ -1,0 +1,119 @@
+// SampleBuffer: the stochastic hider's per-bucket sample store (one per worker thread, reused
+// from bucket to bucket with reset(); not thread-safe itself).
+//   reset(bucket)   lays out jittered stratified sample positions over the bucket's pixels plus
+//                   the filter margin (sample_region()); positions depend only on the pixel
+//                   coordinates and HiderOptions::seed, so output is independent of scheduling.
+//   insert(grid)    samples every micropolygon of a raster-space MicroGrid exactly: each quad is
+//                   split into two triangles along its (u,v)-(u+1,v+1) diagonal and tested with
+//                   exact-sign edge functions and a tie rule, so micropolygons sharing an edge
+//                   never double-cover a sample or leave a gap; z and (unless flat) Ci, Oi, AOVs
+//                   are interpolated; samples outside [near_clip, far_clip] are rejected, and a
+//                   micropolygon with a vertex at or behind the eye (z <= 0 or not finite) is
+//                   dropped (the scene side splits at the eye plane). Opaque fragments replace
+//                   what is behind them (early-out); transparent ones are kept in a depth list.
+//   resolve(block)  composites each sample front to back (Ci, Oi premultiplied; matte fragments
+//                   hide but add nothing), then filters samples to pixels with normalised
+//                   weights; depth per the depth filter over the pixel's own samples; object id
+//                   = the id most samples of the pixel picked (ties: the nearest); AOVs filtered.
+// The renderer must insert every grid whose raster bound touches sample_region(), which is
+// larger than the bucket by the filter margin (neighbouring buckets sample the margin again).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "dice/output/aov.h"
+#include "dice/output/hider_options.h"
+#include "dice/output/micro_grid.h"
+#include "dice/output/pixel_block.h"
+
+namespace dice {
+
+// A raster-space rectangle (floating-point pixels).
+struct RasterBox {
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+struct HiderStats {
+  std::uint64_t grids = 0;
+  std::uint64_t micropolygons = 0;       // micropolygons whose bound met the sample region
+  std::uint64_t sample_tests = 0;        // point-in-triangle tests
+  std::uint64_t fragments = 0;           // visible hits kept (opaque or transparent)
+  std::uint64_t culled_micropolygons = 0;  // dropped: vertex behind the eye, all clipped, etc.
+  void add(const HiderStats& o);
+};
+
+class SampleBuffer {
+ public:
+  SampleBuffer(const HiderOptions& options, std::vector<AovSpec> aovs);
+
+  // Start a new bucket (pixels, whole-image raster coordinates). Clears all samples.
+  void reset(const PixelRect& bucket);
+
+  // The pixels whose samples this buffer holds (bucket + filter margin, not clamped to the image)
+  // and the same area as a raster box: grids whose bound misses it need not be inserted.
+  const PixelRect& sample_pixels() const { return sample_pixels_; }
+  RasterBox sample_region() const;
+  const PixelRect& bucket() const { return bucket_; }
+
+  void insert(const MicroGrid& grid);
+
+  // Resolve the bucket into `block` (resized to the bucket); see the file comment.
+  void resolve(PixelBlock& block) const;
+
+  // Filter margin in pixels on each side: ceil(width/2 - 0.5).
+  static int margin(float filter_width);
+
+  // --- introspection (tests, the viewer's statistics) ---
+  int samples_per_pixel() const { return xs_ * ys_; }
+  // Sample k (0 <= k < samples_per_pixel) of pixel (px, py) in sample_pixels(): raster position.
+  float sample_x(int px, int py, int k) const;
+  float sample_y(int px, int py, int k) const;
+  // Composited sample values (front-to-back over all fragments): rgb colour, alpha (mean of
+  // the three opacity channels composited), depth (see HiderOptions::z_threshold; +inf when
+  // nothing), winning object id, and how many fragments the sample holds.
+  struct SampleValue {
+    float r = 0, g = 0, b = 0, a = 0;
+    float z = std::numeric_limits<float>::infinity();
+    float z2 = std::numeric_limits<float>::infinity();  // second-nearest opaque depth
+    std::uint32_t id = kNoObject;
+    int fragments = 0;
+  };
+  SampleValue sample_value(int px, int py, int k) const;
+  const HiderStats& stats() const { return stats_; }
+  const HiderOptions& options() const { return options_; }
+  const std::vector<AovSpec>& aovs() const { return aovs_; }
+
+ private:
+  struct Fragment {
+    float z;
+    float ci[3];
+    float oi[3];
+    std::uint32_t id;
+    bool matte;
+    std::int32_t next;  // next fragment of the same sample's transparent list, or -1
+  };
+  struct Triangle;
+  void composite(size_t sample, SampleValue& out, float* aov_out) const;
+  void insert_triangle(const Triangle& t, const MicroGrid& grid, const int* aov_map);
+  void add_fragment(size_t sample, const float* values, const MicroGrid& grid);
+
+  HiderOptions options_;
+  std::vector<AovSpec> aovs_;
+  int aov_floats_ = 0;  // sum of components
+  int xs_ = 1, ys_ = 1;
+  PixelRect bucket_;
+  PixelRect sample_pixels_;
+  // Per sample (index = ((py - y0) * w + (px - x0)) * spp + k):
+  std::vector<float> sx_, sy_;
+  std::vector<std::int32_t> opaque_;  // index into fragments_ of the nearest opaque, or -1
+  std::vector<float> opaque_z_;       // its depth (+inf: none), the early-out test
+  std::vector<float> opaque_z2_;      // second-nearest opaque depth (midpoint depth filter)
+  std::vector<std::int32_t> list_;    // head of the sample's transparent fragment list, or -1
+  std::vector<Fragment> fragments_;
+  std::vector<float> fragment_aovs_;  // aov_floats_ per fragment
+  HiderStats stats_;
+};
+
+}  // namespace dice
