@@ -1,0 +1,141 @@
+// The debug interface: an Execution owns the VM state of ONE shader run on ONE grid and can be
+// advanced a little at a time (step an instruction, a source line, over/into/out of inlined
+// user functions, run to a line or breakpoint) and inspected at every stop (location, inlined
+// call stack, every symbol's values over the grid, the running mask, statistics). It never
+// blocks: each call runs until its stop condition and returns, so a GUI can single-step between
+// frames. Normal rendering uses the same interpreter with the debug hook pointer null.
+//
+// Conditional breakpoints: a condition is "SYMBOL OP NUMBER" (OP one of < <= > >= == !=) over a
+// float symbol (a triple compares its component .x/.y/.z or [0..2] if written NAME[i]), true at
+// ANY active point or at ALL active points. (giles' in-process expression compiler is not used
+// yet: a full SL expression can be compiled into a float temporary by the caller and named here.)
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "slander/program.h"
+#include "slander/shading_engine.h"
+
+namespace slander {
+
+enum class StopReason {
+  Step,        // the requested step completed
+  Breakpoint,  // a breakpoint (its hit count and condition satisfied)
+  Predicate,   // run_until's predicate held
+  Finished,    // the shader ran to its end
+  Error,       // a runtime error (instruction budget, ...): see errors()
+};
+std::string_view stop_reason_name(StopReason r);
+
+struct StackFrame {
+  std::string function;   // "" for the shader body (the outermost frame), else the user function
+  CodeLocation location;  // current location in that frame (call site for outer frames)
+  int pc = 0;
+};
+
+struct VarStats {
+  double min = 0, max = 0, mean = 0, stddev = 0;
+  int count = 0;  // finite values counted (active points × components)
+  int nan = 0, inf = 0;
+};
+
+// A copy of one symbol's values at a stop.
+struct SymbolValues {
+  std::string name;
+  TypeSpec type;
+  bool varying = false;
+  int npoints = 1;  // 1 for uniform
+  // Element e, component c of point i: floats[(e * ncomp + c) * npoints + i].
+  std::vector<float> floats;
+  std::vector<std::string> strings;  // element e of point i: strings[e * npoints + i]
+  float at(int point, int comp = 0, int elem = 0) const;
+};
+
+struct BreakCondition {
+  std::string symbol;  // "x", "Ci[1]", "P.z"
+  enum class Cmp { Lt, Le, Gt, Ge, Eq, Ne } cmp = Cmp::Gt;
+  float value = 0;
+  bool all_points = false;  // false: any active point
+};
+// Parses "x > 0.5", "Ci[0] <= 1"; nullopt if malformed.
+std::optional<BreakCondition> parse_break_condition(std::string_view text);
+
+struct Breakpoint {
+  int id = 0;
+  std::string file;  // basename or full path of the .sl file; "" = any file
+  int line = 0;
+  int hit_target = 0;  // stop at the N-th hit only (0 = every hit)
+  std::optional<BreakCondition> condition;
+  bool enabled = true;
+  int hits = 0;  // times the line was reached (and the condition held)
+};
+
+class Execution {
+ public:
+  // The group gives lights and message-passing partners (may be null: no lights).
+  Execution(ShadingEngine& engine, ShadingGrid& grid, const ShaderInstance& shader,
+            const ShaderGroup* group = nullptr);
+  ~Execution();
+  Execution(const Execution&) = delete;
+  Execution& operator=(const Execution&) = delete;
+
+  // Back to the start: parameters re-bound, outputs of the grid restored to what they were when
+  // the Execution was made, breakpoint hit counts kept.
+  void reset();
+
+  StopReason step_instruction();
+  StopReason step_line();   // into: the next instruction on a different source line
+  StopReason step_over();   // the next line in this function or a caller
+  StopReason step_out();    // until the current inlined function has returned
+  StopReason run();         // to a breakpoint or the end
+  StopReason run_to_line(std::string_view file, int line);
+  // Runs until pred holds before an instruction (checked before each instruction).
+  StopReason run_until(const std::function<bool(const Execution&)>& pred);
+
+  int add_breakpoint(std::string file, int line, int hit_target = 0,
+                     std::optional<BreakCondition> condition = std::nullopt);
+  bool remove_breakpoint(int id);
+  void clear_breakpoints();
+  const std::vector<Breakpoint>& breakpoints() const { return breakpoints_; }
+
+  bool finished() const;
+  bool failed() const;
+  int pc() const;  // the next instruction to run
+  CodeLocation location() const;
+  std::string location_text() const;  // "file.sl:12:5"
+  std::vector<StackFrame> call_stack() const;  // innermost first
+
+  int npoints() const;
+  std::span<const std::uint8_t> mask() const;  // running mask (1 = active)
+  int active_count() const;
+  std::optional<SymbolValues> values(std::string_view symbol) const;
+  // Over the active points (all points when finished); component -1 = all components.
+  std::optional<VarStats> stats(std::string_view symbol, int component = -1) const;
+
+  std::uint64_t executed() const;  // instructions executed so far
+  void set_instruction_budget(std::uint64_t n);
+  const std::vector<Diagnostic>& errors() const;
+  const Program& program() const;
+  ShadingGrid& grid() { return grid_; }
+
+  struct State;
+
+ private:
+  StopReason advance(int mode, const std::function<bool(const Execution&)>* pred);
+  ShadingEngine& engine_;
+  ShadingGrid& grid_;
+  const ShaderInstance& shader_;
+  const ShaderGroup* group_;
+  std::vector<Breakpoint> breakpoints_;
+  int next_bp_id_ = 1;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace slander

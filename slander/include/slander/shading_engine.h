@@ -1,0 +1,162 @@
+// The renderer's entry point to the VM. A ShaderInstance is a loaded Program plus the parameter
+// values of its RIB call; a ShaderGroup is every shader bound to one primitive (displacement,
+// surface, atmosphere, interior/exterior volumes and the active lights). ShadingEngine runs them
+// over a ShadingGrid: displacement → surface (each light runs on the same grid the first time an
+// illuminance/diffuse/... needs it; L/Cl/Ol are cached per light per grid) → atmosphere.
+//
+// Threads: Programs, ShaderInstances and Textures are shared read-only; make one ShadingEngine
+// per thread (it owns the scratch memory of its runs). RendererServices must be thread-safe.
+#pragma once
+
+#include <Imath/ImathMatrix.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "slander/diagnostics.h"
+#include "slander/grid.h"
+#include "slander/program.h"
+
+namespace slander {
+
+namespace lib {
+class TextureAccess;
+}
+
+// A value for a shader parameter (from the RIB call) or an attribute/option query.
+struct ParamValue {
+  std::string name;
+  TypeSpec type;
+  bool varying = false;            // only meaningful for primvars; RIB values are uniform
+  std::vector<float> floats;       // ncomp * elements
+  std::vector<std::string> strings;
+
+  static ParamValue of_float(std::string name, float f);
+  static ParamValue of_triple(std::string name, BaseType base, float x, float y, float z);
+  static ParamValue of_string(std::string name, std::string s);
+};
+
+class ShaderInstance {
+ public:
+  explicit ShaderInstance(std::shared_ptr<const Program> program);
+  std::shared_ptr<const Program> program;
+  std::vector<ParamValue> params;  // values given in the RIB call; override defaults
+  // "shader" space: the transform in effect when the shader was instanced, shader → current.
+  Imath::M44f shader_to_current;
+  // Replaces or adds a value by name.
+  void set_param(ParamValue v);
+  const ParamValue* find_param(std::string_view name) const;
+};
+
+struct ShaderGroup {
+  const ShaderInstance* displacement = nullptr;
+  const ShaderInstance* surface = nullptr;
+  const ShaderInstance* atmosphere = nullptr;
+  const ShaderInstance* interior = nullptr;
+  const ShaderInstance* exterior = nullptr;
+  std::vector<const ShaderInstance*> lights;  // the lights that are on for this primitive
+};
+
+// Texture maps shared by every engine of a renderer (thread-safe), over OpenImageIO.
+class Textures {
+ public:
+  explicit Textures(DiagnosticSink* sink = nullptr);
+  ~Textures();
+  Textures(const Textures&) = delete;
+  Textures& operator=(const Textures&) = delete;
+  void set_search_path(std::string_view path);  // RenderMan "texture" searchpath
+  lib::TextureAccess& access();
+
+ private:
+  std::unique_ptr<lib::TextureAccess> access_;
+};
+
+// Rays for trace/transmission/occlusion: n points, SoA origin and direction (or end point), the
+// running mask (mask[i] != 0: compute point i).
+struct RayBatch {
+  int n = 0;
+  const std::uint8_t* mask = nullptr;
+  const float* org[3] = {nullptr, nullptr, nullptr};
+  const float* dir[3] = {nullptr, nullptr, nullptr};
+};
+
+// What the VM asks of the renderer. Every method has a defined default (no renderer: black
+// rays, identity-less spaces unknown, no attributes).
+class RendererServices {
+ public:
+  virtual ~RendererServices() = default;
+  // The matrix mapping points of `space` ("world", "object" is handled by the VM from the grid,
+  // "camera", "screen", "raster", "NDC", named coordinate systems) into "current" (camera).
+  virtual bool space_to_current(std::string_view space, Imath::M44f& m) { return false; }
+  // Attribute/option/rendererinfo queries (RISpec Tables 15.4-15.6), e.g. "ShadingRate".
+  virtual bool attribute(std::string_view name, ParamValue& out) { return false; }
+  virtual bool option(std::string_view name, ParamValue& out) { return false; }
+  // trace(P, R): colour arriving at P from direction R. Default: black.
+  virtual void trace(const RayBatch& rays, float* r, float* g, float* b);
+  // transmission(P0, P1) (dir = P1): light passing from P0 to P1, 1 = unoccluded. Default: 1.
+  virtual void transmission(const RayBatch& rays, float* r, float* g, float* b);
+  // occlusion(P, N, samples): fraction of the hemisphere around N that is blocked. Default 0.
+  virtual void occlusion(const RayBatch& rays, float samples, float* out);
+  // Camera clipping planes for depth().
+  virtual void clipping(float& near_plane, float& far_plane) {
+    near_plane = 0.1f;
+    far_plane = 10000.0f;
+  }
+  // printf() output; default: ignored.
+  virtual void print(std::string_view text) {}
+  virtual Textures* textures() { return nullptr; }
+};
+
+// Per-run floating point fault counts of one symbol (NaN/Inf produced, divisions by zero,
+// domain errors such as log or sqrt of a negative).
+struct FaultCount {
+  std::string symbol;
+  int nan = 0;
+  int inf = 0;
+  int div_zero = 0;
+  int domain = 0;
+};
+
+class ShadingEngine {
+ public:
+  explicit ShadingEngine(RendererServices* services = nullptr, DiagnosticSink* sink = nullptr);
+  ~ShadingEngine();
+  ShadingEngine(const ShadingEngine&) = delete;
+  ShadingEngine& operator=(const ShadingEngine&) = delete;
+
+  // The whole sequence for one grid: displacement, surface (with its lights), atmosphere.
+  bool shade(ShadingGrid& grid, const ShaderGroup& group);
+  // The stages one by one (call them in this order for one grid).
+  bool run_displacement(ShadingGrid& grid, const ShaderGroup& group);
+  bool run_surface(ShadingGrid& grid, const ShaderGroup& group);
+  bool run_atmosphere(ShadingGrid& grid, const ShaderGroup& group);
+  // Runs one light on a surface grid: fills the grid's L (surface → light), Cl and Ol.
+  bool run_light(ShadingGrid& grid, const ShaderInstance& light);
+  // Imager: the grid is the pixels (P raster position, Ci, Oi, alpha).
+  bool run_imager(ShadingGrid& grid, const ShaderInstance& imager);
+
+  // Limit on executed instructions per run (0 = none): a runaway loop becomes an error.
+  void set_instruction_budget(std::uint64_t n) { budget_ = n; }
+  std::uint64_t instruction_budget() const { return budget_; }
+  // Faults of the last run_* call, one entry per symbol with any.
+  const std::vector<FaultCount>& faults() const { return faults_; }
+
+  RendererServices* services() const { return services_; }
+  DiagnosticSink& sink() const { return *sink_; }
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  friend class Execution;
+  RendererServices* services_;
+  DiagnosticSink* sink_;
+  std::uint64_t budget_ = 0;
+  std::vector<FaultCount> faults_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace slander
