@@ -1,6 +1,7 @@
 /*
  * fbm_clouds: a sky of soft clouds from fBm in shader space, thresholded into cover.
- * Exercises: #include of a header with user functions, uniform formals, filter width from area().
+ * Exercises: #include of a header with user functions, uniform formals, an output formal,
+ * domain warping with a vector-valued user function, filter width from area().
  */
 #include "noises.h"
 
@@ -14,7 +15,10 @@ fbm_clouds(
 {
     point PP = transform("shader", P) * frequency;
     float fw = filterwidthp(PP);
-    float f = fBm(PP, fw, octaves, lacunarity, gain);
+    /* domain warping: a vector fBm bends the lookup point before the scalar fBm */
+    float used;
+    vector warp = vfBm(PP, fw, 4, 2, 0.5, used);
+    float f = fBm(PP + 0.35 * warp, fw, octaves, lacunarity, gain);
     float density = smoothstep(cover, cover + sharpness, f);
     normal Nf = faceforward(normalize(N), I);
     color Ct = mix(skycolor, cloudcolor, density);

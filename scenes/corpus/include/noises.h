@@ -49,11 +49,12 @@ float turbulence(point p; float filtwidth; uniform float octaves, lacunarity, ga
 vector vfBm(point p; float filtwidth; uniform float octaves, lacunarity, gain;
             output float usedoctaves)
 {
-    uniform float amp = 1;
+    /* all varying: after the varying break, the loop runs on fewer points */
+    varying float amp = 1;
     varying point pp = p;
     varying vector sum = 0;
     varying float fw = filtwidth;
-    uniform float i;
+    varying float i;
     usedoctaves = 0;
     for (i = 0; i < octaves; i += 1) {
         if (fw > 0.6)

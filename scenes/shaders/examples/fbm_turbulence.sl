@@ -22,7 +22,7 @@ fbm_turbulence(
     float mag = 0;
     float amp = 1;
     float freq = 1;
-    uniform float octave;
+    float octave;   /* varying: the break below makes the loop's trip count vary */
     for (octave = 0; octave < octaves; octave += 1) {
         if (pixelwidth * freq > 0.5)
             break;
