@@ -1,0 +1,119 @@
+// The object panel: the selected object, its shaders, where execution stands and the inlined
+// call stack; the numbers of every variable at the clicked grid point; the message log.
+#include <fmt/format.h>
+
+#include "panels.h"
+
+namespace buffy::viewer::gui {
+
+namespace {
+
+void draw_object_tab(AppState& app) {
+  DebugSession& s = app.session;
+  const auto& sel = s.selected();
+  if (!sel) {
+    ImGui::TextColored(colours::kDim, "No object selected. Click the render to pick one.");
+    return;
+  }
+  ImGui::TextColored(colours::kAccent, "%s", sel->name.c_str());
+  ImGui::SameLine();
+  ImGui::TextColored(colours::kDim, "(id %u, %d grid%s)", sel->id, s.grid_count(), s.grid_count() == 1 ? "" : "s");
+  if (ImGui::BeginTable("##shaders", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV)) {
+    ImGui::TableSetupColumn("kind", ImGuiTableColumnFlags_WidthFixed, 90);
+    ImGui::TableSetupColumn("shader", ImGuiTableColumnFlags_WidthFixed, 120);
+    ImGui::TableSetupColumn("source");
+    for (const ShaderRef& sh : sel->shaders) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextColored(colours::kDim, "%s", sh.kind.c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(sh.name.c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextColored(colours::kDim, "%s", sh.source_path.empty() ? "(source not found)" : sh.source_path.c_str());
+    }
+    ImGui::EndTable();
+  }
+  ImGui::Spacing();
+  if (s.debugging()) {
+    ImGui::Text("%s at %s:%d", stop_reason_name(s.stop_reason()), s.location().file.c_str(), s.location().line);
+    if (!s.call_stack().empty()) {
+      ImGui::TextColored(colours::kDim, "call stack (innermost first):");
+      for (auto it = s.call_stack().begin(); it != s.call_stack().end(); ++it) ImGui::BulletText("%s", it->c_str());
+    }
+  } else {
+    ImGui::TextColored(colours::kError, "the surface shader is not running");
+  }
+}
+
+void draw_point_tab(AppState& app) {
+  DebugSession& s = app.session;
+  if (!app.point || !s.debugging()) {
+    ImGui::TextColored(colours::kDim, "Click a point of the object (or of an inspector image) to see its numbers.");
+    return;
+  }
+  ImGui::Text("grid %d, point (u %d, v %d)", app.point->grid + 1, app.point->u, app.point->v);
+  static std::uint64_t cached_version = 0;
+  static int cached_grid = -1, cached_point = -1;
+  static std::vector<PointValue> values;
+  if (cached_version != app.version || cached_grid != app.point->grid || cached_point != app.point->point) {
+    values = s.values_at(app.point->grid, app.point->point);
+    cached_version = app.version;
+    cached_grid = app.point->grid;
+    cached_point = app.point->point;
+  }
+  if (ImGui::BeginTable("##values", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_BordersInnerV)) {
+    ImGui::TableSetupColumn("type", ImGuiTableColumnFlags_WidthFixed, 70);
+    ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthFixed, 110);
+    ImGui::TableSetupColumn("value");
+    for (const PointValue& v : values) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextColored(colours::kDim, "%s", v.type.c_str());
+      ImGui::TableNextColumn();
+      ImGui::TextUnformatted(v.name.c_str());
+      ImGui::TableNextColumn();
+      std::string text;
+      for (float f : v.values) text += fmt::format("{:<11.5g}", f);
+      ImGui::TextUnformatted(text.c_str());
+    }
+    ImGui::EndTable();
+  }
+}
+
+void draw_log_tab(AppState& app) {
+  for (const std::string& line : app.log) {
+    const bool error = line.rfind("error: ", 0) == 0;
+    if (error) ImGui::PushStyleColor(ImGuiCol_Text, colours::kError);
+    ImGui::TextWrapped("%s", line.c_str());
+    if (error) ImGui::PopStyleColor();
+  }
+  if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
+}
+
+}  // namespace
+
+void draw_object_panel(AppState& app, PanelRect rect) {
+  ImGui::SetNextWindowPos(rect.pos);
+  ImGui::SetNextWindowSize(rect.size);
+  ImGui::Begin("Object", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (ImGui::BeginTabBar("##object_tabs")) {
+    if (ImGui::BeginTabItem("Object")) {
+      draw_object_tab(app);
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Point")) {
+      draw_point_tab(app);
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem("Log")) {
+      ImGui::BeginChild("##log");
+      draw_log_tab(app);
+      ImGui::EndChild();
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+  ImGui::End();
+}
+
+}  // namespace buffy::viewer::gui

@@ -1,0 +1,31 @@
+// The viewer's panels. Each draws one fixed-position ImGui window (1.86 has no docking; app.cpp
+// computes the rectangles from the window size) and acts on the shared AppState.
+#pragma once
+
+#include <imgui.h>
+
+#include "app_state.h"
+
+namespace buffy::viewer::gui {
+
+struct PanelRect {
+  ImVec2 pos;
+  ImVec2 size;
+};
+
+// Render with zoom/pan (fitted by default), pick on click, selection outline, variable overlay.
+void draw_image_panel(AppState& app, PanelRect rect);
+// Rebuilds the composite (render + overlay + outline) when the frame or the session changed;
+// true when it did (the texture needs uploading).
+bool update_composite(AppState& app);
+
+// Source with line numbers, gutter breakpoints, current line, errors; edit and recompile.
+void draw_source_panel(AppState& app, PanelRect rect);
+
+// Inspectors: flat grid image, statistics and histogram per variable; add / remove / save.
+void draw_inspector_panel(AppState& app, PanelRect rect);
+
+// Selected object, its shaders, the call stack, variables, numbers at the clicked point, log.
+void draw_object_panel(AppState& app, PanelRect rect);
+
+}  // namespace buffy::viewer::gui

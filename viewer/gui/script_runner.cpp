@@ -1,0 +1,146 @@
+// The script runner (see script_runner.h). Every command goes through the same AppState actions
+// as the buttons, so a script exercises exactly what a user's clicks do.
+#include "script_runner.h"
+
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+
+namespace buffy::viewer::gui {
+
+ScriptRunner::ScriptRunner(std::vector<ScriptCommand> commands, std::string path)
+    : commands_(std::move(commands)), path_(std::move(path)) {}
+
+bool ScriptRunner::fail(const ScriptCommand& cmd, const std::string& message) {
+  error_ = fmt::format("{}:{}:1: error: '{}' failed: {}", path_, cmd.line, cmd.text, message);
+  failed_ = true;
+  return false;
+}
+
+std::optional<std::string> ScriptRunner::take_screenshot_request() {
+  auto request = std::move(screenshot_);
+  screenshot_.reset();
+  return request;
+}
+
+void ScriptRunner::screenshot_result(bool ok, const std::string& error) {
+  if (!ok && screenshot_cmd_) fail(*screenshot_cmd_, error);
+  screenshot_cmd_ = nullptr;
+}
+
+ScriptRunner::Status ScriptRunner::tick(AppState& app) {
+  if (failed_) return Status::Failed;
+  if (quit_) return Status::Quit;
+  if (waiting_render_) {
+    if (!app.frame.done) return Status::Running;
+    waiting_render_ = false;
+    settle_ = 2;
+  }
+  if (settle_ > 0) {
+    --settle_;
+    return Status::Running;
+  }
+  if (next_ >= commands_.size()) return Status::Done;
+  const ScriptCommand& cmd = commands_[next_++];
+  const std::size_t log_before = app.log.size();
+  if (!execute(app, cmd)) {
+    if (error_.empty() || !failed_) {
+      // The session's own message says why; take the newest error from the log.
+      std::string why = "see above";
+      for (std::size_t i = app.log.size(); i > log_before; --i)
+        if (app.log[i - 1].rfind("error: ", 0) == 0) {
+          why = app.log[i - 1].substr(7);
+          break;
+        }
+      fail(cmd, why);
+    }
+    return Status::Failed;
+  }
+  settle_ = 2;
+  return quit_ ? Status::Quit : Status::Running;
+}
+
+bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
+  DebugSession& s = app.session;
+  switch (cmd.op) {
+    case ScriptOp::Render:
+      if (app.frame.buckets_total == 0 && !app.frame.done) app.perform(Action::Render);
+      waiting_render_ = true;
+      return true;
+    case ScriptOp::Pick: return app.pick(cmd.x, cmd.y);
+    case ScriptOp::Break:
+      if (!cmd.name.empty() && !s.selected())
+        return fail(cmd, "pick an object before setting a conditional breakpoint");
+      s.set_breakpoint(cmd.target_line, cmd.name);
+      app.changed();
+      return true;
+    case ScriptOp::Delete:
+      s.clear_breakpoint(cmd.target_line);
+      app.changed();
+      return true;
+    case ScriptOp::Run: return app.perform(Action::Run);
+    case ScriptOp::Continue: return app.perform(Action::Continue);
+    case ScriptOp::Step: return app.perform(Action::StepInto);
+    case ScriptOp::Next: return app.perform(Action::StepOver);
+    case ScriptOp::Finish: return app.perform(Action::StepOut);
+    case ScriptOp::Stepi: return app.perform(Action::StepInstruction);
+    case ScriptOp::Reset: return app.perform(Action::Reset);
+    case ScriptOp::Until:
+      app.cursor_line = cmd.target_line;
+      return app.perform(Action::RunToCursor);
+    case ScriptOp::Inspect: {
+      Inspector& in = s.add_inspector(cmd.name);
+      in.fixed_range = cmd.fixed_range;
+      if (cmd.fixed_range) in.range = {cmd.lo, cmd.hi};
+      app.changed();
+      if (!in.error.empty()) return fail(cmd, in.error);
+      return true;
+    }
+    case ScriptOp::Overlay: {
+      auto& inspectors = s.inspectors();
+      for (std::size_t i = 0; i < inspectors.size(); ++i)
+        if (inspectors[i].var == cmd.name) {
+          app.overlay = int(i);
+          app.composite_dirty = true;
+          return true;
+        }
+      return fail(cmd, "no inspector for " + cmd.name + " (inspect it first)");
+    }
+    case ScriptOp::Edit: {
+      std::ifstream in(cmd.path, std::ios::binary);
+      if (!in) return fail(cmd, "cannot read " + cmd.path);
+      std::stringstream text;
+      text << in.rdbuf();
+      app.editing = true;
+      app.edit_buffer = text.str();
+      if (!app.recompile(app.edit_buffer)) {
+        std::string errors;
+        for (const CompileError& e : s.compile_errors()) errors += "\n" + e.message;
+        return fail(cmd, "recompile failed" + errors);
+      }
+      return true;
+    }
+    case ScriptOp::Screenshot:
+      screenshot_ = cmd.path;
+      screenshot_cmd_ = &cmd;
+      return true;
+    case ScriptOp::Save: {
+      Inspector* in = s.find_inspector(cmd.name);
+      if (!in) return fail(cmd, "no inspector for " + cmd.name + " (inspect it first)");
+      if (in->grids.empty()) return fail(cmd, in->error.empty() ? "nothing to save" : in->error);
+      const int g = std::clamp(app.grid_index, 0, int(in->grids.size()) - 1);
+      std::string error;
+      if (!save_image(grid_image(in->grids[g], in->shown()), cmd.path, error)) return fail(cmd, error);
+      return true;
+    }
+    case ScriptOp::State:
+      if (!s.write_state(cmd.path)) return fail(cmd, "cannot write " + cmd.path);
+      return true;
+    case ScriptOp::Quit:
+      quit_ = true;
+      return true;
+  }
+  return fail(cmd, "unknown command");
+}
+
+}  // namespace buffy::viewer::gui

@@ -1,0 +1,56 @@
+// The viewer's script language (`buffy view SCENE --script FILE`): one command per line, `#`
+// starts a comment. Parsing is separate from running so errors are reported, with their line,
+// before the window opens. The GUI runs the commands one per frame through the debug session.
+//
+//   render                    render the scene until done
+//   pick X Y                  select the object that won raster pixel (X, Y)
+//   break LINE [if EXPR]      set a breakpoint (conditional: stops where EXPR holds at any point)
+//   delete LINE               clear a breakpoint
+//   run                       restart the selected object's shaders and run to a breakpoint
+//   continue                  run to the next breakpoint (or the end)
+//   step | next | finish      step one line into / over / out of user functions
+//   stepi                     step one instruction
+//   until LINE                run to a line
+//   reset                     back to the first instruction
+//   inspect VAR [LO HI]       add an inspector (fixed range when LO HI are given)
+//   overlay VAR               splat an inspected variable into the rendered image
+//   edit PATH                 replace the shader source with PATH's text, recompile, re-run to the line
+//   screenshot PATH           PNG of the whole window
+//   save VAR PATH             save an inspector's flat image
+//   state PATH                write the session state as JSON
+//   quit
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace buffy::viewer {
+
+enum class ScriptOp {
+  Render, Pick, Break, Delete, Run, Continue, Step, Next, Finish, Stepi, Until, Reset,
+  Inspect, Overlay, Edit, Screenshot, Save, State, Quit,
+};
+
+struct ScriptCommand {
+  ScriptOp op = ScriptOp::Quit;
+  int line = 0;             // line in the script file
+  std::string text;         // the command as written (for messages)
+  int x = 0, y = 0;         // pick
+  int target_line = 0;      // break, delete, until
+  std::string name;         // inspect, overlay, save: variable; break: condition
+  std::string path;         // edit, screenshot, save, state
+  bool fixed_range = false; // inspect LO HI
+  float lo = 0.0f, hi = 1.0f;
+};
+
+// Parses a whole script. On the first bad line returns nothing and sets `error` to
+// "FILE:LINE:COL: error: message" followed by the line and a caret.
+std::optional<std::vector<ScriptCommand>> parse_script(std::string_view text,
+                                                       const std::string& filename,
+                                                       std::string& error);
+
+const char* script_op_name(ScriptOp op);
+
+}  // namespace buffy::viewer
