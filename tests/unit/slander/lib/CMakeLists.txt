@@ -1,0 +1,22 @@
+# Unit tests of slander's SL math library (slander/src/lib/). They build the library's sources
+# into a library of their own (slander_lib) unless someone already defined it, so they never
+# depend on the state of the rest of the VM.
+if(NOT TARGET slander_lib)
+  include(${PROJECT_SOURCE_DIR}/slander/src/lib/sources.cmake)
+  set(_slander_lib_sources ${SLANDER_LIB_SOURCES})
+  list(TRANSFORM _slander_lib_sources PREPEND ${PROJECT_SOURCE_DIR}/slander/)
+  add_library(slander_lib STATIC ${_slander_lib_sources})
+  target_include_directories(slander_lib PUBLIC ${PROJECT_SOURCE_DIR}/slander/src)
+  target_link_libraries(slander_lib PUBLIC Imath::Imath PkgConfig::OIIO PRIVATE buffy_warnings)
+endif()
+
+add_executable(slander_lib_test
+  noise_test.cpp
+  color_test.cpp
+  spline_test.cpp
+  matrix_test.cpp
+  format_test.cpp
+  match_test.cpp
+)
+target_link_libraries(slander_lib_test PRIVATE slander_lib GTest::gtest_main buffy_warnings)
+gtest_discover_tests(slander_lib_test)
