@@ -17,6 +17,8 @@ if(TARGET dice AND TARGET slander AND TARGET ribparse AND TARGET giles)
   target_sources(buffy_viewer_core PRIVATE engine_scene.cpp)
   target_link_libraries(buffy_viewer_core PRIVATE dice slander ribparse giles)
   target_compile_definitions(buffy_viewer_core PUBLIC BUFFY_VIEWER_HAS_ENGINE=1)
+else()
+  target_sources(buffy_viewer_core PRIVATE engine_none.cpp)
 endif()
 
 if(BUFFY_BUILD_VIEWER)

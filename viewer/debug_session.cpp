@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 namespace buffy::viewer {
 
@@ -36,6 +35,11 @@ DebugSession::~DebugSession() = default;
 
 void DebugSession::report(const std::string& message) const {
   if (sink_) sink_(message);
+}
+
+MessageSink DebugSession::set_sink(MessageSink sink) {
+  std::swap(sink, sink_);
+  return sink;
 }
 
 bool DebugSession::open(const std::string& path) {
@@ -120,14 +124,7 @@ bool DebugSession::begin_debug(const std::string& source) {
   }
   shader_name_ = engine_->shader_name();
   source_path_ = engine_->source_path();
-  if (source.empty()) {
-    std::ifstream in(source_path_, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    source_text_ = text.str();
-  } else {
-    source_text_ = source;
-  }
+  source_text_ = source.empty() ? engine_->source_text() : source;
   grid_count_ = engine_->grid_count();
   debugging_ = true;
   location_ = engine_->location();

@@ -156,6 +156,12 @@ int run_viewer(DebugSession& session, const ViewerOptions& options, const Messag
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 
+  // Session messages go to the log panel (errors in red) as well as where they went before.
+  MessageSink previous_sink = session.set_sink([&app, &previous_sink](const std::string& m) {
+    if (app) app->message(m, true);
+    if (previous_sink) previous_sink(m);
+  });
+
   std::unique_ptr<gui::ScriptRunner> runner;
   if (options.has_script) runner = std::make_unique<gui::ScriptRunner>(options.script, options.script_path);
   else if (options.render_on_open) app->perform(Action::Render);
@@ -204,6 +210,7 @@ int run_viewer(DebugSession& session, const ViewerOptions& options, const Messag
     }
     glfwSwapBuffers(window);
   }
+  session.set_sink(previous_sink);
   app.reset();  // textures go before the context
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();

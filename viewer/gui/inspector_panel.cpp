@@ -83,7 +83,8 @@ void draw_inspector(AppState& app, std::size_t index, bool& remove) {
   const GridStats& st = in.stats;
   ImGui::Text("min %-10.4g max %-10.4g", st.min, st.max);
   ImGui::Text("mean %-9.4g std %-10.4g", st.mean, st.stddev);
-  ImGui::TextColored(colours::kDim, "%zu active pts · %zu grids", st.points, in.grids.size());
+  ImGui::TextColored(colours::kDim, "%zu active points · %zu grid%s", st.points, in.grids.size(),
+                       in.grids.size() == 1 ? "" : "s");
   if (st.nan_count || st.inf_count)
     ImGui::TextColored(colours::kError, "NaN %zu  Inf %zu", st.nan_count, st.inf_count);
   std::vector<float> bins(st.histogram.begin(), st.histogram.end());

@@ -51,7 +51,7 @@ void draw_viewer(AppState& app) {
   const std::vector<std::string_view> lines = split_lines(s.source_text());
   const float line_h = ImGui::GetTextLineHeight() + 2.0f;
   const float digit_w = ImGui::CalcTextSize("0").x;
-  const float gutter_w = digit_w * 5.0f + 22.0f;
+  const float gutter_w = 30.0f + digit_w * 4.0f + 10.0f;  // [breakpoint][arrow][number]
   const int current = s.debugging() && s.stop_reason() != StopReason::Finished ? s.location().line : 0;
   ImGui::BeginChild("##source", ImVec2(0, 0), true, ImGuiWindowFlags_HorizontalScrollbar);
   if (app.follow_current_line && current > 0) {
@@ -118,11 +118,11 @@ void draw_viewer(AppState& app) {
         draw->AddCircleFilled(ImVec2(p.x + 8, p.y + line_h * 0.5f), 5.0f,
                               b->condition.empty() ? colours::kBreakpoint : colours::kConditional);
       const std::string number = std::to_string(line);
-      draw->AddText(ImVec2(p.x + gutter_w - 10 - digit_w * float(number.size()), p.y + 1),
+      draw->AddText(ImVec2(p.x + gutter_w - 12 - digit_w * float(number.size()), p.y + 1),
                     line == current ? IM_COL32(200, 235, 150, 255) : colours::kGutterText, number.c_str());
       if (line == current) {
-        const float y = p.y + line_h * 0.5f, x = p.x + gutter_w - 7;
-        draw->AddTriangleFilled(ImVec2(x - 6, y - 5), ImVec2(x - 6, y + 5), ImVec2(x, y), IM_COL32(160, 230, 90, 255));
+        const float y = p.y + line_h * 0.5f, x = p.x + 28;
+        draw->AddTriangleFilled(ImVec2(x - 8, y - 5), ImVec2(x - 8, y + 5), ImVec2(x, y), IM_COL32(160, 230, 90, 255));
       }
       draw->AddText(ImVec2(text_x, p.y + 1), ImGui::GetColorU32(ImGuiCol_Text), text.c_str());
       if (error) {

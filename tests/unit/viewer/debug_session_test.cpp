@@ -46,6 +46,7 @@ class FakeEngine : public SessionEngine {
   }
   std::string shader_name() override { return "plastic"; }
   std::string source_path() override { return "plastic.sl"; }
+  std::string source_text() override { return "surface plastic() {\n  Ci = 1;\n}\n"; }
   int grid_count() override { return 1; }
   StopReason step(Step kind, int target, const std::vector<Breakpoint>& bps, std::string&) override {
     seen_breakpoints.clear();

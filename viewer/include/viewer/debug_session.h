@@ -98,6 +98,7 @@ class SessionEngine {
                            std::vector<CompileError>& errors, std::string& error) = 0;
   virtual std::string shader_name() = 0;
   virtual std::string source_path() = 0;
+  virtual std::string source_text() = 0;  // the source being debugged
   virtual int grid_count() = 0;
   enum class Step { Instruction, Line, Over, Out, Continue, RunToLine };
   // Moves all grids; stops at breakpoints (given) for Continue / RunToLine / line steps.
@@ -182,6 +183,8 @@ class DebugSession {
   bool write_state(const std::string& path);
 
   void report(const std::string& message) const;
+  // Replaces where messages go (the GUI tees them into its log); returns the previous sink.
+  MessageSink set_sink(MessageSink sink);
 
  private:
   bool move(SessionEngine::Step kind, int target_line);
