@@ -9,4 +9,6 @@ set(SLANDER_LIB_SOURCES
   src/lib/matrix_ops.cpp
   src/lib/sl_format.cpp
   src/lib/sl_match.cpp
+  src/lib/texture_access.cpp
+  src/lib/shadow_map.cpp
 )

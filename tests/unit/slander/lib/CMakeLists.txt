@@ -20,3 +20,9 @@ add_executable(slander_lib_test
 )
 target_link_libraries(slander_lib_test PRIVATE slander_lib GTest::gtest_main buffy_warnings)
 gtest_discover_tests(slander_lib_test)
+
+# Texture lookups through OpenImageIO; the test makes its maps itself in a temporary folder.
+add_executable(slander_lib_texture_test texture_test.cpp)
+target_link_libraries(slander_lib_texture_test PRIVATE slander_lib PkgConfig::OIIO GTest::gtest_main
+  buffy_warnings)
+gtest_discover_tests(slander_lib_texture_test)

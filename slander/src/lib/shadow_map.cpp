@@ -1,0 +1,53 @@
+// Percentage-closer filtering over an in-memory depth map (see shadow_map.h).
+#include "shadow_map.h"
+
+#include <cmath>
+
+#include "matrix_ops.h"
+#include "noise_kernels.h"
+
+namespace slander::lib::detail {
+
+MapPoint project(const DepthMap& map, const Imath::V3f& world) {
+  MapPoint r;
+  const Imath::V3f cam = transform_point(map.world_to_camera, world);
+  r.depth = cam.z;
+  r.in_front = cam.z > 0.0f;
+  const Imath::V3f scr = transform_point(map.world_to_screen, world);
+  r.s = 0.5f * (scr.x + 1.0f);
+  r.t = 0.5f * (1.0f - scr.y);
+  return r;
+}
+
+float pcf(const DepthMap& map, float s, float t, float ds1, float dt1, float ds2, float dt2,
+          float depth, float bias, int samples, std::uint32_t jitter_seed) {
+  if (samples < 1) samples = 1;
+  if (samples > 1024) samples = 1024;
+  int side = static_cast<int>(std::sqrt(static_cast<float>(samples)));
+  if (side < 1) side = 1;
+  const int total = side * side;
+  const float w = static_cast<float>(map.width), h = static_cast<float>(map.height);
+  const float test = depth - bias;
+  int shadowed = 0;
+  std::uint32_t hseed = mix32(jitter_seed ^ 0x2545F491U);
+  for (int j = 0; j < side; ++j) {
+    for (int i = 0; i < side; ++i) {
+      hseed = mix32(hseed + 0x9E3779B9U);
+      const float jx = unit_from_hash(hseed);
+      const float jy = unit_from_hash(mix32(hseed ^ 0x68E31DA4U));
+      // Stratum centre plus jitter, in [-0.5, 0.5]² of the footprint.
+      const float a = (static_cast<float>(i) + jx) / static_cast<float>(side) - 0.5f;
+      const float b = (static_cast<float>(j) + jy) / static_cast<float>(side) - 0.5f;
+      const float ss = s + a * ds1 + b * ds2;
+      const float tt = t + a * dt1 + b * dt2;
+      if (!(ss >= 0.0f && ss < 1.0f && tt >= 0.0f && tt < 1.0f)) continue;  // outside: lit
+      int x = static_cast<int>(ss * w), y = static_cast<int>(tt * h);
+      if (x >= map.width) x = map.width - 1;
+      if (y >= map.height) y = map.height - 1;
+      if (test > map.depth(x, y)) ++shadowed;
+    }
+  }
+  return static_cast<float>(shadowed) / static_cast<float>(total);
+}
+
+}  // namespace slander::lib::detail

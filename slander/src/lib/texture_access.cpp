@@ -1,0 +1,537 @@
+// TextureAccess: SL texture(), environment(), shadow() and textureinfo() over OpenImageIO.
+//
+// Flow of a lookup: name → resolve() through the search path (cached) → OIIO ustring of the
+// file → per active point one TextureSystem call with a TextureOpt built from TextureOptions
+// (varying blur set per point). Shadows do not use OIIO's shadow() (a stub in 2.4): the depth map
+// is read once into a DepthMap and filtered here (shadow_map.cpp). Every failure is reported once
+// per map name and yields zeros.
+#include "texture_access.h"
+
+#include <OpenImageIO/imagecache.h>
+#include <OpenImageIO/texture.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <set>
+
+#include "matrix_ops.h"
+#include "shadow_map.h"
+
+namespace slander::lib {
+
+namespace fs = std::filesystem;
+using OIIO::ustring;
+
+// ---- TextureOptions --------------------------------------------------------------------------
+bool TextureOptions::apply(std::string_view name, FloatArg value) {
+  if (value.data == nullptr) return false;
+  const float v = value[0];
+  if (name == "blur") {
+    sblur = tblur = value;
+  } else if (name == "sblur") {
+    sblur = value;
+  } else if (name == "tblur") {
+    tblur = value;
+  } else if (name == "width") {
+    swidth = twidth = v;
+  } else if (name == "swidth") {
+    swidth = v;
+  } else if (name == "twidth") {
+    twidth = v;
+  } else if (name == "fill") {
+    fill = v;
+  } else if (name == "samples") {
+    samples = v;
+  } else if (name == "bias") {
+    bias = value;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool TextureOptions::apply(std::string_view name, std::string_view value) {
+  if (name != "filter") return false;
+  if (value == "box") filter = TextureFilter::Box;
+  else if (value == "triangle") filter = TextureFilter::Triangle;
+  else if (value == "gaussian") filter = TextureFilter::Gaussian;
+  else if (value == "catmull-rom") filter = TextureFilter::CatmullRom;
+  else if (value == "point" || value == "closest") filter = TextureFilter::Point;
+  else return false;  // unknown filter names are ignored, the default stays
+  return true;
+}
+
+// ---- Impl ------------------------------------------------------------------------------------
+struct TextureAccess::Impl {
+  FaultSink fault;
+  OIIO::ImageCache* cache = nullptr;
+  OIIO::TextureSystem* ts = nullptr;
+  std::vector<std::string> search;  // directories
+
+  std::mutex mutex;  // guards the maps below
+  std::map<std::string, std::string, std::less<>> resolved;  // name → file ("" if missing)
+  std::set<std::string, std::less<>> reported;
+  std::map<std::string, std::shared_ptr<const detail::DepthMap>, std::less<>> depth_maps;
+
+  void report_once(std::string_view name, const std::string& message) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!reported.emplace(name).second) return;
+    }
+    if (fault) fault(message);
+  }
+
+  std::string find(std::string_view name) const {
+    if (name.empty()) return {};
+    std::error_code ec;
+    const fs::path p{std::string(name)};
+    if (p.is_absolute() || search.empty()) return fs::is_regular_file(p, ec) ? p.string() : "";
+    for (const std::string& dir : search) {
+      const fs::path candidate = dir.empty() ? p : fs::path(dir) / p;
+      if (fs::is_regular_file(candidate, ec)) return candidate.string();
+    }
+    return {};
+  }
+
+  // The file for a map name, or "" (reported once) when it cannot be used.
+  std::string file_for(std::string_view name, const char* what) {
+    std::string file;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      auto it = resolved.find(name);
+      if (it != resolved.end()) {
+        file = it->second;
+      } else {
+        file = find(name);
+        resolved.emplace(std::string(name), file);
+      }
+    }
+    if (file.empty()) {
+      std::string where;
+      for (const std::string& d : search) where += (where.empty() ? "" : ":") + (d.empty() ? "." : d);
+      report_once(name, std::string(what) + ": cannot find map \"" + std::string(name) + "\"" +
+                            (where.empty() ? "" : " (searched " + where + ")") +
+                            "; its lookups return 0");
+    }
+    return file;
+  }
+
+  void report_oiio(std::string_view name, const char* what) {
+    std::string err = ts->geterror();
+    if (err.empty()) err = "unreadable";
+    report_once(name, std::string(what) + ": cannot read map \"" + std::string(name) + "\": " + err +
+                          "; its lookups return 0");
+  }
+
+  void base_options(OIIO::TextureOpt& o, const TextureOptions& opt) const {
+    o.firstchannel = std::max(0, opt.first_channel);
+    o.swidth = opt.swidth;
+    o.twidth = opt.twidth;
+    o.fill = opt.fill;
+    switch (opt.filter) {
+      case TextureFilter::Point:
+        o.interpmode = OIIO::TextureOpt::InterpClosest;
+        o.mipmode = OIIO::TextureOpt::MipModeNoMIP;
+        break;
+      case TextureFilter::Box:
+      case TextureFilter::Triangle:
+        o.interpmode = OIIO::TextureOpt::InterpBilinear;
+        o.mipmode = OIIO::TextureOpt::MipModeAniso;
+        break;
+      case TextureFilter::Gaussian:
+      case TextureFilter::CatmullRom:
+        o.interpmode = OIIO::TextureOpt::InterpSmartBicubic;
+        o.mipmode = OIIO::TextureOpt::MipModeAniso;
+        break;
+    }
+  }
+
+  std::shared_ptr<const detail::DepthMap> depth_map(std::string_view name, const std::string& file);
+};
+
+namespace {
+
+float blur_at(const FloatArg& a, int i) { return a.data ? a[i] : 0.0f; }
+
+void zero_outputs(float* const* out, int nchannels, int n, Mask mask) {
+  for (int c = 0; c < nchannels; ++c)
+    for (int i = 0; i < n; ++i)
+      if (active(mask, i)) out[c][i] = 0.0f;
+}
+
+int clamp_channels(int nchannels) { return nchannels < 1 ? 1 : (nchannels > 4 ? 4 : nchannels); }
+
+Imath::M44f matrix_from(const float* m) {
+  return Imath::M44f(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], m[9], m[10], m[11],
+                     m[12], m[13], m[14], m[15]);
+}
+
+}  // namespace
+
+std::shared_ptr<const detail::DepthMap> TextureAccess::Impl::depth_map(std::string_view name,
+                                                                       const std::string& file) {
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = depth_maps.find(file);
+    if (it != depth_maps.end()) return it->second;
+  }
+  const ustring uf(file);
+  OIIO::ImageSpec spec;
+  std::shared_ptr<detail::DepthMap> map;
+  if (!cache->get_imagespec(uf, spec, 0)) {
+    std::string err = cache->geterror();
+    report_once(name, "shadow: cannot read map \"" + std::string(name) + "\": " + err +
+                          "; its lookups return 0");
+  } else if (spec.width <= 0 || spec.height <= 0 ||
+             static_cast<long long>(spec.width) * spec.height > (1LL << 28)) {
+    report_once(name, "shadow: map \"" + std::string(name) + "\" has an unusable size " +
+                          std::to_string(spec.width) + "x" + std::to_string(spec.height));
+  } else {
+    float w2c[16], w2s[16];
+    const bool has_c = ts->get_texture_info(uf, 0, ustring("worldtocamera"), OIIO::TypeMatrix, w2c);
+    const bool has_s = ts->get_texture_info(uf, 0, ustring("worldtoscreen"), OIIO::TypeMatrix, w2s);
+    ts->geterror();  // a missing attribute leaves an error message behind
+    if (!has_c || !has_s) {
+      report_once(name, "shadow: map \"" + std::string(name) +
+                            "\" lacks the worldtocamera/worldtoscreen matrices of a shadow map; "
+                            "its lookups return 0");
+    } else {
+      auto m = std::make_shared<detail::DepthMap>();
+      m->width = spec.width;
+      m->height = spec.height;
+      m->z.resize(static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height));
+      m->world_to_camera = matrix_from(w2c);
+      m->world_to_screen = matrix_from(w2s);
+      if (cache->get_pixels(uf, 0, 0, spec.x, spec.x + spec.width, spec.y, spec.y + spec.height,
+                            spec.z, spec.z + 1, 0, 1, OIIO::TypeFloat, m->z.data())) {
+        map = std::move(m);
+      } else {
+        std::string err = cache->geterror();
+        report_once(name, "shadow: cannot read the depths of \"" + std::string(name) + "\": " + err);
+      }
+    }
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  depth_maps[file] = map;  // also remembers failures (nullptr)
+  return map;
+}
+
+// ---- TextureAccess ---------------------------------------------------------------------------
+TextureAccess::TextureAccess(FaultSink fault) : impl_(std::make_unique<Impl>()) {
+  impl_->fault = std::move(fault);
+  impl_->cache = OIIO::ImageCache::create(false);
+  impl_->ts = OIIO::TextureSystem::create(false, impl_->cache);
+  impl_->ts->attribute("gray_to_rgb", 1);
+  impl_->cache->attribute("automip", 1);  // plain (non-mipmapped) images still filter properly
+  impl_->cache->attribute("forcefloat", 1);
+}
+
+TextureAccess::~TextureAccess() {
+  OIIO::TextureSystem::destroy(impl_->ts);
+  OIIO::ImageCache::destroy(impl_->cache);
+}
+
+void TextureAccess::set_search_path(std::string_view path) {
+  std::vector<std::string> dirs;
+  size_t start = 0;
+  while (start <= path.size()) {
+    size_t end = path.find_first_of(":;", start);
+    if (end == std::string_view::npos) end = path.size();
+    std::string entry(path.substr(start, end - start));
+    if (entry == "&") entry.clear();  // RenderMan's "previous path" marker: keep current dir
+    if (std::find(dirs.begin(), dirs.end(), entry) == dirs.end()) dirs.push_back(entry);
+    start = end + 1;
+  }
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->search = std::move(dirs);
+  impl_->resolved.clear();
+  impl_->reported.clear();
+}
+
+std::string TextureAccess::resolve(std::string_view name) const { return impl_->find(name); }
+
+bool TextureAccess::texture(std::string_view name, const TextureOptions& opt, FloatArg s,
+                            FloatArg t, FloatArg dsdx, FloatArg dtdx, FloatArg dsdy,
+                            FloatArg dtdy, int nchannels, float* const* out, int n, Mask mask) {
+  nchannels = clamp_channels(nchannels);
+  const std::string file = impl_->file_for(name, "texture");
+  if (file.empty()) {
+    zero_outputs(out, nchannels, n, mask);
+    return false;
+  }
+  const ustring uf(file);
+  OIIO::TextureSystem::Perthread* thread = impl_->ts->get_perthread_info();
+  OIIO::TextureSystem::TextureHandle* handle = impl_->ts->get_texture_handle(uf, thread);
+  OIIO::TextureOpt o;
+  impl_->base_options(o, opt);
+  float result[4];
+  bool ok = true;
+  for (int i = 0; i < n; ++i) {
+    if (!active(mask, i)) continue;
+    o.sblur = blur_at(opt.sblur, i);
+    o.tblur = blur_at(opt.tblur, i);
+    if (ok && impl_->ts->texture(handle, thread, o, s[i], t[i], dsdx[i], dtdx[i], dsdy[i], dtdy[i],
+                                 nchannels, result)) {
+      for (int c = 0; c < nchannels; ++c) out[c][i] = result[c];
+    } else {
+      if (ok) impl_->report_oiio(name, "texture");
+      ok = false;
+      for (int c = 0; c < nchannels; ++c) out[c][i] = 0.0f;
+    }
+  }
+  return ok;
+}
+
+bool TextureAccess::texture_quad(std::string_view name, const TextureOptions& opt,
+                                 const FloatArg* st, int nchannels, float* const* out, int n,
+                                 Mask mask) {
+  // Reduce each quadrilateral to centre + axis-aligned footprint, then use the derivative form.
+  std::vector<float> buf(static_cast<size_t>(n) * 4, 0.0f);
+  float* cs = buf.data();
+  float* ct = cs + n;
+  float* ws = ct + n;
+  float* wt = ws + n;
+  for (int i = 0; i < n; ++i) {
+    if (!active(mask, i)) continue;
+    float smin = st[0][i], smax = smin, tmin = st[1][i], tmax = tmin, ssum = 0, tsum = 0;
+    for (int k = 0; k < 4; ++k) {
+      const float sv = st[2 * k][i], tv = st[2 * k + 1][i];
+      smin = std::min(smin, sv);
+      smax = std::max(smax, sv);
+      tmin = std::min(tmin, tv);
+      tmax = std::max(tmax, tv);
+      ssum += sv;
+      tsum += tv;
+    }
+    cs[i] = 0.25f * ssum;
+    ct[i] = 0.25f * tsum;
+    ws[i] = smax - smin;
+    wt[i] = tmax - tmin;
+  }
+  const float zero = 0.0f;
+  return texture(name, opt, FloatArg::varying(cs), FloatArg::varying(ct), FloatArg::varying(ws),
+                 FloatArg::uniform(&zero), FloatArg::uniform(&zero), FloatArg::varying(wt),
+                 nchannels, out, n, mask);
+}
+
+bool TextureAccess::environment(std::string_view name, const TextureOptions& opt,
+                                const TripleArg& R, const TripleArg& dRdx, const TripleArg& dRdy,
+                                int nchannels, float* const* out, int n, Mask mask) {
+  nchannels = clamp_channels(nchannels);
+  const std::string file = impl_->file_for(name, "environment");
+  if (file.empty()) {
+    zero_outputs(out, nchannels, n, mask);
+    return false;
+  }
+  const ustring uf(file);
+  OIIO::TextureSystem::Perthread* thread = impl_->ts->get_perthread_info();
+  OIIO::TextureSystem::TextureHandle* handle = impl_->ts->get_texture_handle(uf, thread);
+  OIIO::TextureOpt o;
+  impl_->base_options(o, opt);
+  float result[4];
+  bool ok = true;
+  for (int i = 0; i < n; ++i) {
+    if (!active(mask, i)) continue;
+    o.sblur = blur_at(opt.sblur, i);
+    o.tblur = blur_at(opt.tblur, i);
+    const Imath::V3f r(R.x[i], R.y[i], R.z[i]);
+    const Imath::V3f dx(dRdx.x[i], dRdx.y[i], dRdx.z[i]);
+    const Imath::V3f dy(dRdy.x[i], dRdy.y[i], dRdy.z[i]);
+    if (ok && r.length2() > 0.0f &&
+        impl_->ts->environment(handle, thread, o, r, dx, dy, nchannels, result)) {
+      for (int c = 0; c < nchannels; ++c) out[c][i] = result[c];
+    } else {
+      if (ok && r.length2() > 0.0f) {
+        impl_->report_oiio(name, "environment");
+        ok = false;
+      }
+      for (int c = 0; c < nchannels; ++c) out[c][i] = 0.0f;  // a zero direction looks nowhere
+    }
+  }
+  return ok;
+}
+
+bool TextureAccess::environment_quad(std::string_view name, const TextureOptions& opt,
+                                     const TripleArg* R4, int nchannels, float* const* out,
+                                     int n, Mask mask) {
+  // Centre direction = mean of the unit directions; the footprint is an isotropic cone wide
+  // enough to contain all four (order-independent).
+  std::vector<float> buf(static_cast<size_t>(n) * 9, 0.0f);
+  float* p[9];
+  for (int k = 0; k < 9; ++k) p[k] = buf.data() + static_cast<size_t>(k) * n;
+  for (int i = 0; i < n; ++i) {
+    if (!active(mask, i)) continue;
+    Imath::V3f d[4], c(0.0f);
+    for (int k = 0; k < 4; ++k) {
+      d[k] = Imath::V3f(R4[k].x[i], R4[k].y[i], R4[k].z[i]);
+      const float len = d[k].length();
+      if (len > 0.0f) d[k] /= len;
+      c += d[k];
+    }
+    const float clen = c.length();
+    if (clen > 0.0f) c /= clen;
+    float spread = 0.0f;
+    for (int k = 0; k < 4; ++k) spread = std::max(spread, (d[k] - c).length());
+    // Two unit vectors perpendicular to c.
+    const Imath::V3f helper = std::fabs(c.x) < 0.9f ? Imath::V3f(1, 0, 0) : Imath::V3f(0, 1, 0);
+    const Imath::V3f u = c.cross(helper).normalized() * (2.0f * spread);
+    const Imath::V3f v = c.cross(u.normalized()) * (2.0f * spread);
+    p[0][i] = c.x; p[1][i] = c.y; p[2][i] = c.z;
+    p[3][i] = u.x; p[4][i] = u.y; p[5][i] = u.z;
+    p[6][i] = v.x; p[7][i] = v.y; p[8][i] = v.z;
+  }
+  return environment(name, opt, TripleArg::varying(p[0], p[1], p[2]),
+                     TripleArg::varying(p[3], p[4], p[5]), TripleArg::varying(p[6], p[7], p[8]),
+                     nchannels, out, n, mask);
+}
+
+bool TextureAccess::shadow(std::string_view name, const TextureOptions& opt, const TripleArg& P,
+                           const TripleArg& dPdx, const TripleArg& dPdy,
+                           const Imath::M44f& current_to_world, float* out, int n, Mask mask) {
+  const std::string file = impl_->file_for(name, "shadow");
+  std::shared_ptr<const detail::DepthMap> map = file.empty() ? nullptr : impl_->depth_map(name, file);
+  if (!map) {
+    for (int i = 0; i < n; ++i)
+      if (active(mask, i)) out[i] = 0.0f;
+    return false;
+  }
+  const int samples = static_cast<int>(std::lround(std::clamp(opt.samples, 1.0f, 1024.0f)));
+  for (int i = 0; i < n; ++i) {
+    if (!active(mask, i)) continue;
+    const Imath::V3f p(P.x[i], P.y[i], P.z[i]);
+    const Imath::V3f dx(dPdx.x[i], dPdx.y[i], dPdx.z[i]);
+    const Imath::V3f dy(dPdy.x[i], dPdy.y[i], dPdy.z[i]);
+    const Imath::V3f wp = transform_point(current_to_world, p);
+    const detail::MapPoint c = detail::project(*map, wp);
+    if (!c.in_front) {
+      out[i] = 0.0f;
+      continue;
+    }
+    const detail::MapPoint a = detail::project(*map, transform_point(current_to_world, p + dx));
+    const detail::MapPoint b = detail::project(*map, transform_point(current_to_world, p + dy));
+    float ds1 = (a.s - c.s) * opt.swidth, dt1 = (a.t - c.t) * opt.twidth;
+    float ds2 = (b.s - c.s) * opt.swidth, dt2 = (b.t - c.t) * opt.twidth;
+    // Blur widens the footprint along s and t by the given fraction of the map.
+    const float sb = blur_at(opt.sblur, i), tb = blur_at(opt.tblur, i);
+    ds1 += sb;
+    dt2 += tb;
+    out[i] = detail::pcf(*map, c.s, c.t, ds1, dt1, ds2, dt2, c.depth, blur_at(opt.bias, i), samples,
+                         static_cast<std::uint32_t>(i));
+  }
+  return true;
+}
+
+bool TextureAccess::shadow_quad(std::string_view name, const TextureOptions& opt,
+                                const TripleArg* P4, const Imath::M44f& current_to_world,
+                                float* out, int n, Mask mask) {
+  const std::string file = impl_->file_for(name, "shadow");
+  std::shared_ptr<const detail::DepthMap> map = file.empty() ? nullptr : impl_->depth_map(name, file);
+  if (!map) {
+    for (int i = 0; i < n; ++i)
+      if (active(mask, i)) out[i] = 0.0f;
+    return false;
+  }
+  const int samples = static_cast<int>(std::lround(std::clamp(opt.samples, 1.0f, 1024.0f)));
+  for (int i = 0; i < n; ++i) {
+    if (!active(mask, i)) continue;
+    float smin = 1e30f, smax = -1e30f, tmin = 1e30f, tmax = -1e30f, depth = 0.0f;
+    bool front = true;
+    for (int k = 0; k < 4; ++k) {
+      const Imath::V3f p(P4[k].x[i], P4[k].y[i], P4[k].z[i]);
+      const detail::MapPoint m = detail::project(*map, transform_point(current_to_world, p));
+      front = front && m.in_front;
+      smin = std::min(smin, m.s);
+      smax = std::max(smax, m.s);
+      tmin = std::min(tmin, m.t);
+      tmax = std::max(tmax, m.t);
+      depth += 0.25f * m.depth;
+    }
+    if (!front) {
+      out[i] = 0.0f;
+      continue;
+    }
+    const float ds = (smax - smin) * opt.swidth + blur_at(opt.sblur, i);
+    const float dt = (tmax - tmin) * opt.twidth + blur_at(opt.tblur, i);
+    out[i] = detail::pcf(*map, 0.5f * (smin + smax), 0.5f * (tmin + tmax), ds, 0.0f, 0.0f, dt,
+                         depth, blur_at(opt.bias, i), samples, static_cast<std::uint32_t>(i));
+  }
+  return true;
+}
+
+bool TextureAccess::textureinfo(std::string_view name, std::string_view dataname,
+                                const Imath::M44f& current_to_world, TextureInfoValue* value) {
+  const std::string file = impl_->file_for(name, "textureinfo");
+  if (file.empty()) return false;
+  const ustring uf(file);
+  OIIO::TextureSystem* ts = impl_->ts;
+  auto matrix = [&](const char* attr, Imath::M44f* m) {
+    float v[16];
+    if (!ts->get_texture_info(uf, 0, ustring(attr), OIIO::TypeMatrix, v)) {
+      ts->geterror();
+      return false;
+    }
+    *m = matrix_from(v);
+    return true;
+  };
+  if (dataname == "resolution") {
+    int res[2];
+    if (!ts->get_texture_info(uf, 0, ustring("resolution"), OIIO::TypeDesc(OIIO::TypeDesc::INT, 2), res)) {
+      impl_->report_oiio(name, "textureinfo");
+      return false;
+    }
+    value->type = TextureInfoValue::Type::FloatArray;
+    value->floats = {static_cast<float>(res[0]), static_cast<float>(res[1])};
+    return true;
+  }
+  if (dataname == "channels") {
+    int ch = 0;
+    if (!ts->get_texture_info(uf, 0, ustring("channels"), OIIO::TypeInt, &ch)) {
+      impl_->report_oiio(name, "textureinfo");
+      return false;
+    }
+    value->type = TextureInfoValue::Type::Float;
+    value->floats = {static_cast<float>(ch)};
+    return true;
+  }
+  if (dataname == "type") {
+    ustring format;
+    const bool known = ts->get_texture_info(uf, 0, ustring("textureformat"), OIIO::TypeString, &format);
+    if (!known) ts->geterror();
+    std::string type = "texture";
+    const std::string f = known ? format.string() : std::string();
+    Imath::M44f unused;
+    int channels = 0;
+    ts->get_texture_info(uf, 0, ustring("channels"), OIIO::TypeInt, &channels);
+    if (f == "Shadow") {
+      type = "shadow";
+    } else if (f.find("Environment") != std::string::npos) {
+      type = "environment";
+    } else if (channels == 1 && matrix("worldtoscreen", &unused)) {
+      type = "shadow";  // a depth render saved as a plain image, matrices attached
+    }
+    value->type = TextureInfoValue::Type::String;
+    value->string = type;
+    return true;
+  }
+  if (dataname == "viewingmatrix" || dataname == "projectionmatrix") {
+    Imath::M44f m;
+    if (!matrix(dataname == "viewingmatrix" ? "worldtocamera" : "worldtoscreen", &m)) return false;
+    value->type = TextureInfoValue::Type::Matrix;
+    value->matrix = current_to_world * m;  // row vectors: current → world → map camera/screen
+    return true;
+  }
+  return false;
+}
+
+void TextureAccess::invalidate_all() {
+  impl_->ts->invalidate_all(true);
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->depth_maps.clear();
+  impl_->resolved.clear();
+  impl_->reported.clear();
+}
+
+}  // namespace slander::lib

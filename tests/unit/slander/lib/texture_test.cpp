@@ -1,0 +1,322 @@
+// Texture access over OpenImageIO: the test makes its maps (checker texture, lat-long
+// environment, shadow depth maps) in a temporary folder, then checks lookups: exact texels,
+// averages, filtering that widens with the footprint, fill, channel selection, missing files
+// (reported once, 0), the four-corner form, environment directions, PCF shadows, textureinfo.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "lib/texture_access.h"
+
+namespace sl = slander::lib;
+namespace fs = std::filesystem;
+using Imath::M44f;
+using Imath::V3f;
+
+namespace {
+
+class SlanderLibTextureTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("buffy_slmath_" + std::to_string(::getpid()));
+    fs::create_directories(dir_ / "maps");
+    // 64×64 checker of 8×8-texel squares: white at the top-left square.
+    OIIO::ImageSpec spec(64, 64, 1, OIIO::TypeFloat);
+    OIIO::ImageBuf checker(spec);
+    const float white[] = {1.0f}, black[] = {0.0f};
+    OIIO::ImageBufAlgo::checker(checker, 8, 8, 1, white, black);
+    // Periodic wrap (maketx's default is black, which would darken wide footprints).
+    ASSERT_TRUE(make_tx(OIIO::ImageBufAlgo::MakeTxTexture, checker, "maps/checker.tx", "periodic"));
+    // RGB texture of constant colour (0.25, 0.5, 0.75).
+    OIIO::ImageBuf rgb(OIIO::ImageSpec(16, 16, 3, OIIO::TypeFloat));
+    const float colour[] = {0.25f, 0.5f, 0.75f};
+    OIIO::ImageBufAlgo::fill(rgb, colour);
+    ASSERT_TRUE(make_tx(OIIO::ImageBufAlgo::MakeTxTexture, rgb, "rgb.tx"));
+    // Lat-long environment: upper half 1, lower half 0.
+    OIIO::ImageBuf env(OIIO::ImageSpec(64, 32, 1, OIIO::TypeFloat));
+    const float one[] = {1.0f};
+    OIIO::ImageBufAlgo::fill(env, one, OIIO::ROI(0, 64, 0, 16, 0, 1, 0, 1));
+    ASSERT_TRUE(make_tx(OIIO::ImageBufAlgo::MakeTxEnvLatl, env, "sky.tx"));
+    // Shadow map 32×32 from a light at the origin looking down +z, orthographic over
+    // x, y ∈ [-1, 1]: depth 5 where x < 0, 100 where x ≥ 0.
+    OIIO::ImageSpec zspec(32, 32, 1, OIIO::TypeFloat);
+    M44f w2c;  // identity
+    M44f w2s;  // orthographic: screen = world x, y
+    zspec.attribute("worldtocamera", OIIO::TypeMatrix, &w2c[0][0]);
+    zspec.attribute("worldtoscreen", OIIO::TypeMatrix, &w2s[0][0]);
+    OIIO::ImageBuf depth(zspec);
+    const float near[] = {5.0f}, far[] = {100.0f};
+    OIIO::ImageBufAlgo::fill(depth, near, OIIO::ROI(0, 16, 0, 32, 0, 1, 0, 1));
+    OIIO::ImageBufAlgo::fill(depth, far, OIIO::ROI(16, 32, 0, 32, 0, 1, 0, 1));
+    ASSERT_TRUE(make_tx(OIIO::ImageBufAlgo::MakeTxShadow, depth, "light_shadow.tx"));
+    // The same depths written as a plain float TIFF with the matrices attached (what a depth
+    // render saves without maketx).
+    ASSERT_TRUE(depth.write((dir_ / "plain_depth.tif").string()));
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  static bool make_tx(OIIO::ImageBufAlgo::MakeTextureMode mode, const OIIO::ImageBuf& src,
+                      const std::string& name, const char* wrap = "clamp") {
+    OIIO::ImageSpec config;
+    config.attribute("wrapmodes", wrap);
+    config.tile_width = config.tile_height = 16;
+    config.attribute("maketx:filtername", "box");
+    const bool ok = OIIO::ImageBufAlgo::make_texture(mode, src, (dir_ / name).string(), config);
+    if (!ok) ADD_FAILURE() << "make_texture " << name << ": " << OIIO::geterror();
+    return ok;
+  }
+
+  void SetUp() override {
+    tex_ = std::make_unique<sl::TextureAccess>([this](std::string_view m) { faults_.emplace_back(m); });
+    tex_->set_search_path(dir_.string() + ":" + (dir_ / "maps").string());
+  }
+
+  // One lookup at (s,t) with an isotropic footprint of width w.
+  float lookup(const std::string& name, float s, float t, float w, const sl::TextureOptions& opt = {}) {
+    float out = -1.0f;
+    float* outs[] = {&out};
+    const float zero = 0.0f;
+    tex_->texture(name, opt, sl::FloatArg::uniform(&s), sl::FloatArg::uniform(&t), sl::FloatArg::uniform(&w),
+                  sl::FloatArg::uniform(&zero), sl::FloatArg::uniform(&zero), sl::FloatArg::uniform(&w), 1, outs, 1);
+    return out;
+  }
+
+  static fs::path dir_;
+  std::unique_ptr<sl::TextureAccess> tex_;
+  std::vector<std::string> faults_;
+};
+
+fs::path SlanderLibTextureTest::dir_;
+
+}  // namespace
+
+TEST_F(SlanderLibTextureTest, ExactTexelsWithATinyFootprint) {
+  // Square (0,0) is white, (1,0) black; s right, t down.
+  EXPECT_NEAR(lookup("checker.tx", 4.5f / 64, 4.5f / 64, 1e-4f), 1.0f, 1e-4f);
+  EXPECT_NEAR(lookup("checker.tx", 12.5f / 64, 4.5f / 64, 1e-4f), 0.0f, 1e-4f);
+  EXPECT_NEAR(lookup("checker.tx", 12.5f / 64, 12.5f / 64, 1e-4f), 1.0f, 1e-4f);
+  EXPECT_TRUE(faults_.empty());
+}
+
+TEST_F(SlanderLibTextureTest, FilteringWidensWithTheFootprint) {
+  // Deviation from the mean over a row of points shrinks as the footprint grows.
+  auto deviation = [&](float w) {
+    double dev = 0;
+    for (int i = 0; i < 32; ++i) dev += std::fabs(lookup("checker.tx", (i + 0.5f) / 32, 0.3f, w) - 0.5f);
+    return dev / 32;
+  };
+  const double sharp = deviation(1e-4f), medium = deviation(0.05f), wide = deviation(0.5f);
+  EXPECT_GT(sharp, 0.45);
+  EXPECT_LT(medium, sharp);
+  EXPECT_LT(wide, medium);
+  EXPECT_LT(wide, 0.05);
+  // A footprint covering the whole map averages it.
+  EXPECT_NEAR(lookup("checker.tx", 0.5f, 0.5f, 1.0f), 0.5f, 0.02f);
+  // "width" 0 turns the filtering off again.
+  sl::TextureOptions sharp_opt;
+  ASSERT_TRUE(sharp_opt.apply("width", sl::FloatArg{&sharp_opt.fill, 0}));  // fill is 0 here
+  EXPECT_NEAR(lookup("checker.tx", 4.5f / 64, 4.5f / 64, 0.5f, sharp_opt), 1.0f, 1e-3f);
+}
+
+TEST_F(SlanderLibTextureTest, BlurAveragesLikeAWideFootprint) {
+  sl::TextureOptions opt;
+  const float blur = 1.0f;
+  ASSERT_TRUE(opt.apply("blur", sl::FloatArg::uniform(&blur)));
+  EXPECT_NEAR(lookup("checker.tx", 4.5f / 64, 4.5f / 64, 1e-4f, opt), 0.5f, 0.05f);
+  // Varying blur: per point.
+  const float s[2] = {4.5f / 64, 4.5f / 64}, t[2] = {4.5f / 64, 4.5f / 64}, blurs[2] = {0.0f, 1.0f};
+  float out[2];
+  float* outs[] = {out};
+  const float tiny = 1e-4f, zero = 0.0f;
+  sl::TextureOptions vary;
+  vary.apply("blur", sl::FloatArg::varying(blurs));
+  tex_->texture("checker.tx", vary, sl::FloatArg::varying(s), sl::FloatArg::varying(t), sl::FloatArg::uniform(&tiny),
+                sl::FloatArg::uniform(&zero), sl::FloatArg::uniform(&zero), sl::FloatArg::uniform(&tiny), 1, outs, 2);
+  EXPECT_NEAR(out[0], 1.0f, 1e-3f);
+  EXPECT_NEAR(out[1], 0.5f, 0.05f);
+}
+
+TEST_F(SlanderLibTextureTest, ColourLookupsChannelSelectionAndFill) {
+  float r = 0, g = 0, b = 0;
+  float* outs[] = {&r, &g, &b};
+  const float s = 0.5f, t = 0.5f, w = 0.01f, zero = 0.0f;
+  auto A = [](const float* v) { return sl::FloatArg::uniform(v); };
+  sl::TextureOptions opt;
+  ASSERT_TRUE(tex_->texture("rgb.tx", opt, A(&s), A(&t), A(&w), A(&zero), A(&zero), A(&w), 3, outs, 1));
+  EXPECT_NEAR(r, 0.25f, 1e-4f);
+  EXPECT_NEAR(g, 0.5f, 1e-4f);
+  EXPECT_NEAR(b, 0.75f, 1e-4f);
+  // "rgb.tx"[2] as a colour: blue, then two missing channels that get "fill".
+  opt.first_channel = 2;
+  const float fill = 0.125f;
+  ASSERT_TRUE(opt.apply("fill", A(&fill)));
+  ASSERT_TRUE(tex_->texture("rgb.tx", opt, A(&s), A(&t), A(&w), A(&zero), A(&zero), A(&w), 3, outs, 1));
+  EXPECT_NEAR(r, 0.75f, 1e-4f);
+  EXPECT_FLOAT_EQ(g, 0.125f);
+  EXPECT_FLOAT_EQ(b, 0.125f);
+  // A one-channel map read as a colour replicates its channel.
+  opt = {};
+  const float s1 = 4.5f / 64, tiny = 1e-4f;
+  ASSERT_TRUE(tex_->texture("checker.tx", opt, A(&s1), A(&s1), A(&tiny), A(&zero), A(&zero), A(&tiny), 3, outs, 1));
+  EXPECT_NEAR(r, 1.0f, 1e-3f);
+  EXPECT_NEAR(g, 1.0f, 1e-3f);
+  EXPECT_NEAR(b, 1.0f, 1e-3f);
+}
+
+TEST_F(SlanderLibTextureTest, OptionsParseAndUnknownOnesAreRefused) {
+  sl::TextureOptions opt;
+  const float two = 2.0f;
+  EXPECT_TRUE(opt.apply("swidth", sl::FloatArg::uniform(&two)));
+  EXPECT_EQ(opt.swidth, 2.0f);
+  EXPECT_EQ(opt.twidth, 1.0f);
+  EXPECT_TRUE(opt.apply("samples", sl::FloatArg::uniform(&two)));
+  EXPECT_EQ(opt.samples, 2.0f);
+  EXPECT_TRUE(opt.apply("filter", std::string_view("gaussian")));
+  EXPECT_EQ(opt.filter, sl::TextureFilter::Gaussian);
+  EXPECT_FALSE(opt.apply("filter", std::string_view("lanczos9")));
+  EXPECT_EQ(opt.filter, sl::TextureFilter::Gaussian);
+  EXPECT_FALSE(opt.apply("frobnicate", sl::FloatArg::uniform(&two)));
+  EXPECT_FALSE(opt.apply("blur", std::string_view("box")));
+}
+
+TEST_F(SlanderLibTextureTest, MissingMapsAreReportedOnceAndGiveZero) {
+  std::vector<float> out(5, -1.0f);
+  float* outs[] = {out.data()};
+  const float s = 0.5f, w = 0.01f, zero = 0.0f;
+  auto A = [](const float* v) { return sl::FloatArg::uniform(v); };
+  for (int k = 0; k < 3; ++k)
+    EXPECT_FALSE(tex_->texture("nope.tx", {}, A(&s), A(&s), A(&w), A(&zero), A(&zero), A(&w), 1, outs, 5));
+  for (float v : out) EXPECT_EQ(v, 0.0f);
+  ASSERT_EQ(faults_.size(), 1u);
+  EXPECT_NE(faults_[0].find("nope.tx"), std::string::npos);
+  // A file that exists but is no image.
+  const fs::path junk = dir_ / "junk.tx";
+  { std::FILE* f = std::fopen(junk.string().c_str(), "w"); std::fputs("not an image", f); std::fclose(f); }
+  out.assign(5, -1.0f);
+  EXPECT_FALSE(tex_->texture("junk.tx", {}, A(&s), A(&s), A(&w), A(&zero), A(&zero), A(&w), 1, outs, 5));
+  for (float v : out) EXPECT_EQ(v, 0.0f);
+  EXPECT_EQ(faults_.size(), 2u);
+  float sh = -1;
+  const float p[3] = {0, 0, 1};
+  const float d[3] = {0, 0, 0};
+  EXPECT_FALSE(tex_->shadow("nothere_shadow.tx", {}, sl::TripleArg::uniform(p), sl::TripleArg::uniform(d),
+                            sl::TripleArg::uniform(d), M44f(), &sh, 1));
+  EXPECT_EQ(sh, 0.0f);
+  sl::TextureInfoValue info;
+  EXPECT_FALSE(tex_->textureinfo("nothere.tx", "resolution", M44f(), &info));
+}
+
+TEST_F(SlanderLibTextureTest, SearchPathResolvesRelativeNames) {
+  EXPECT_EQ(fs::path(tex_->resolve("checker.tx")), dir_ / "maps" / "checker.tx");
+  EXPECT_EQ(fs::path(tex_->resolve("rgb.tx")), dir_ / "rgb.tx");
+  EXPECT_EQ(fs::path(tex_->resolve((dir_ / "rgb.tx").string())), dir_ / "rgb.tx");
+  EXPECT_EQ(tex_->resolve("missing.tx"), "");
+  tex_->set_search_path(dir_.string());
+  EXPECT_EQ(tex_->resolve("checker.tx"), "");
+}
+
+TEST_F(SlanderLibTextureTest, FourCornerFormFiltersOverTheQuad) {
+  // A quad over the white square only, in any corner order, gives 1; one spanning a whole
+  // row of squares averages to 1/2.
+  auto quad = [&](std::vector<float> c) {
+    float out = -1;
+    float* outs[] = {&out};
+    std::vector<sl::FloatArg> st;
+    for (float& v : c) st.push_back(sl::FloatArg::uniform(&v));
+    tex_->texture_quad("checker.tx", {}, st.data(), 1, outs, 1);
+    return out;
+  };
+  const float a = 2.0f / 64, b = 6.0f / 64;
+  EXPECT_NEAR(quad({a, a, b, a, a, b, b, b}), 1.0f, 0.02f);
+  EXPECT_NEAR(quad({a, a, b, a, b, b, a, b}), 1.0f, 0.02f);
+  EXPECT_NEAR(quad({0, 0.3f, 1, 0.3f, 0, 0.32f, 1, 0.32f}), 0.5f, 0.06f);
+}
+
+TEST_F(SlanderLibTextureTest, EnvironmentLooksUpDirections) {
+  float out[3] = {-1, -1, -1};
+  float* outs[] = {out};
+  const float dirs_x[3] = {0, 0, 1}, dirs_y[3] = {1, -1, 0.001f}, dirs_z[3] = {0, 0, 0};
+  const float zero[3] = {0, 0, 0};
+  const auto R = sl::TripleArg::varying(dirs_x, dirs_y, dirs_z);
+  const auto D = sl::TripleArg::uniform(zero);
+  ASSERT_TRUE(tex_->environment("sky.tx", {}, R, D, D, 1, outs, 3));
+  EXPECT_NEAR(out[0], 1.0f, 1e-3f);  // +y is up
+  EXPECT_NEAR(out[1], 0.0f, 1e-3f);
+  EXPECT_GT(out[2], 0.2f);  // at the horizon: between the halves
+  EXPECT_LT(out[2], 0.8f);
+  // Four-direction form around straight up.
+  const float up1[3] = {0.1f, 1, 0}, up2[3] = {-0.1f, 1, 0}, up3[3] = {0, 1, 0.1f}, up4[3] = {0, 1, -0.1f};
+  const sl::TripleArg r4[4] = {sl::TripleArg::uniform(up1), sl::TripleArg::uniform(up2), sl::TripleArg::uniform(up3),
+                               sl::TripleArg::uniform(up4)};
+  ASSERT_TRUE(tex_->environment_quad("sky.tx", {}, r4, 1, outs, 1));
+  EXPECT_NEAR(out[0], 1.0f, 1e-3f);
+}
+
+TEST_F(SlanderLibTextureTest, ShadowsArePercentageCloserFiltered) {
+  for (const char* name : {"light_shadow.tx", "plain_depth.tif"}) {
+    SCOPED_TRACE(name);
+    faults_.clear();
+    const float px[5] = {-0.5f, 0.5f, -0.5f, -0.5f, 0.0f}, py[5] = {0, 0, 0, 0, 0};
+    const float pz[5] = {10, 10, 3, 5.05f, 10};
+    const float dpx[5] = {0.001f, 0.001f, 0.001f, 0.001f, 0.5f}, zero[5] = {0, 0, 0, 0, 0};
+    const float dpy[5] = {0, 0, 0, 0, 0.5f};
+    float out[5] = {-1, -1, -1, -1, -1};
+    sl::TextureOptions opt;
+    const float bias = 0.1f, samples = 64.0f;
+    opt.apply("bias", sl::FloatArg::uniform(&bias));
+    opt.apply("samples", sl::FloatArg::uniform(&samples));
+    ASSERT_TRUE(tex_->shadow(name, opt, sl::TripleArg::varying(px, py, pz), sl::TripleArg::varying(dpx, zero, zero),
+                             sl::TripleArg::varying(zero, dpy, zero), M44f(), out, 5));
+    EXPECT_EQ(out[0], 1.0f);  // behind the near occluder
+    EXPECT_EQ(out[1], 0.0f);  // behind nothing near
+    EXPECT_EQ(out[2], 0.0f);  // in front of the occluder
+    EXPECT_EQ(out[3], 0.0f);  // on the occluder: the bias prevents self-shadowing
+    EXPECT_NEAR(out[4], 0.5f, 0.15f);  // footprint straddles the edge
+    EXPECT_TRUE(faults_.empty()) << faults_[0];
+    // current → world moves points: translate x by -1 puts point 1 behind the occluder.
+    float moved = -1;
+    const M44f c2w(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, 0, 0, 1);
+    ASSERT_TRUE(tex_->shadow(name, {}, sl::TripleArg::varying(px + 1, py, pz), sl::TripleArg::varying(dpx, zero, zero),
+                             sl::TripleArg::varying(zero, dpy, zero), c2w, &moved, 1));
+    EXPECT_EQ(moved, 1.0f);
+    // Four-point form.
+    const float q[4][3] = {{-0.6f, -0.1f, 10}, {-0.4f, -0.1f, 10}, {-0.6f, 0.1f, 10}, {-0.4f, 0.1f, 10}};
+    const sl::TripleArg p4[4] = {sl::TripleArg::uniform(q[0]), sl::TripleArg::uniform(q[1]),
+                                 sl::TripleArg::uniform(q[2]), sl::TripleArg::uniform(q[3])};
+    float quad = -1;
+    ASSERT_TRUE(tex_->shadow_quad(name, {}, p4, M44f(), &quad, 1));
+    EXPECT_EQ(quad, 1.0f);
+  }
+}
+
+TEST_F(SlanderLibTextureTest, TextureInfo) {
+  sl::TextureInfoValue v;
+  ASSERT_TRUE(tex_->textureinfo("checker.tx", "resolution", M44f(), &v));
+  EXPECT_EQ(v.type, sl::TextureInfoValue::Type::FloatArray);
+  EXPECT_EQ(v.floats, (std::vector<float>{64, 64}));
+  ASSERT_TRUE(tex_->textureinfo("rgb.tx", "channels", M44f(), &v));
+  EXPECT_EQ(v.floats, (std::vector<float>{3}));
+  ASSERT_TRUE(tex_->textureinfo("checker.tx", "type", M44f(), &v));
+  EXPECT_EQ(v.string, "texture");
+  ASSERT_TRUE(tex_->textureinfo("sky.tx", "type", M44f(), &v));
+  EXPECT_EQ(v.string, "environment");
+  ASSERT_TRUE(tex_->textureinfo("light_shadow.tx", "type", M44f(), &v));
+  EXPECT_EQ(v.string, "shadow");
+  ASSERT_TRUE(tex_->textureinfo("plain_depth.tif", "type", M44f(), &v));
+  EXPECT_EQ(v.string, "shadow");
+  const M44f c2w(2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 1, 2, 3, 1);
+  ASSERT_TRUE(tex_->textureinfo("light_shadow.tx", "viewingmatrix", c2w, &v));
+  EXPECT_EQ(v.type, sl::TextureInfoValue::Type::Matrix);
+  EXPECT_EQ(v.matrix, c2w);  // world→camera is the identity here
+  ASSERT_TRUE(tex_->textureinfo("light_shadow.tx", "projectionmatrix", M44f(), &v));
+  EXPECT_FALSE(tex_->textureinfo("checker.tx", "viewingmatrix", M44f(), &v));
+  EXPECT_FALSE(tex_->textureinfo("checker.tx", "favouritecolour", M44f(), &v));
+}
