@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -70,7 +71,7 @@ class Framebuffer {
   std::vector<std::uint32_t> id_;
   std::vector<std::vector<float>> aov_;
   BucketCallback bucket_callback_;
-  mutable std::mutex callback_mutex_;
+  std::unique_ptr<std::mutex> callback_mutex_ = std::make_unique<std::mutex>();  // movable
   int buckets_done_ = 0;
 };
 

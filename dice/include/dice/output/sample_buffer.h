@@ -67,7 +67,9 @@ class SampleBuffer {
 
   // --- introspection (tests, the viewer's statistics) ---
   int samples_per_pixel() const { return xs_ * ys_; }
-  // Sample k (0 <= k < samples_per_pixel) of pixel (px, py) in sample_pixels(): raster position.
+  // Sample k (0 <= k < samples_per_pixel) of pixel (px, py) in sample_pixels(): raster position
+  // (NaN, and an empty SampleValue below, for a sample the buffer does not hold).
+  bool holds(int px, int py, int k) const;
   float sample_x(int px, int py, int k) const;
   float sample_y(int px, int py, int k) const;
   // Composited sample values (front-to-back over all fragments): rgb colour, alpha (mean of
@@ -95,9 +97,11 @@ class SampleBuffer {
     std::int32_t next;  // next fragment of the same sample's transparent list, or -1
   };
   struct Triangle;
-  void composite(size_t sample, SampleValue& out, float* aov_out) const;
+  // Composites sample `sample` front to back into `out` and the picked fragment's AOVs into
+  // aov_out (aov_floats_ values; zeros when nothing is picked). `order` is scratch space.
+  void composite(size_t sample, SampleValue& out, float* aov_out,
+                 std::vector<std::int32_t>& order) const;
   void insert_triangle(const Triangle& t, const MicroGrid& grid, const int* aov_map);
-  void add_fragment(size_t sample, const float* values, const MicroGrid& grid);
 
   HiderOptions options_;
   std::vector<AovSpec> aovs_;

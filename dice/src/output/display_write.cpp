@@ -1,0 +1,218 @@
+// Writes a finished Framebuffer through OpenImageIO's ImageOutput, one display at a time:
+// gather the display's channels per pixel, quantize (with deterministic dither) to the data type
+// the Quantize settings imply, then create/open/write_image/close. See dice/output/display.h.
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "dice/output/display.h"
+#include "dice/output/framebuffer.h"
+
+namespace dice {
+
+namespace {
+
+enum class Store { u8, u16, u32, f32 };
+
+Store store_for(const Quantize& q) {
+  if (q.one == 0) return Store::f32;
+  const int hi = std::max(q.min, q.max);
+  if (hi <= 255) return Store::u8;
+  if (hi <= 65535) return Store::u16;
+  return Store::u32;
+}
+
+OIIO::TypeDesc type_of(Store s) {
+  switch (s) {
+    case Store::u8: return OIIO::TypeDesc::UINT8;
+    case Store::u16: return OIIO::TypeDesc::UINT16;
+    case Store::u32: return OIIO::TypeDesc::UINT32;
+    case Store::f32: return OIIO::TypeDesc::FLOAT;
+  }
+  return OIIO::TypeDesc::FLOAT;
+}
+
+const char* oiio_format(DisplayDriver d) {
+  switch (d) {
+    case DisplayDriver::openexr: return "openexr";
+    case DisplayDriver::png: return "png";
+    case DisplayDriver::jpeg: return "jpeg";
+    case DisplayDriver::tiff:
+    case DisplayDriver::framebuffer: return "tiff";
+  }
+  return "tiff";
+}
+
+DisplayDriver driver_for_file(const DisplayRequest& d, const std::string& path) {
+  if (d.driver != DisplayDriver::framebuffer) return d.driver;
+  std::string ext = path.substr(path.find_last_of('.') == std::string::npos ? path.size()
+                                                                             : path.find_last_of('.') + 1);
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == "exr") return DisplayDriver::openexr;
+  if (ext == "png") return DisplayDriver::png;
+  if (ext == "jpg" || ext == "jpeg") return DisplayDriver::jpeg;
+  return DisplayDriver::tiff;
+}
+
+}  // namespace
+
+bool write_display_file(const Framebuffer& fb, const DisplayRequest& d, const std::string& path,
+                        const OutputErrorFn& error) {
+  auto fail = [&](const std::string& msg) {
+    if (error) error(msg);
+    return false;
+  };
+  if (d.channels.empty()) return fail("display \"" + d.name + "\" has no channels");
+  const DisplayDriver driver = driver_for_file(d, path);
+  const HiderOptions& opt = fb.options();
+  const bool z_only = std::all_of(d.channels.begin(), d.channels.end(), [](const DisplayChannel& c) {
+    return c.kind == DisplayChannel::Kind::z;
+  });
+  const Quantize q_colour = d.quantize && !z_only ? *d.quantize : opt.quantize_rgba;
+  const Quantize q_depth = d.quantize && z_only ? *d.quantize : opt.quantize_z;
+
+  // Per channel: its data type and where its values come from.
+  const int nch = int(d.channels.size());
+  std::vector<Store> stores(static_cast<size_t>(nch));
+  std::vector<int> aov_index(size_t(nch), -1);
+  for (int c = 0; c < nch; ++c) {
+    const DisplayChannel& ch = d.channels[size_t(c)];
+    switch (ch.kind) {
+      case DisplayChannel::Kind::z: stores[size_t(c)] = store_for(q_depth); break;
+      case DisplayChannel::Kind::id: stores[size_t(c)] = d.id_as_float ? Store::f32 : Store::u32; break;
+      case DisplayChannel::Kind::aov:
+        aov_index[size_t(c)] = find_aov(fb.aovs(), ch.aov);
+        if (aov_index[size_t(c)] < 0)
+          return fail("display \"" + d.name + "\": output variable \"" + ch.aov +
+                      "\" was not rendered (it is missing from the frame's AOV list)");
+        stores[size_t(c)] = store_for(q_colour);
+        break;
+      default: stores[size_t(c)] = store_for(q_colour); break;
+    }
+  }
+  const bool has_id = std::any_of(d.channels.begin(), d.channels.end(), [](const DisplayChannel& c) {
+    return c.kind == DisplayChannel::Kind::id;
+  });
+  if (has_id && !d.id_as_float && (driver == DisplayDriver::png || driver == DisplayDriver::jpeg))
+    return fail("display \"" + d.name + "\": an \"id\" output needs 32-bit channels (tiff or openexr)");
+  // OpenEXR holds float and uint32 only: colour goes out as float there.
+  if (driver == DisplayDriver::openexr)
+    for (int c = 0; c < nch; ++c)
+      if (stores[size_t(c)] == Store::u8 || stores[size_t(c)] == Store::u16) stores[size_t(c)] = Store::f32;
+  Store store = stores[0];
+  for (Store s : stores)
+    if (s != store) store = Store::f32;  // mixed: everything float, unquantized
+  if (store == Store::u32 && !has_id && driver != DisplayDriver::tiff) store = Store::f32;
+
+  const PixelRect win = fb.data_window();
+  const int w = win.width(), h = win.height();
+  if (w <= 0 || h <= 0) return fail("display \"" + d.name + "\": the image is empty (crop window)");
+  const size_t n = size_t(w) * size_t(h) * size_t(nch);
+  std::vector<float> fvals(n);
+  std::vector<std::uint32_t> ivals;  // exact ids / quantized integers
+  const bool integer = store != Store::f32;
+  if (integer) ivals.resize(n);
+  size_t o = 0;
+  for (int y = win.y0; y < win.y1; ++y)
+    for (int x = win.x0; x < win.x1; ++x) {
+      const float* rgba = fb.rgba_at(x, y);
+      for (int c = 0; c < nch; ++c, ++o) {
+        const DisplayChannel& ch = d.channels[size_t(c)];
+        float v = 0.0f;
+        const Quantize* q = &q_colour;
+        switch (ch.kind) {
+          case DisplayChannel::Kind::r: v = rgba[0]; break;
+          case DisplayChannel::Kind::g: v = rgba[1]; break;
+          case DisplayChannel::Kind::b: v = rgba[2]; break;
+          case DisplayChannel::Kind::a: v = rgba[3]; break;
+          case DisplayChannel::Kind::z:
+            v = fb.z_at(x, y);
+            if (!std::isfinite(v)) v = std::numeric_limits<float>::max();
+            q = &q_depth;
+            break;
+          case DisplayChannel::Kind::id:
+            if (integer) {
+              ivals[o] = fb.id_at(x, y);
+              continue;
+            }
+            v = float(fb.id_at(x, y));
+            q = nullptr;
+            break;
+          case DisplayChannel::Kind::aov:
+            v = fb.aov_at(aov_index[size_t(c)], ch.component, x, y);
+            break;
+        }
+        if (integer) {
+          const float qv = quantize_value(v, *q, q->dither != 0.0f ? dither_noise(x, y, c, opt.seed) : 0.0f);
+          ivals[o] = std::uint32_t(std::max(0.0f, qv));
+        } else {
+          fvals[o] = v;
+        }
+      }
+    }
+
+  OIIO::ImageSpec spec(w, h, nch, type_of(store));
+  spec.x = d.origin ? (*d.origin)[0] : win.x0;
+  spec.y = d.origin ? (*d.origin)[1] : win.y0;
+  spec.full_x = 0;
+  spec.full_y = 0;
+  spec.full_width = fb.full_width();
+  spec.full_height = fb.full_height();
+  spec.channelnames.clear();
+  for (int c = 0; c < nch; ++c) {
+    spec.channelnames.push_back(d.channels[size_t(c)].name);
+    if (d.channels[size_t(c)].kind == DisplayChannel::Kind::a) spec.alpha_channel = c;
+    if (d.channels[size_t(c)].kind == DisplayChannel::Kind::z) spec.z_channel = c;
+  }
+  spec.attribute("Software", "buffy");
+  if (driver == DisplayDriver::tiff) spec.attribute("compression", "zip");
+
+  auto out = OIIO::ImageOutput::create(oiio_format(driver));
+  if (!out) return fail("cannot write " + path + ": " + OIIO::geterror());
+  if (!out->supports("origin") || driver == DisplayDriver::png || driver == DisplayDriver::jpeg) {
+    spec.x = 0;
+    spec.y = 0;
+  }
+  if (!out->open(path, spec)) return fail("cannot write " + path + ": " + out->geterror());
+  bool ok;
+  if (!integer) {
+    ok = out->write_image(OIIO::TypeDesc::FLOAT, fvals.data());
+  } else if (store == Store::u8) {
+    std::vector<std::uint8_t> buf(ivals.begin(), ivals.end());
+    ok = out->write_image(OIIO::TypeDesc::UINT8, buf.data());
+  } else if (store == Store::u16) {
+    std::vector<std::uint16_t> buf(ivals.begin(), ivals.end());
+    ok = out->write_image(OIIO::TypeDesc::UINT16, buf.data());
+  } else {
+    ok = out->write_image(OIIO::TypeDesc::UINT32, ivals.data());
+  }
+  if (!ok) {
+    const std::string msg = out->geterror();
+    out->close();
+    return fail("cannot write " + path + ": " + msg);
+  }
+  if (!out->close()) return fail("cannot write " + path + ": " + out->geterror());
+  return true;
+}
+
+bool write_display(const Framebuffer& fb, const DisplayRequest& d,
+                   const FramebufferDisplayFn& fb_display, const OutputErrorFn& error,
+                   const std::string& folder) {
+  if (d.driver == DisplayDriver::framebuffer && fb_display) {
+    fb_display(fb, d);
+    return true;
+  }
+  std::string path = d.file_name.empty() ? d.name : d.file_name;
+  if (!folder.empty() && !path.empty() && path[0] != '/') path = folder + "/" + path;
+  try {
+    return write_display_file(fb, d, path, error);
+  } catch (const std::exception& e) {
+    if (error) error("cannot write " + path + ": " + e.what());
+    return false;
+  }
+}
+
+}  // namespace dice

@@ -1,0 +1,226 @@
+// The stochastic hider's resolving half: per sample, composite the fragments front to back
+// (Ci and Oi premultiplied; a matte fragment attenuates what is behind it but adds neither
+// colour nor alpha); per pixel, filter the samples under the pixel filter with normalised
+// weights (colour, alpha, AOVs), make the depth with the depth filter over the pixel's own
+// samples, and pick the object id most of the pixel's samples chose. Then exposure.
+#include <algorithm>
+#include <cmath>
+
+#include "dice/output/sample_buffer.h"
+
+namespace dice {
+
+void SampleBuffer::composite(size_t s, SampleValue& out, float* aov_out,
+                             std::vector<std::int32_t>& order) const {
+  out = SampleValue{};
+  out.z2 = opaque_z2_[s];
+  std::fill(aov_out, aov_out + aov_floats_, 0.0f);
+  order.clear();
+  const float zo = opaque_z_[s];
+  for (std::int32_t f = list_[s]; f >= 0; f = fragments_[size_t(f)].next)
+    if (fragments_[size_t(f)].z < zo) order.push_back(f);
+  // Insertion order breaks depth ties (lists are built newest first, slots grow with time).
+  std::sort(order.begin(), order.end(), [&](std::int32_t x, std::int32_t y) {
+    const float zx = fragments_[size_t(x)].z, zy = fragments_[size_t(y)].z;
+    return zx < zy || (zx == zy && x < y);
+  });
+  if (opaque_[s] >= 0) order.push_back(opaque_[s]);
+  out.fragments = int(order.size());
+  float T[3] = {1.0f, 1.0f, 1.0f};
+  float C[3] = {0.0f, 0.0f, 0.0f};
+  float A[3] = {0.0f, 0.0f, 0.0f};
+  bool have_z = false, have_pick = false;
+  for (std::int32_t fi : order) {
+    const Fragment& f = fragments_[size_t(fi)];
+    float o[3];
+    for (int c = 0; c < 3; ++c) o[c] = std::clamp(f.oi[c], 0.0f, 1.0f);
+    if (!f.matte)
+      for (int c = 0; c < 3; ++c) {
+        C[c] += T[c] * f.ci[c];
+        A[c] += T[c] * o[c];
+      }
+    for (int c = 0; c < 3; ++c) T[c] *= 1.0f - o[c];
+    if (!have_z && o[0] >= options_.z_threshold && o[1] >= options_.z_threshold &&
+        o[2] >= options_.z_threshold) {
+      out.z = f.z;
+      have_z = true;
+    }
+    if (!have_pick && (o[0] + o[1] + o[2]) * (1.0f / 3.0f) >= options_.pick_threshold) {
+      out.id = f.id;
+      const float* src = fragment_aovs_.data() + size_t(fi) * size_t(aov_floats_);
+      std::copy(src, src + aov_floats_, aov_out);
+      have_pick = true;
+    }
+    if (T[0] < 1e-6f && T[1] < 1e-6f && T[2] < 1e-6f) break;  // nothing behind shows through
+  }
+  out.r = C[0];
+  out.g = C[1];
+  out.b = C[2];
+  out.a = (A[0] + A[1] + A[2]) * (1.0f / 3.0f);
+}
+
+SampleBuffer::SampleValue SampleBuffer::sample_value(int px, int py, int k) const {
+  if (!holds(px, py, k)) return {};
+  const size_t s = (size_t(py - sample_pixels_.y0) * size_t(sample_pixels_.width()) +
+                    size_t(px - sample_pixels_.x0)) * size_t(xs_ * ys_) + size_t(k);
+  SampleValue v;
+  std::vector<float> aov(static_cast<size_t>(aov_floats_));
+  std::vector<std::int32_t> order;
+  composite(s, v, aov.data(), order);
+  return v;
+}
+
+void SampleBuffer::resolve(PixelBlock& block) const {
+  block.rect = bucket_;
+  const size_t npix = size_t(std::max(0, bucket_.width())) * size_t(std::max(0, bucket_.height()));
+  for (auto* plane : {&block.r, &block.g, &block.b, &block.a, &block.z}) plane->assign(npix, 0.0f);
+  block.id.assign(npix, kNoObject);
+  block.aov.resize(aovs_.size());
+  for (size_t k = 0; k < aovs_.size(); ++k) {
+    block.aov[k].resize(size_t(aovs_[k].components));
+    for (auto& plane : block.aov[k]) plane.assign(npix, 0.0f);
+  }
+  if (npix == 0) return;
+
+  // 1. Composite every sample of the region.
+  const int spp = xs_ * ys_;
+  const size_t nsamples = sx_.size();
+  std::vector<SampleValue> value(nsamples);
+  std::vector<float> aov(nsamples * size_t(aov_floats_));
+  std::vector<std::int32_t> order;
+  for (size_t s = 0; s < nsamples; ++s)
+    composite(s, value[s], aov.data() + s * size_t(aov_floats_), order);
+
+  // 2. Filter to pixels.
+  const PixelFilter& filter = options_.filter;
+  const int mx = margin(filter.xwidth), my = margin(filter.ywidth);
+  const int sw = sample_pixels_.width();
+  std::vector<double> acc(size_t(4 + aov_floats_));
+  std::vector<std::uint32_t> ids;
+  std::vector<int> counts;
+  std::vector<float> nearest;
+  for (int y = bucket_.y0; y < bucket_.y1; ++y) {
+    for (int x = bucket_.x0; x < bucket_.x1; ++x) {
+      const float cx = float(x) + 0.5f, cy = float(y) + 0.5f;
+      std::fill(acc.begin(), acc.end(), 0.0);
+      double wsum = 0.0;
+      for (int py = y - my; py <= y + my; ++py)
+        for (int px = x - mx; px <= x + mx; ++px) {
+          const size_t base =
+              (size_t(py - sample_pixels_.y0) * size_t(sw) + size_t(px - sample_pixels_.x0)) *
+              size_t(spp);
+          for (int k = 0; k < spp; ++k) {
+            const size_t s = base + size_t(k);
+            const float w = filter_eval(filter, sx_[s] - cx, sy_[s] - cy);
+            if (w == 0.0f) continue;
+            wsum += w;
+            const SampleValue& v = value[s];
+            acc[0] += double(w) * v.r;
+            acc[1] += double(w) * v.g;
+            acc[2] += double(w) * v.b;
+            acc[3] += double(w) * v.a;
+            const float* av = aov.data() + s * size_t(aov_floats_);
+            for (int c = 0; c < aov_floats_; ++c) acc[size_t(4 + c)] += double(w) * av[c];
+          }
+        }
+      const size_t own =
+          (size_t(y - sample_pixels_.y0) * size_t(sw) + size_t(x - sample_pixels_.x0)) *
+          size_t(spp);
+      if (std::fabs(wsum) < 1e-12) {
+        // A filter narrower than the sample spacing: fall back to the pixel's own samples.
+        std::fill(acc.begin(), acc.end(), 0.0);
+        for (int k = 0; k < spp; ++k) {
+          const SampleValue& v = value[own + size_t(k)];
+          acc[0] += v.r;
+          acc[1] += v.g;
+          acc[2] += v.b;
+          acc[3] += v.a;
+          const float* av = aov.data() + (own + size_t(k)) * size_t(aov_floats_);
+          for (int c = 0; c < aov_floats_; ++c) acc[size_t(4 + c)] += av[c];
+        }
+        wsum = spp;
+      }
+      const size_t i = block.index(x, y);
+      const double inv = 1.0 / wsum;
+      block.r[i] = float(acc[0] * inv);
+      block.g[i] = float(acc[1] * inv);
+      block.b[i] = float(acc[2] * inv);
+      block.a[i] = float(acc[3] * inv);
+      int c = 0;
+      for (size_t k = 0; k < aovs_.size(); ++k)
+        for (auto& plane : block.aov[k]) plane[i] = float(acc[size_t(4 + c++)] * inv);
+
+      // Depth: the pixel's own samples.
+      float zr;
+      switch (options_.depth_filter) {
+        case DepthFilter::max: {
+          zr = -std::numeric_limits<float>::infinity();
+          for (int k = 0; k < spp; ++k) zr = std::max(zr, value[own + size_t(k)].z);
+          break;
+        }
+        case DepthFilter::average: {
+          double sum = 0;
+          int n = 0;
+          for (int k = 0; k < spp; ++k)
+            if (std::isfinite(value[own + size_t(k)].z)) {
+              sum += value[own + size_t(k)].z;
+              ++n;
+            }
+          zr = n ? float(sum / n) : std::numeric_limits<float>::infinity();
+          break;
+        }
+        case DepthFilter::midpoint: {
+          zr = std::numeric_limits<float>::infinity();
+          for (int k = 0; k < spp; ++k) {
+            const SampleValue& v = value[own + size_t(k)];
+            const float m = std::isfinite(v.z2) && std::isfinite(v.z) ? 0.5f * (v.z + v.z2) : v.z;
+            zr = std::min(zr, m);
+          }
+          break;
+        }
+        case DepthFilter::min:
+        default: {
+          zr = std::numeric_limits<float>::infinity();
+          for (int k = 0; k < spp; ++k) zr = std::min(zr, value[own + size_t(k)].z);
+          break;
+        }
+      }
+      block.z[i] = zr;
+
+      // Object id: the one most of the pixel's samples picked; ties go to the nearer.
+      ids.clear();
+      counts.clear();
+      nearest.clear();
+      for (int k = 0; k < spp; ++k) {
+        const SampleValue& v = value[own + size_t(k)];
+        size_t j = 0;
+        while (j < ids.size() && ids[j] != v.id) ++j;
+        if (j == ids.size()) {
+          ids.push_back(v.id);
+          counts.push_back(0);
+          nearest.push_back(std::numeric_limits<float>::infinity());
+        }
+        ++counts[j];
+        nearest[j] = std::min(nearest[j], v.z);
+      }
+      size_t best = 0;
+      for (size_t j = 1; j < ids.size(); ++j)
+        if (counts[j] > counts[best] || (counts[j] == counts[best] && nearest[j] < nearest[best]))
+          best = j;
+      block.id[i] = ids[best];
+    }
+  }
+}
+
+void apply_exposure(PixelBlock& block, float gain, float gamma) {
+  if (gain == 1.0f && gamma == 1.0f) return;
+  const bool power = gamma != 1.0f && gamma > 0.0f && std::isfinite(gamma);
+  const float inv_gamma = power ? 1.0f / gamma : 1.0f;
+  for (auto* plane : {&block.r, &block.g, &block.b})
+    for (float& v : *plane) {
+      v *= gain;
+      if (power) v = std::pow(std::max(v, 0.0f), inv_gamma);
+    }
+}
+
+}  // namespace dice

@@ -1,0 +1,31 @@
+// Deterministic per-pixel hashing: sample jitter and quantization dither depend only on the
+// pixel, the sample/channel index and the seed, never on thread scheduling or bucket order.
+#pragma once
+
+#include <cstdint>
+
+namespace dice::detail {
+
+inline std::uint32_t hash_u32(std::uint32_t x) {
+  // lowbias32 (Chris Wellons): good avalanche for small consecutive inputs.
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+
+inline std::uint32_t hash_pixel(int x, int y, int k, int dim, unsigned seed) {
+  std::uint32_t h = hash_u32(std::uint32_t(x) * 0x9E3779B1U ^ seed);
+  h = hash_u32(h ^ (std::uint32_t(y) * 0x85EBCA77U));
+  h = hash_u32(h ^ (std::uint32_t(k) * 0xC2B2AE3DU) ^ (std::uint32_t(dim) << 24));
+  return h;
+}
+
+// Uniform in [0, 1).
+inline float hash_unit(int x, int y, int k, int dim, unsigned seed) {
+  return float(hash_pixel(x, y, k, dim, seed) >> 8) * (1.0f / 16777216.0f);
+}
+
+}  // namespace dice::detail
