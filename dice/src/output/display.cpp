@@ -194,7 +194,7 @@ float quantize_value(float v, const Quantize& q, float r) {
 }
 
 float dither_noise(int x, int y, int c, unsigned seed) {
-  return 2.0f * detail::hash_unit(x, y, c, 7, seed ^ 0x5bd1e995U) - 1.0f;
+  return 2.0f * output_detail::hash_unit(x, y, c, 7, seed ^ 0x5bd1e995U) - 1.0f;
 }
 
 }  // namespace dice

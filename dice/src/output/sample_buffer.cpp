@@ -93,8 +93,8 @@ void SampleBuffer::reset(const PixelRect& bucket) {
           const int k = j * xs_ + i;
           float jx = 0.5f, jy = 0.5f;
           if (options_.jitter) {
-            jx = detail::hash_unit(px, py, k, 0, options_.seed);
-            jy = detail::hash_unit(px, py, k, 1, options_.seed);
+            jx = output_detail::hash_unit(px, py, k, 0, options_.seed);
+            jy = output_detail::hash_unit(px, py, k, 1, options_.seed);
           }
           sx_[s] = float(px) + (float(i) + jx) / float(xs_);
           sy_[s] = float(py) + (float(j) + jy) / float(ys_);

@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace dice::detail {
+namespace dice::output_detail {
 
 inline std::uint32_t hash_u32(std::uint32_t x) {
   // lowbias32 (Chris Wellons): good avalanche for small consecutive inputs.
@@ -28,4 +28,4 @@ inline float hash_unit(int x, int y, int k, int dim, unsigned seed) {
   return float(hash_pixel(x, y, k, dim, seed) >> 8) * (1.0f / 16777216.0f);
 }
 
-}  // namespace dice::detail
+}  // namespace dice::output_detail
