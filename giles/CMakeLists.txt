@@ -1,1 +1,17 @@
-# giles: see its module helper; targets are added as the module lands.
+# giles: the Shading Language compiler (library `giles`, executable `giles`).
+add_library(giles STATIC
+  src/builtins.cpp
+  src/compiler.cpp
+  src/diagnostic.cpp
+  src/lexer.cpp
+  src/lower.cpp
+  src/parser.cpp
+  src/preprocessor.cpp
+  src/slc_writer.cpp
+  src/source.cpp)
+target_include_directories(giles PUBLIC include PRIVATE src ${CMAKE_SOURCE_DIR}/slander/include)
+target_link_libraries(giles PRIVATE buffy_warnings)
+
+add_executable(giles_cli tools/giles_main.cpp)
+set_target_properties(giles_cli PROPERTIES OUTPUT_NAME giles)
+target_link_libraries(giles_cli PRIVATE giles buffy_warnings CLI11::CLI11)

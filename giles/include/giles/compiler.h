@@ -1,0 +1,91 @@
+// giles: the RenderMan Shading Language compiler, in-process.
+//   source (.sl) -> preprocess -> lex -> parse (AST) -> check + lower (types, overloads,
+//   uniform/varying, inlining of user functions) -> .slc text (docs/bytecode.md)
+// The same Compiler serves the `giles` executable, the viewer's edit-and-recompile, and the
+// debugger's conditional breakpoints (compile_expression). Nothing here prints or exits.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "giles/diagnostic.h"
+
+namespace giles {
+
+struct Options {
+  std::vector<std::string> include_paths;                    // -I, searched after the includer's folder
+  std::vector<std::pair<std::string, std::string>> defines;  // -D NAME[=VALUE] (VALUE "1" if omitted)
+  bool warnings = true;            // report warnings (unused variables, lost varying values, ...)
+  bool warnings_as_errors = false;
+  int max_errors = 50;             // stop after this many errors
+  DiagnosticSink sink;             // optional: called for each diagnostic as it is found
+};
+
+struct Result {
+  bool ok = false;                      // no errors; `slc` is valid only when ok
+  std::string slc;                      // the .slc text (or the preprocessed text for preprocess())
+  std::string shader_name;              // name of the (first) shader defined, empty if none
+  std::vector<Diagnostic> diagnostics;  // every diagnostic, in the order found
+  // All diagnostics in the standard text format, concatenated.
+  std::string diagnostics_text() const;
+};
+
+// A boolean SL expression compiled in the scope of a compiled shader (conditional breakpoints).
+// `slc` is a complete .slc file of one shader with no parameters of its own: its symbol table
+// lists, with the SAME names as in the shader's .slc, every shader symbol the expression reads
+// (marked so that the VM binds them to the running shader's storage), plus its own temporaries,
+// and its code computes `result` (a varying float, 1 where the condition holds). See
+// docs/giles.md "Conditional breakpoints".
+struct ExpressionResult {
+  bool ok = false;
+  std::string slc;
+  std::string result;  // name of the float symbol holding the condition
+  std::vector<Diagnostic> diagnostics;
+  std::string diagnostics_text() const;
+};
+
+class Compiler {
+ public:
+  explicit Compiler(Options options = {});
+
+  // Compiles the file at `path` (its folder is searched first for quoted #includes).
+  Result compile(const std::string& path) const;
+  // Compiles `source` as if read from a file named `name`.
+  Result compile_buffer(std::string_view source, std::string_view name) const;
+  // Runs only the preprocessor (giles -E); the text goes to Result::slc.
+  Result preprocess(const std::string& path) const;
+  Result preprocess_buffer(std::string_view source, std::string_view name) const;
+
+  // Compiles `expression` (e.g. "s > 0.5 && Ci[0] < 0.1") against the variables of the shader
+  // compiled to `shader_slc`: its params, globals and locals, by .slc name or by the name as
+  // written (the part before '@' or '.'; the first such symbol in the table wins).
+  ExpressionResult compile_expression(std::string_view shader_slc,
+                                      std::string_view expression) const;
+
+  const Options& options() const { return options_; }
+
+ private:
+  Options options_;
+};
+
+// Shader parameter and type summary, like sloinfo: from .slc text or SL source.
+struct ParamInfo {
+  std::string name;
+  std::string type;      // "float", "color", "float[4]", ...
+  std::string storage;   // "uniform" or "varying"
+  bool output = false;
+  std::string default_value;  // e.g. "1", "\"plastic\"", "(1 0 0)"; "<expr>" if computed
+};
+struct ShaderInfo {
+  std::string type;  // surface, light, displacement, volume, imager
+  std::string name;
+  std::vector<ParamInfo> params;
+};
+// Reads the header and symbol table of a .slc; false (and a diagnostic) if it is not one.
+bool read_shader_info(std::string_view slc, ShaderInfo& out, std::vector<Diagnostic>& diags);
+// The sloinfo-style text for `info`.
+std::string format_shader_info(const ShaderInfo& info);
+
+}  // namespace giles

@@ -1,0 +1,37 @@
+// Checking and lowering: walks the AST of the shader, resolves names, types and overloads
+// (user functions first, then the built-ins of builtins.def), infers uniform/varying storage,
+// inlines every user-function call (with fnenter/fnexit markers for the debugger) and emits
+// the register-form Program (ir.h). One walk does both checking and code generation because
+// inlining specialises each function body to its call site (argument types and storage).
+// Storage inference runs the walk to a fixpoint: a local without `uniform`/`varying` starts
+// uniform and becomes varying once a varying value (or a varying condition) reaches it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ast.h"
+#include "diag_engine.h"
+#include "ir.h"
+
+namespace giles {
+
+// Lowers the (single) shader of `tu`. Returns false after any error (diagnostics in `diags`).
+bool lower_shader(const TranslationUnit& tu, DiagEngine& diags, Program& out);
+
+// A symbol the debugger's condition expression may read (from the shader's .slc symbol table).
+struct ExternalSymbol {
+  std::string line;  // the symbol's line in the .slc, copied verbatim to the condition's .slc
+  std::string name;
+  SymKind kind = SymKind::Local;
+  Type type;
+  bool varying = true;
+};
+
+// Lowers a lone boolean expression over `externals` into `out` (shader kind and name given);
+// `result` receives the name of the float temp holding the condition.
+bool lower_condition(const Expr& e, const std::string& shader_kind,
+                     const std::vector<ExternalSymbol>& externals, DiagEngine& diags,
+                     Program& out, std::string& result);
+
+}  // namespace giles
