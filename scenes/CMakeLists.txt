@@ -2,7 +2,8 @@
 # shaders (scenes/shaders/examples/*.sl) are compiled at build time by the `giles` executable into
 # <build>/shaders/NAME.slc, where the renderer finds its standard library (<exe dir>/../shaders).
 # The RIB scenes themselves are plain data read from the source tree.
-if(NOT TARGET giles)
+# The compiler executable is the target giles_cli (output name `giles`).
+if(NOT TARGET giles_cli)
   return()
 endif()
 
@@ -24,8 +25,8 @@ function(buffy_compile_shader name source)
   set(out ${BUFFY_SHADER_OUTPUT_DIR}/${name}.slc)
   add_custom_command(
     OUTPUT ${out}
-    COMMAND $<TARGET_FILE:giles> -o ${out} ${source}
-    DEPENDS giles ${source}
+    COMMAND $<TARGET_FILE:giles_cli> -o ${out} ${source}
+    DEPENDS giles_cli ${source}
     WORKING_DIRECTORY ${BUFFY_SHADER_OUTPUT_DIR}
     COMMENT "giles ${name}.sl"
     VERBATIM)

@@ -53,5 +53,5 @@ message_passing(
     }
 
     Oi = Os;
-    Ci = Os * (Ct * (Ka * ambient() + Kd * diff) + Ks * spec));
+    Ci = Os * (Ct * (Ka * ambient() + Kd * diff) + Ks * spec);
 }
