@@ -1,1 +1,16 @@
-# ribparse: see its module helper; targets are added as the module lands.
+# ribparse: the RIB parser library (ASCII + binary + gzip RIB -> RiTarget calls) and RibWriter.
+add_library(ribparse
+  src/diagnostics.cpp
+  src/param_list.cpp
+  src/ri_target.cpp
+  src/input.cpp
+  src/lexer.cpp
+  src/if_expr.cpp
+  src/parser.cpp
+  src/parser_params.cpp
+  src/parser_requests.cpp
+  src/parser_geometry.cpp
+  src/rib_writer.cpp
+)
+target_include_directories(ribparse PUBLIC include PRIVATE src)
+target_link_libraries(ribparse PRIVATE buffy_warnings ZLIB::ZLIB)

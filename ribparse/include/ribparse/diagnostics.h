@@ -70,7 +70,8 @@ std::string_view severity_name(Severity s);
 //   file:line:col: error: message\n
 //   <source line>\n
 //   <spaces (tabs kept)>^\n
-// The last two lines are omitted when the source line is unknown.
+// The last two lines are omitted when the source line is unknown; ":line:col" is omitted when
+// the line is unknown (0), e.g. for a file that cannot be opened.
 std::string format_diagnostic(const Diagnostic& d);
 
 class DiagnosticSink {

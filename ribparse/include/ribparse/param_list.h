@@ -50,6 +50,11 @@ struct Param {
   int array_size = 1;            // declared [n]
   int components = 1;            // values per element: type_components(type, ncomps)
   bool inline_declared = false;  // written as "uniform float Ka"
+  // Undeclared shader/option parameter: the type was guessed from the values (numbers: float,
+  // or integer for Option/Attribute-like requests when all are integers; strings: string) and
+  // array_size is the number of values. A target that knows better (a shader's own parameter
+  // table) should reinterpret the values.
+  bool inferred_type = false;
   std::vector<float> floats;
   std::vector<int> ints;
   std::vector<std::string> strings;

@@ -60,8 +60,9 @@ class Parser {
   size_t error_count() const;
   size_t warning_count() const;
 
+  struct Impl;  // opaque (src/parser_impl.h)
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
