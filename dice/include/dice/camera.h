@@ -1,0 +1,109 @@
+// The camera and the RenderMan coordinate systems.
+//
+// Conventions (RISpec 3.2.1 §4.1.1): row vectors, p' = p * M (Imath's convention). Camera space is
+// left-handed, +z forward, +y up. The projection maps camera space to screen space; the screen
+// window maps screen space to NDC ([0,1]², y down) and NDC to raster (pixels). The CTM at
+// WorldBegin is world→camera. Every space the shading language knows is reachable from here:
+// "camera" (also "current" for shading), "world", "screen", "NDC", "raster"; "object" and
+// "shader" belong to each primitive and shader instance, named spaces to the Scene.
+#pragma once
+
+#include <Imath/ImathBox.h>
+#include <Imath/ImathMatrix.h>
+#include <Imath/ImathVec.h>
+
+#include <vector>
+
+namespace dice {
+
+using M44 = Imath::M44f;
+using V3 = Imath::V3f;
+using V2 = Imath::V2f;
+using Box3 = Imath::Box3f;
+using Box2 = Imath::Box2f;
+
+enum class ProjectionKind { Orthographic, Perspective };
+
+// A half-space to keep: points p with dot(p - point, normal) > 0 are removed (camera space).
+struct ClipPlane {
+  V3 point;
+  V3 normal;
+};
+
+// The options that define the camera, as given in RIB (before defaults are resolved).
+struct CameraOptions {
+  int xres = 640, yres = 480;
+  float pixel_aspect = 1.0f;
+  float frame_aspect = -1.0f;                // <= 0: derived from the format
+  bool screen_window_set = false;
+  float screen[4] = {-1, 1, -1, 1};          // left right bottom top
+  float crop[4] = {0, 1, 0, 1};              // xmin xmax ymin ymax (NDC fractions)
+  ProjectionKind projection = ProjectionKind::Orthographic;
+  float fov = 90.0f;                         // degrees, perspective only
+  float near_clip = 1e-10f, far_clip = 1e30f;
+  M44 world_to_camera;                       // the CTM at WorldBegin
+  std::vector<ClipPlane> clip_planes;        // camera space
+};
+
+// The resolved camera: every transform between the standard spaces, and the pixel window.
+class Camera {
+ public:
+  Camera() { resolve(CameraOptions{}); }
+  explicit Camera(const CameraOptions& o) { resolve(o); }
+
+  const CameraOptions& options() const { return opt_; }
+  int xres() const { return opt_.xres; }
+  int yres() const { return opt_.yres; }
+  bool perspective() const { return opt_.projection == ProjectionKind::Perspective; }
+  float near_clip() const { return opt_.near_clip; }
+  float far_clip() const { return opt_.far_clip; }
+  // The screen window actually used (defaults resolved from the frame aspect ratio).
+  float screen_left() const { return screen_[0]; }
+  float screen_right() const { return screen_[1]; }
+  float screen_bottom() const { return screen_[2]; }
+  float screen_top() const { return screen_[3]; }
+  // Pixels rendered: [crop_x0, crop_x1) × [crop_y0, crop_y1) (RISpec crop rounding).
+  int crop_x0() const { return crop_px_[0]; }
+  int crop_x1() const { return crop_px_[1]; }
+  int crop_y0() const { return crop_px_[2]; }
+  int crop_y1() const { return crop_px_[3]; }
+
+  // Transforms between spaces (row-vector matrices).
+  const M44& world_to_camera() const { return opt_.world_to_camera; }
+  const M44& camera_to_world() const { return camera_to_world_; }
+  const M44& camera_to_screen() const { return camera_to_screen_; }
+  const M44& screen_to_ndc() const { return screen_to_ndc_; }
+  const M44& ndc_to_raster() const { return ndc_to_raster_; }
+  M44 camera_to_raster() const { return camera_to_screen_ * screen_to_ndc_ * ndc_to_raster_; }
+  M44 camera_to_ndc() const { return camera_to_screen_ * screen_to_ndc_; }
+
+  // Camera-space point → raster x, y and camera depth z. For perspective, z must be > 0.
+  V3 to_raster(const V3& p) const {
+    float x = p.x, y = p.y;
+    if (perspective()) {
+      float iz = 1.0f / p.z;
+      x *= iz * persp_scale_;
+      y *= iz * persp_scale_;
+    }
+    return V3((x - screen_[0]) * raster_sx_, (screen_[3] - y) * raster_sy_, p.z);
+  }
+  // Raster x, y at camera depth z back to camera space (the inverse of to_raster).
+  V3 from_raster(float rx, float ry, float z) const;
+
+  // Raster bound of a camera-space box (all z must be >= near clip for perspective).
+  Box2 raster_bound(const Box3& camera_box) const;
+  // Raster pixel size of a camera-space length at depth z (for dicing rates): pixels per unit.
+  float pixels_per_unit(float z) const;
+
+ private:
+  void resolve(const CameraOptions& o);
+
+  CameraOptions opt_;
+  float screen_[4] = {-1, 1, -1, 1};
+  int crop_px_[4] = {0, 640, 0, 480};
+  float persp_scale_ = 1.0f;            // 1 / tan(fov/2)
+  float raster_sx_ = 1, raster_sy_ = 1; // screen → raster scale
+  M44 camera_to_world_, camera_to_screen_, screen_to_ndc_, ndc_to_raster_;
+};
+
+}  // namespace dice

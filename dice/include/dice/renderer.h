@@ -1,0 +1,110 @@
+// Renderer: renders one Scene bucket by bucket, in parallel (TBB), into a Framebuffer.
+//
+//   prepare(): load every shader the scene names, make the shader instances per attribute set
+//   render():  roots go to the bucket where their (displacement-grown, filter-grown) raster bound
+//              starts; each bucket splits its pieces (children whose bound starts in a later
+//              bucket are forwarded there), dices the small ones into grids, shades them
+//              (displacement → surface with lights → atmosphere), hands each grid to the hider
+//              of this bucket and forwards it to the later buckets it overlaps, then resolves.
+//              Buckets run in anti-diagonal waves (every forward goes right/down), each bucket's
+//              inputs sorted by piece key, so the image is identical for any thread count.
+//   grids_of_object(): the debugger's entry: re-splits and re-dices one object with the same
+//              decisions and hands every shading-ready grid to a callback instead of shading it.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dice/grid.h"
+#include "dice/output/framebuffer.h"
+#include "dice/scene.h"
+#include "dice/shader_library.h"
+#include "ribparse/diagnostics.h"
+
+namespace slander {
+class ShadingGrid;
+struct ShaderGroup;
+class ShaderInstance;
+}  // namespace slander
+
+namespace dice {
+
+struct RenderStats {
+  uint64_t grids = 0;           // grids diced and shaded
+  uint64_t micropolygons = 0;   // in those grids
+  uint64_t splits = 0;          // pieces split
+  uint64_t culled = 0;          // pieces culled (off screen, clipped, backfacing, hidden LOD)
+  uint64_t buckets = 0;
+  size_t peak_grid_bytes = 0;   // most memory held at once by shaded grids awaiting buckets
+  double seconds = 0;
+};
+
+// What the viewer needs to know of an object (picking and the shader list).
+struct ObjectInfo {
+  uint32_t id = 0;  // the id the framebuffer holds per pixel
+  std::string name;
+  std::string request;  // "Sphere", "PointsPolygons", ...
+  std::string surface, displacement, atmosphere;
+  std::vector<std::string> lights;
+  ribparse::SourceLoc loc;
+};
+
+// A grid ready to shade, as handed to grids_of_object's callback.
+struct DebugGrid {
+  uint32_t object_id = 0;
+  PieceKey key;
+  const Grid* grid = nullptr;                 // the diced grid (raster filled before displacement)
+  slander::ShadingGrid* shading = nullptr;    // globals and primitive variables filled
+  const slander::ShaderGroup* shaders = nullptr;
+};
+
+struct RenderOptions {
+  int threads = 0;  // 0: TBB's default
+  // Called after each bucket (serialised): buckets done, total.
+  std::function<void(int, int)> progress;
+  // Draw only these buckets' pixels? (no: the whole crop window is rendered)
+};
+
+class Renderer {
+ public:
+  Renderer(const Scene& scene, ShaderLibrary& shaders, ribparse::DiagnosticSink& sink);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // Loads shaders and builds instances. False if a shader failed in a way that makes the frame
+  // meaningless (errors are reported; missing surface shaders fall back to the default surface).
+  bool prepare();
+  // Renders the frame into `fb` (whose options must be the scene's hider options and AOVs).
+  bool render(Framebuffer& fb, const RenderOptions& options = {});
+
+  // Calls `cb` with every shading-ready grid of object `id`, in the order rendering dices them
+  // (the same splits and grid sizes, independent of buckets). The grid's data is valid during
+  // the call only. Returns false if the id is unknown. `cb` returns false to stop early.
+  using GridCallback = std::function<bool(DebugGrid&)>;
+  bool grids_of_object(uint32_t id, const GridCallback& cb);
+  // Raster x, y of every point of a shading grid at its current P (e.g. after the debugger ran
+  // the displacement shader), to splat a variable's values into the image.
+  void raster_positions(const slander::ShadingGrid& g, std::vector<float>& x,
+                        std::vector<float>& y) const;
+
+  const std::vector<ObjectInfo>& objects() const { return objects_; }
+  const ObjectInfo* object(uint32_t id) const;
+  const RenderStats& stats() const { return stats_; }
+  const Scene& scene() const { return scene_; }
+
+  struct Impl;
+
+ private:
+  const Scene& scene_;
+  ShaderLibrary& shaders_;
+  ribparse::DiagnosticSink& sink_;
+  std::vector<ObjectInfo> objects_;
+  RenderStats stats_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace dice

@@ -1,0 +1,103 @@
+// Scene: everything SceneBuilder collects for one frame and the Renderer consumes.
+//
+//   RIB --ribparse--> SceneBuilder (graphics state stacks) --WorldEnd--> Scene
+//   Scene = camera + options + lights + objects (each: attributes, shaders, primitives)
+//
+// Attributes are shared (shared_ptr<const Attributes>) between every primitive declared while
+// they were current, so a scene of many primitives costs one copy per AttributeBegin block.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dice/camera.h"
+#include "dice/output/display.h"
+#include "dice/output/hider_options.h"
+#include "dice/primitive.h"
+#include "ribparse/diagnostics.h"
+#include "ribparse/param_list.h"
+
+namespace dice {
+
+// A shader as requested in RIB: its name, parameters and the transform current at the request
+// ("shader" space), with the place it was written. The renderer resolves the name to a program.
+struct ShaderUse {
+  std::string name;
+  ribparse::ParamList params;
+  M44 shader_to_camera;
+  ribparse::SourceLoc loc;
+  bool empty() const { return name.empty(); }
+};
+
+struct Light {
+  ShaderUse shader;
+  std::string handle;  // the RIB sequence number or name
+  bool area = false;
+};
+
+struct Options {
+  CameraOptions camera;
+  HiderOptions hider;                    // sampling, filter, exposure, quantize, crop
+  std::vector<DisplayRequest> displays;  // in RIB order; the first is the primary display
+  std::string hider_type = "hidden";     // "null": render nothing
+  ShaderUse imager;
+  int bucket_size[2] = {16, 16};          // Option "limits" "bucketsize"
+  int grid_size = 256;                    // Option "limits" "gridsize": micropolygons per grid
+  std::vector<std::string> shader_path, texture_path, archive_path, procedural_path;
+  float relative_detail = 1;
+  int frame = 0;
+  std::map<std::string, ribparse::ParamList> user;  // other Option blocks, by name
+};
+
+// The shading and geometry attributes of RISpec §4.2.
+struct Attributes {
+  V3 color{1, 1, 1}, opacity{1, 1, 1};
+  std::array<float, 8> texture_coords{0, 0, 1, 0, 0, 1, 1, 1};
+  ShaderUse surface, displacement, atmosphere, interior, exterior;
+  std::vector<uint32_t> lights;  // indices into Scene::lights that are on
+  float shading_rate = 1;
+  bool smooth_shading = false;   // ShadingInterpolation "smooth"
+  bool matte = false;
+  int sides = 2;
+  bool inside_orientation = false;  // Orientation "inside"/"rh" (or ReverseOrientation)
+  float displacement_bound = 0;     // radius, in displacement_bound_space units
+  std::string displacement_bound_space = "object";
+  std::string identifier;
+  bool lod_hidden = false;          // DetailRange excludes RI_INFINITY (the LOD fallback)
+  std::array<float, 16> ubasis{}, vbasis{};
+  int ustep = 3, vstep = 3;
+  bool bicubic_bezier_u = true, bicubic_bezier_v = true;
+  std::map<std::string, ribparse::ParamList> user;  // other Attribute blocks, by name
+};
+
+// One renderable object: the primitives of one RIB request (or of one ObjectInstance), with a
+// name for picking. Its object id (what the hider records per pixel) is its index + 1 in
+// Scene::objects (id 0 = kNoObject = background).
+struct Object {
+  std::string name;
+  std::shared_ptr<const Attributes> attributes;
+  M44 object_to_camera;
+  std::vector<std::shared_ptr<const Primitive>> primitives;  // roots, never mutated
+  std::string request;  // "Sphere", "PatchMesh", ... (for the viewer)
+  ribparse::SourceLoc loc;
+};
+
+struct Scene {
+  Options options;
+  Camera camera;
+  std::vector<Light> lights;
+  std::vector<Object> objects;
+  std::map<std::string, M44> coordinate_systems;  // named space → camera (space to camera)
+  uint64_t primitive_count = 0;
+  std::string rib_path;  // the RIB file, for shader lookup relative to it
+  // Object id (index + 1) → object, or null for kNoObject / out of range.
+  const Object* object_by_id(uint32_t id) const {
+    return id >= 1 && id <= objects.size() ? &objects[id - 1] : nullptr;
+  }
+};
+
+}  // namespace dice

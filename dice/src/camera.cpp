@@ -1,0 +1,92 @@
+// Camera resolution: screen window defaults from the frame aspect ratio, the crop window's pixel
+// rounding (RISpec 3.2.1 §4.1.1), and the matrices between camera, screen, NDC and raster.
+#include "dice/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dice {
+
+void Camera::resolve(const CameraOptions& o) {
+  opt_ = o;
+  opt_.xres = std::max(1, o.xres);
+  opt_.yres = std::max(1, o.yres);
+  if (!(opt_.pixel_aspect > 0)) opt_.pixel_aspect = 1.0f;
+  float aspect = opt_.frame_aspect > 0
+                     ? opt_.frame_aspect
+                     : float(opt_.xres) * opt_.pixel_aspect / float(opt_.yres);
+  if (o.screen_window_set) {
+    std::copy(o.screen, o.screen + 4, screen_);
+  } else if (aspect >= 1.0f) {
+    screen_[0] = -aspect, screen_[1] = aspect, screen_[2] = -1, screen_[3] = 1;
+  } else {
+    screen_[0] = -1, screen_[1] = 1, screen_[2] = -1 / aspect, screen_[3] = 1 / aspect;
+  }
+  if (screen_[1] == screen_[0]) screen_[1] = screen_[0] + 1;
+  if (screen_[3] == screen_[2]) screen_[3] = screen_[2] + 1;
+
+  // Crop: rxmin = clamp(ceil(xres*xmin)), rxmax = clamp(ceil(xres*xmax - 1)), inclusive.
+  auto clampi = [](int v, int lo, int hi) { return std::min(std::max(v, lo), hi); };
+  int x0 = clampi(int(std::ceil(opt_.xres * o.crop[0])), 0, opt_.xres - 1);
+  int x1 = clampi(int(std::ceil(opt_.xres * o.crop[1] - 1)), 0, opt_.xres - 1);
+  int y0 = clampi(int(std::ceil(opt_.yres * o.crop[2])), 0, opt_.yres - 1);
+  int y1 = clampi(int(std::ceil(opt_.yres * o.crop[3] - 1)), 0, opt_.yres - 1);
+  crop_px_[0] = x0, crop_px_[1] = std::max(x0, x1) + 1;
+  crop_px_[2] = y0, crop_px_[3] = std::max(y0, y1) + 1;
+  if (o.crop[1] <= o.crop[0]) crop_px_[1] = x0;  // empty crop
+  if (o.crop[3] <= o.crop[2]) crop_px_[3] = y0;
+
+  float fov = std::clamp(opt_.fov, 1e-3f, 179.99f);
+  persp_scale_ = 1.0f / std::tan(fov * float(M_PI) / 360.0f);
+  raster_sx_ = float(opt_.xres) / (screen_[1] - screen_[0]);
+  raster_sy_ = float(opt_.yres) / (screen_[3] - screen_[2]);
+
+  camera_to_world_ = opt_.world_to_camera.inverse();
+  camera_to_screen_ = M44();
+  if (perspective()) {
+    // Projective: x_s = x*s/z, y_s = y*s/z, z_s = f(z - n) / (z (f - n)) (depth in [0,1]).
+    float n = opt_.near_clip, f = std::min(opt_.far_clip, 1e30f);
+    float a = f / (f - n), b = -f * n / (f - n);
+    camera_to_screen_ = M44(persp_scale_, 0, 0, 0,  //
+                            0, persp_scale_, 0, 0,  //
+                            0, 0, a, 1,             //
+                            0, 0, b, 0);
+  }
+  // screen → NDC: x_ndc = (x - l)/(r - l), y_ndc = (t - y)/(t - b).
+  float l = screen_[0], r = screen_[1], bt = screen_[2], t = screen_[3];
+  screen_to_ndc_ = M44(1 / (r - l), 0, 0, 0,   //
+                       0, -1 / (t - bt), 0, 0,  //
+                       0, 0, 1, 0,              //
+                       -l / (r - l), t / (t - bt), 0, 1);
+  ndc_to_raster_ = M44(float(opt_.xres), 0, 0, 0,  //
+                       0, float(opt_.yres), 0, 0,  //
+                       0, 0, 1, 0,                 //
+                       0, 0, 0, 1);
+}
+
+V3 Camera::from_raster(float rx, float ry, float z) const {
+  float xs = rx / raster_sx_ + screen_[0];
+  float ys = screen_[3] - ry / raster_sy_;
+  if (perspective()) {
+    xs *= z / persp_scale_;
+    ys *= z / persp_scale_;
+  }
+  return V3(xs, ys, z);
+}
+
+Box2 Camera::raster_bound(const Box3& b) const {
+  Box2 out;
+  for (int i = 0; i < 8; ++i) {
+    V3 c((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z);
+    V3 r = to_raster(c);
+    out.extendBy(V2(r.x, r.y));
+  }
+  return out;
+}
+
+float Camera::pixels_per_unit(float z) const {
+  float s = std::max(raster_sx_, raster_sy_);
+  return perspective() ? s * persp_scale_ / std::max(z, opt_.near_clip) : s;
+}
+
+}  // namespace dice

@@ -1,0 +1,581 @@
+// The bucket renderer (see renderer.h for the flow). Pieces are culled, eye-split, split or
+// diced here; grids are shaded through slander, projected, and inserted into each overlapped
+// bucket's SampleBuffer. Buckets run in anti-diagonal waves with their inputs sorted by piece key.
+#include "dice/renderer.h"
+
+#include <fmt/format.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <mutex>
+
+#include "dice/output/sample_buffer.h"
+#include "shading.h"
+
+namespace dice {
+
+namespace {
+constexpr int kMaxSplitDepth = 40;
+constexpr int kMaxEyeSplitDepth = 24;
+}  // namespace
+
+// A shaded grid in raster space, kept until every bucket it overlaps has sampled it.
+struct ShadedGrid {
+  PieceKey key;
+  int nu = 0, nv = 0;
+  uint32_t object_id = 0;
+  bool matte = false, flat = false;
+  std::vector<float> x, y, z, ci[3], oi[3];
+  std::vector<std::string> aov_names;
+  std::vector<int> aov_components;
+  std::vector<std::vector<float>> aov_data;  // components × npoints each
+  size_t bytes = 0;
+  std::atomic<size_t>* live = nullptr;
+  ~ShadedGrid() {
+    if (live) live->fetch_sub(bytes);
+  }
+  void insert_into(SampleBuffer& buf) const {
+    MicroGrid m;
+    m.nu = nu, m.nv = nv;
+    m.x = x.data(), m.y = y.data(), m.z = z.data();
+    for (int c = 0; c < 3; ++c) m.ci[c] = ci[c].data(), m.oi[c] = oi[c].data();
+    std::vector<MicroGridAov> aovs(aov_names.size());
+    size_t n = size_t(nu) * size_t(nv);
+    for (size_t k = 0; k < aovs.size(); ++k) {
+      aovs[k].name = aov_names[k];
+      aovs[k].components = aov_components[k];
+      for (int c = 0; c < aov_components[k] && c < 3; ++c)
+        aovs[k].data[c] = aov_data[k].data() + size_t(c) * n;
+    }
+    m.aovs = aovs;
+    m.object_id = object_id;
+    m.matte = matte;
+    m.flat = flat;
+    buf.insert(m);
+  }
+};
+
+struct Renderer::Impl {
+  const Scene& scene;
+  ribparse::DiagnosticSink& sink;
+  detail::SharedSink shared_sink;
+  std::unique_ptr<slander::Textures> textures;
+  std::unique_ptr<detail::Services> services;
+  std::vector<std::unique_ptr<slander::ShaderInstance>> lights;
+  std::map<const Attributes*, std::unique_ptr<detail::ShaderSet>> sets;
+  std::vector<float> displacement_pad;  // per object, camera-space units
+  std::vector<std::string> shader_dirs;
+
+  // Bucket layout.
+  PixelRect crop;
+  int bw = 16, bh = 16, nbx = 1, nby = 1;
+  int margin_x = 1, margin_y = 1;
+
+  struct Inbox {
+    std::mutex mutex;
+    std::vector<std::shared_ptr<const Primitive>> pieces;
+    std::vector<std::shared_ptr<const ShadedGrid>> grids;
+  };
+  std::vector<std::unique_ptr<Inbox>> inboxes;
+
+  std::atomic<uint64_t> grids{0}, micropolygons{0}, splits{0}, culled{0};
+  std::atomic<size_t> live_bytes{0}, peak_bytes{0};
+  std::vector<AovSpec> aovs;
+
+  Impl(const Scene& s, ribparse::DiagnosticSink& k) : scene(s), sink(k), shared_sink(k) {}
+
+  const detail::ShaderSet& set_for(const Object& o) const { return *sets.at(o.attributes.get()); }
+
+  // ---- piece decisions (shared by render and grids_of_object) ----
+  enum class Decision { Cull, EyeSplit, Split, Dice };
+  struct Placement {
+    Decision decision = Decision::Cull;
+    DiceEstimate estimate;
+    int bx = 0, by = 0;  // start bucket
+    Box2 raster;         // margin-grown raster bound
+  };
+
+  Placement place(const Primitive& p) const {
+    Placement pl;
+    const Camera& cam = scene.camera;
+    const Object& obj = scene.objects[p.object];
+    if (obj.attributes->lod_hidden) return pl;
+    Box3 b = p.bound();
+    float pad = displacement_pad[p.object];
+    b.min -= V3(pad), b.max += V3(pad);
+    if (b.isEmpty() || b.max.z < cam.near_clip() || b.min.z > cam.far_clip()) return pl;
+    for (const ClipPlane& cp : cam.options().clip_planes) {
+      bool all_out = true;
+      for (int i = 0; i < 8 && all_out; ++i) {
+        V3 c((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z);
+        all_out = ((c - cp.point) ^ cp.normal) > 0;
+      }
+      if (all_out) return pl;
+    }
+    int depth = p.key.depth();
+    bool crosses_eye = cam.perspective() && b.min.z < cam.near_clip();
+    if (crosses_eye) {
+      pl.bx = pl.by = 0;
+      pl.raster = Box2(V2(-1e30f), V2(1e30f));
+      if (depth < kMaxEyeSplitDepth) {
+        pl.decision = Decision::EyeSplit;
+        pl.estimate.split_u = depth % 2 == 0;
+        return pl;
+      }
+    } else {
+      Box2 r = cam.raster_bound(b);
+      r.min -= V2(float(margin_x), float(margin_y));
+      r.max += V2(float(margin_x), float(margin_y));
+      if (r.max.x < float(crop.x0) || r.min.x > float(crop.x1) || r.max.y < float(crop.y0) ||
+          r.min.y > float(crop.y1))
+        return pl;
+      pl.raster = r;
+      pl.bx = std::clamp(int(std::floor((r.min.x - float(crop.x0)) / float(bw))), 0, nbx - 1);
+      pl.by = std::clamp(int(std::floor((r.min.y - float(crop.y0)) / float(bh))), 0, nby - 1);
+    }
+    DiceSettings ds;
+    ds.camera = &cam;
+    ds.shading_rate = obj.attributes->shading_rate;
+    ds.max_grid_size = scene.options.grid_size;
+    pl.estimate = p.estimate(ds);
+    if (!pl.estimate.diceable && depth < kMaxSplitDepth) {
+      pl.decision = Decision::Split;
+    } else {
+      pl.decision = Decision::Dice;
+      if (!pl.estimate.diceable) {
+        // Cannot split further: clamp the grid to the size limit.
+        while (int64_t(pl.estimate.nu - 1) * (pl.estimate.nv - 1) > ds.max_grid_size &&
+               (pl.estimate.nu > 2 || pl.estimate.nv > 2)) {
+          if (pl.estimate.nu >= pl.estimate.nv) pl.estimate.nu = (pl.estimate.nu - 1) / 2 + 1;
+          else pl.estimate.nv = (pl.estimate.nv - 1) / 2 + 1;
+        }
+      }
+    }
+    return pl;
+  }
+
+  DiceSettings settings_for(const Primitive& p) const {
+    DiceSettings ds;
+    ds.camera = &scene.camera;
+    ds.shading_rate = scene.objects[p.object].attributes->shading_rate;
+    ds.max_grid_size = scene.options.grid_size;
+    return ds;
+  }
+
+  // ---- per-thread state ----
+  struct Worker {
+    std::unique_ptr<SampleBuffer> samples;
+    std::unique_ptr<slander::ShadingEngine> engine;
+    PixelBlock scratch;
+    Grid grid;
+  };
+
+  std::unique_ptr<Worker> make_worker() {
+    auto w = std::make_unique<Worker>();
+    w->samples = std::make_unique<SampleBuffer>(scene.options.hider, aovs);
+    w->engine = std::make_unique<slander::ShadingEngine>(services.get(), &shared_sink);
+    w->engine->set_instruction_budget(uint64_t(1) << 34);
+    return w;
+  }
+
+  // Shades the diced grid; null when culled (Sides 1 and facing away after displacement).
+  std::shared_ptr<ShadedGrid> shade(Worker& w, const Primitive& p, Grid& g) {
+    const Object& obj = scene.objects[p.object];
+    const detail::ShaderSet& set = set_for(obj);
+    const Attributes& a = *obj.attributes;
+    slander::ShadingGrid sg(g.nu, g.nv);
+    uint32_t id = p.object + 1;
+    detail::fill_shading_grid(g, obj, scene.camera.perspective(), id, p.key, sg);
+    size_t n = g.size();
+    using slander::Global;
+    if (set.group.displacement) {
+      w.engine->run_displacement(sg, set.group);
+      // The displaced P, re-snapped at the grid's edges so neighbours still meet.
+      for (size_t i = 0; i < n; ++i) {
+        g.P.x[i] = sg.comp(Global::P, 0)[i];
+        g.P.y[i] = sg.comp(Global::P, 1)[i];
+        g.P.z[i] = sg.comp(Global::P, 2)[i];
+      }
+      g.snap_edges();
+      std::memcpy(sg.comp(Global::P, 0), g.P.x.data(), n * sizeof(float));
+      std::memcpy(sg.comp(Global::P, 1), g.P.y.data(), n * sizeof(float));
+      std::memcpy(sg.comp(Global::P, 2), g.P.z.data(), n * sizeof(float));
+      if (scene.camera.perspective()) {
+        std::memcpy(sg.comp(Global::I, 0), g.P.x.data(), n * sizeof(float));
+        std::memcpy(sg.comp(Global::I, 1), g.P.y.data(), n * sizeof(float));
+      }
+      std::memcpy(sg.comp(Global::I, 2), g.P.z.data(), n * sizeof(float));
+    }
+    if (a.sides == 1) {
+      bool any_front = false;
+      const float *nx = sg.comp(Global::N, 0), *ny = sg.comp(Global::N, 1), *nz = sg.comp(Global::N, 2);
+      const float *ix = sg.comp(Global::I, 0), *iy = sg.comp(Global::I, 1), *iz = sg.comp(Global::I, 2);
+      for (size_t i = 0; i < n && !any_front; ++i)
+        any_front = nx[i] * ix[i] + ny[i] * iy[i] + nz[i] * iz[i] <= 0;
+      if (!any_front) {
+        culled.fetch_add(1);
+        return nullptr;
+      }
+    }
+    if (set.group.surface) w.engine->run_surface(sg, set.group);
+    else detail::default_surface(sg);
+    if (set.group.atmosphere) w.engine->run_atmosphere(sg, set.group);
+
+    auto out = std::make_shared<ShadedGrid>();
+    out->key = p.key;
+    out->nu = g.nu, out->nv = g.nv;
+    out->object_id = id;
+    out->matte = a.matte;
+    out->flat = !a.smooth_shading;
+    out->x.resize(n), out->y.resize(n), out->z.resize(n);
+    const Camera& cam = scene.camera;
+    for (size_t i = 0; i < n; ++i) {
+      V3 r = cam.to_raster(V3(g.P.x[i], g.P.y[i], g.P.z[i]));
+      out->x[i] = r.x, out->y[i] = r.y, out->z[i] = g.P.z[i];
+    }
+    for (int c = 0; c < 3; ++c) {
+      out->ci[c].assign(sg.comp(Global::Ci, c), sg.comp(Global::Ci, c) + n);
+      out->oi[c].assign(sg.comp(Global::Oi, c), sg.comp(Global::Oi, c) + n);
+    }
+    for (const AovSpec& spec : aovs) {
+      std::vector<float> data(size_t(spec.components) * n, 0.0f);
+      bool found = false;
+      if (auto gl = slander::global_from_name(spec.name); gl && slander::global_varying(*gl)) {
+        int nc = slander::global_type(*gl) == slander::BaseType::Float ? 1 : 3;
+        for (int c = 0; c < spec.components && c < nc; ++c)
+          std::memcpy(data.data() + size_t(c) * n, sg.comp(*gl, c), n * sizeof(float));
+        found = true;
+      } else if (const slander::PrimVar* pv = sg.find_primvar(spec.name)) {
+        int nc = std::max(1, pv->type.ncomp());
+        for (int c = 0; c < spec.components && c < nc; ++c)
+          for (size_t i = 0; i < n; ++i)
+            data[size_t(c) * n + i] = pv->varying ? pv->data[size_t(c) * n + i] : pv->data[size_t(c)];
+        found = true;
+      }
+      if (!found) continue;
+      out->aov_names.push_back(spec.name);
+      out->aov_components.push_back(spec.components);
+      out->aov_data.push_back(std::move(data));
+    }
+    size_t bytes = sizeof(ShadedGrid) + n * sizeof(float) * 9;
+    for (auto& d : out->aov_data) bytes += d.size() * sizeof(float);
+    out->bytes = bytes;
+    out->live = &live_bytes;
+    size_t now = live_bytes.fetch_add(bytes) + bytes;
+    size_t peak = peak_bytes.load();
+    while (now > peak && !peak_bytes.compare_exchange_weak(peak, now)) {
+    }
+    grids.fetch_add(1);
+    micropolygons.fetch_add(g.micropolygons());
+    return out;
+  }
+
+  void forward_piece(int bx, int by, std::shared_ptr<const Primitive> p) {
+    Inbox& in = *inboxes[size_t(by * nbx + bx)];
+    std::lock_guard<std::mutex> lock(in.mutex);
+    in.pieces.push_back(std::move(p));
+  }
+
+  void process_bucket(int bx, int by, Worker& w, Framebuffer& fb) {
+    PixelRect rect{crop.x0 + bx * bw, crop.y0 + by * bh, std::min(crop.x1, crop.x0 + (bx + 1) * bw),
+                   std::min(crop.y1, crop.y0 + (by + 1) * bh)};
+    w.samples->reset(rect);
+    Inbox& in = *inboxes[size_t(by * nbx + bx)];
+    std::vector<std::shared_ptr<const Primitive>> pieces;
+    std::vector<std::shared_ptr<const ShadedGrid>> grids_in;
+    {
+      std::lock_guard<std::mutex> lock(in.mutex);
+      pieces.swap(in.pieces);
+      grids_in.swap(in.grids);
+    }
+    std::sort(grids_in.begin(), grids_in.end(),
+              [](const auto& a, const auto& b) { return a->key < b->key; });
+    for (const auto& g : grids_in) g->insert_into(*w.samples);
+    grids_in.clear();
+    std::sort(pieces.begin(), pieces.end(),
+              [](const auto& a, const auto& b) { return a->key < b->key; });
+    // Depth-first over this bucket's pieces; later-bucket children are forwarded.
+    std::vector<std::shared_ptr<const Primitive>> stack(pieces.rbegin(), pieces.rend());
+    std::vector<PrimitivePtr> children;
+    while (!stack.empty()) {
+      std::shared_ptr<const Primitive> p = std::move(stack.back());
+      stack.pop_back();
+      Placement pl = place(*p);
+      if (pl.decision == Decision::Cull) {
+        culled.fetch_add(1);
+        continue;
+      }
+      if ((pl.by > by || pl.bx > bx) && pl.decision != Decision::EyeSplit) {
+        forward_piece(std::max(pl.bx, bx), std::max(pl.by, by), std::move(p));
+        continue;
+      }
+      if (pl.decision == Decision::EyeSplit || pl.decision == Decision::Split) {
+        children.clear();
+        p->split(pl.estimate, children);
+        splits.fetch_add(1);
+        for (auto it = children.rbegin(); it != children.rend(); ++it)
+          stack.push_back(std::shared_ptr<const Primitive>(std::move(*it)));
+        continue;
+      }
+      if (!p->dice(settings_for(*p), pl.estimate, w.grid)) continue;
+      std::shared_ptr<ShadedGrid> sg = shade(w, *p, w.grid);
+      if (!sg) continue;
+      sg->insert_into(*w.samples);
+      // Forward to every later bucket the grid's raster bound (with the filter margin) touches.
+      float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+      bool behind = false;
+      for (size_t i = 0; i < sg->x.size(); ++i) {
+        if (!(sg->z[i] > 0) || !std::isfinite(sg->x[i]) || !std::isfinite(sg->y[i])) {
+          behind = true;
+          continue;
+        }
+        x0 = std::min(x0, sg->x[i]), x1 = std::max(x1, sg->x[i]);
+        y0 = std::min(y0, sg->y[i]), y1 = std::max(y1, sg->y[i]);
+      }
+      (void)behind;
+      if (x0 > x1) continue;
+      auto bucket_of = [&](float v, int origin, int size, int count) {
+        return std::clamp(int(std::floor((v - float(origin)) / float(size))), 0, count - 1);
+      };
+      int gx0 = std::max(bx, bucket_of(x0 - float(margin_x), crop.x0, bw, nbx));
+      int gx1 = bucket_of(x1 + float(margin_x), crop.x0, bw, nbx);
+      int gy0 = std::max(by, bucket_of(y0 - float(margin_y), crop.y0, bh, nby));
+      int gy1 = bucket_of(y1 + float(margin_y), crop.y0, bh, nby);
+      std::shared_ptr<const ShadedGrid> shared = sg;
+      for (int yy = gy0; yy <= gy1; ++yy)
+        for (int xx = gx0; xx <= gx1; ++xx) {
+          if (xx == bx && yy == by) continue;
+          if (yy == by && xx < bx) continue;
+          Inbox& target = *inboxes[size_t(yy * nbx + xx)];
+          std::lock_guard<std::mutex> lock(target.mutex);
+          target.grids.push_back(shared);
+        }
+    }
+    finish_bucket(*w.samples, ImagerHook{}, fb, w.scratch);
+  }
+};
+
+Renderer::Renderer(const Scene& scene, ShaderLibrary& shaders, ribparse::DiagnosticSink& sink)
+    : scene_(scene), shaders_(shaders), sink_(sink), impl_(std::make_unique<Impl>(scene, sink)) {
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& o = scene.objects[i];
+    ObjectInfo info;
+    info.id = uint32_t(i + 1);
+    info.name = o.name;
+    info.request = o.request;
+    info.surface = o.attributes->surface.name;
+    info.displacement = o.attributes->displacement.name;
+    info.atmosphere = o.attributes->atmosphere.name;
+    for (uint32_t l : o.attributes->lights)
+      if (l < scene.lights.size()) info.lights.push_back(scene.lights[l].shader.name);
+    info.loc = o.loc;
+    objects_.push_back(std::move(info));
+  }
+}
+
+Renderer::~Renderer() = default;
+
+const ObjectInfo* Renderer::object(uint32_t id) const {
+  return id >= 1 && id <= objects_.size() ? &objects_[id - 1] : nullptr;
+}
+
+bool Renderer::prepare() {
+  Impl& m = *impl_;
+  const Options& o = scene_.options;
+  m.shader_dirs = shaders_.search_dirs(o.shader_path, scene_.rib_path);
+  m.textures = std::make_unique<slander::Textures>(&m.shared_sink);
+  {
+    std::string tp;
+    for (const auto& d : o.texture_path) tp += (tp.empty() ? "" : ":") + d;
+    if (!scene_.rib_path.empty()) {
+      std::string folder = scene_.rib_path.substr(0, scene_.rib_path.find_last_of('/') + 1);
+      if (!folder.empty()) tp += (tp.empty() ? "" : ":") + folder;
+    }
+    tp += std::string(tp.empty() ? "" : ":") + ".";
+    m.textures->set_search_path(tp);
+  }
+  m.services = std::make_unique<detail::Services>(scene_, m.textures.get());
+  auto load = [&](const ShaderUse& use, slander::ShaderType want)
+      -> std::unique_ptr<slander::ShaderInstance> {
+    if (use.empty() || use.name == "null") return nullptr;
+    auto program = shaders_.load(use.name, m.shader_dirs, use.loc);
+    if (!program) return nullptr;
+    if (program->type() != want) {
+      ribparse::Diagnostic d;
+      d.loc = use.loc;
+      d.severity = ribparse::Severity::Error;
+      d.code = ribparse::ErrorCode::NoShader;
+      d.message = fmt::format("shader \"{}\" is a {} shader, not a {} shader", use.name,
+                              slander::shader_type_name(program->type()),
+                              slander::shader_type_name(want));
+      sink_.report(d);
+      return nullptr;
+    }
+    return detail::make_instance(std::move(program), use);
+  };
+  m.lights.clear();
+  for (const Light& l : scene_.lights) m.lights.push_back(load(l.shader, slander::ShaderType::Light));
+  m.sets.clear();
+  m.displacement_pad.clear();
+  for (const Object& obj : scene_.objects) {
+    const Attributes* a = obj.attributes.get();
+    if (!m.sets.count(a)) {
+      auto set = std::make_unique<detail::ShaderSet>();
+      set->surface = load(a->surface, slander::ShaderType::Surface);
+      set->displacement = load(a->displacement, slander::ShaderType::Displacement);
+      set->atmosphere = load(a->atmosphere, slander::ShaderType::Volume);
+      set->group.surface = set->surface.get();
+      set->group.displacement = set->displacement.get();
+      set->group.atmosphere = set->atmosphere.get();
+      set->default_surface = !set->surface;
+      for (uint32_t l : a->lights)
+        if (l < m.lights.size() && m.lights[l]) set->group.lights.push_back(m.lights[l].get());
+      m.sets[a] = std::move(set);
+    }
+    // Displacement bound: a sphere radius in its space, as camera-space length.
+    float pad = 0;
+    if (a->displacement_bound > 0) {
+      M44 sp = obj.object_to_camera;
+      if (a->displacement_bound_space != "object" && a->displacement_bound_space != "shader") {
+        Imath::M44f s;
+        if (m.services->space_to_current(a->displacement_bound_space, s)) sp = s;
+      }
+      float scale = 0;
+      for (int r = 0; r < 3; ++r)
+        scale = std::max(scale, V3(sp[r][0], sp[r][1], sp[r][2]).length());
+      pad = a->displacement_bound * scale;
+    }
+    m.displacement_pad.push_back(pad);
+  }
+  return true;
+}
+
+bool Renderer::render(Framebuffer& fb, const RenderOptions& ro) {
+  Impl& m = *impl_;
+  auto t0 = std::chrono::steady_clock::now();
+  if (m.displacement_pad.size() != scene_.objects.size() && !prepare()) return false;
+  const Options& o = scene_.options;
+  m.aovs = fb.aovs();
+  m.crop = o.hider.crop_or_full();
+  m.bw = std::max(1, o.bucket_size[0]), m.bh = std::max(1, o.bucket_size[1]);
+  m.nbx = std::max(1, (m.crop.width() + m.bw - 1) / m.bw);
+  m.nby = std::max(1, (m.crop.height() + m.bh - 1) / m.bh);
+  m.margin_x = SampleBuffer::margin(o.hider.filter.xwidth);
+  m.margin_y = SampleBuffer::margin(o.hider.filter.ywidth);
+  m.inboxes.clear();
+  for (int i = 0; i < m.nbx * m.nby; ++i) m.inboxes.push_back(std::make_unique<Impl::Inbox>());
+  m.grids = m.micropolygons = m.splits = m.culled = 0;
+  m.live_bytes = m.peak_bytes = 0;
+  if (m.crop.empty() || o.hider_type == "null") {
+    stats_ = RenderStats{};
+    return true;
+  }
+  // Roots go to the bucket where their bound starts.
+  for (const Object& obj : scene_.objects)
+    for (const auto& p : obj.primitives) {
+      Impl::Placement pl = m.place(*p);
+      if (pl.decision == Impl::Decision::Cull) {
+        m.culled.fetch_add(1);
+        continue;
+      }
+      m.forward_piece(pl.bx, pl.by, p);
+    }
+  int threads = ro.threads > 0 ? ro.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  tbb::enumerable_thread_specific<std::unique_ptr<Impl::Worker>> workers;
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  int total = m.nbx * m.nby;
+  for (int d = 0; d <= m.nbx + m.nby - 2; ++d) {
+    std::vector<std::pair<int, int>> wave;
+    for (int by = 0; by < m.nby; ++by) {
+      int bx = d - by;
+      if (bx >= 0 && bx < m.nbx) wave.emplace_back(bx, by);
+    }
+    arena.execute([&] {
+      tbb::parallel_for(size_t(0), wave.size(), [&](size_t i) {
+        auto& w = workers.local();
+        if (!w) w = m.make_worker();
+        m.process_bucket(wave[i].first, wave[i].second, *w, fb);
+        int n = ++done;
+        if (ro.progress) {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          ro.progress(n, total);
+        }
+      });
+    });
+  }
+  m.inboxes.clear();
+  stats_.grids = m.grids, stats_.micropolygons = m.micropolygons;
+  stats_.splits = m.splits, stats_.culled = m.culled;
+  stats_.buckets = uint64_t(total);
+  stats_.peak_grid_bytes = m.peak_bytes;
+  stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return m.shared_sink.errors() == 0;
+}
+
+bool Renderer::grids_of_object(uint32_t id, const GridCallback& cb) {
+  Impl& m = *impl_;
+  const Object* obj = scene_.object_by_id(id);
+  if (!obj) return false;
+  if (m.displacement_pad.size() != scene_.objects.size()) prepare();
+  const Options& o = scene_.options;
+  m.crop = o.hider.crop_or_full();
+  m.bw = std::max(1, o.bucket_size[0]), m.bh = std::max(1, o.bucket_size[1]);
+  m.nbx = std::max(1, (m.crop.width() + m.bw - 1) / m.bw);
+  m.nby = std::max(1, (m.crop.height() + m.bh - 1) / m.bh);
+  m.margin_x = SampleBuffer::margin(o.hider.filter.xwidth);
+  m.margin_y = SampleBuffer::margin(o.hider.filter.ywidth);
+  const detail::ShaderSet& set = m.set_for(*obj);
+  Grid grid;
+  std::vector<PrimitivePtr> children;
+  for (const auto& root : obj->primitives) {
+    std::vector<std::shared_ptr<const Primitive>> stack{root};
+    while (!stack.empty()) {
+      std::shared_ptr<const Primitive> p = std::move(stack.back());
+      stack.pop_back();
+      Impl::Placement pl = m.place(*p);
+      if (pl.decision == Impl::Decision::Cull) continue;
+      if (pl.decision == Impl::Decision::EyeSplit || pl.decision == Impl::Decision::Split) {
+        children.clear();
+        p->split(pl.estimate, children);
+        for (auto it = children.rbegin(); it != children.rend(); ++it)
+          stack.push_back(std::shared_ptr<const Primitive>(std::move(*it)));
+        continue;
+      }
+      if (!p->dice(m.settings_for(*p), pl.estimate, grid)) continue;
+      grid.project(scene_.camera);
+      slander::ShadingGrid sg(grid.nu, grid.nv);
+      detail::fill_shading_grid(grid, *obj, scene_.camera.perspective(), id, p->key, sg);
+      DebugGrid dg;
+      dg.object_id = id;
+      dg.key = p->key;
+      dg.grid = &grid;
+      dg.shading = &sg;
+      dg.shaders = &set.group;
+      if (!cb(dg)) return true;
+    }
+  }
+  return true;
+}
+
+void Renderer::raster_positions(const slander::ShadingGrid& g, std::vector<float>& x,
+                                std::vector<float>& y) const {
+  int n = g.npoints();
+  x.resize(size_t(n)), y.resize(size_t(n));
+  for (int i = 0; i < n; ++i) {
+    V3 p(g.comp(slander::Global::P, 0)[i], g.comp(slander::Global::P, 1)[i],
+         g.comp(slander::Global::P, 2)[i]);
+    V3 r = scene_.camera.to_raster(p);
+    x[size_t(i)] = r.x, y[size_t(i)] = r.y;
+  }
+}
+
+}  // namespace dice

@@ -1,0 +1,915 @@
+// SceneBuilder: graphics state (options, attribute and transform stacks, lights, coordinate
+// systems, retained objects, motion blocks) and the primitive requests turned into
+// dice primitives. See scene_builder.h for the data flow.
+#include "dice/scene_builder.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "surface.h"
+
+namespace dice {
+
+namespace {
+constexpr float kDegToRad = float(M_PI) / 180.0f;
+
+M44 to_m44(const ribparse::Matrix& m) {
+  return M44(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8], m[9], m[10], m[11], m[12],
+             m[13], m[14], m[15]);
+}
+
+std::vector<std::string> split_path(const std::string& text, const std::vector<std::string>& old) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    size_t end = text.find(':', start);
+    if (end == std::string::npos) end = text.size();
+    std::string part = text.substr(start, end - start);
+    if (part == "&") {
+      out.insert(out.end(), old.begin(), old.end());
+    } else if (!part.empty()) {
+      out.push_back(part);
+    }
+    start = end + 1;
+  }
+  return out;
+}
+}  // namespace
+
+struct SceneBuilder::Recorded {
+  M44 relative;  // the call's CTM relative to the CTM at ObjectBegin
+  std::function<void()> call;
+};
+
+struct SceneBuilder::State {
+  Options options;
+  std::vector<Options> option_stack;
+  std::shared_ptr<Attributes> attrs = std::make_shared<Attributes>();
+  bool attrs_shared = false;
+  M44 ctm;
+  struct Saved {
+    bool attribute;  // AttributeBegin (else TransformBegin)
+    std::shared_ptr<Attributes> attrs;
+    M44 ctm;
+  };
+  std::vector<Saved> stack;
+  bool in_world = false;
+  M44 world_to_camera;
+  std::vector<Light> lights;
+  std::map<std::string, uint32_t> light_handles;
+  std::map<std::string, M44> coordsys;  // space → camera
+  std::vector<Object> objects;
+  std::map<std::string, std::vector<Recorded>> retained;
+  bool recording = false;
+  std::string defining;
+  M44 object_begin_ctm;
+  std::vector<Recorded> current;
+  int instancing = 0;
+  bool in_motion = false;
+  int motion_count = 0;
+  uint64_t seq = 0;
+  std::map<std::string, int> name_counts;
+};
+
+SceneBuilder::SceneBuilder(ribparse::DiagnosticSink& sink, FrameCallback on_frame)
+    : sink_(sink), on_frame_(std::move(on_frame)), st_(std::make_unique<State>()) {
+  Attributes& a = *st_->attrs;
+  ribparse::Basis b;
+  ribparse::standard_basis("bezier", &b);
+  std::copy(b.m.begin(), b.m.end(), a.ubasis.begin());
+  std::copy(b.m.begin(), b.m.end(), a.vbasis.begin());
+}
+SceneBuilder::~SceneBuilder() = default;
+
+void SceneBuilder::override_crop(float x0, float x1, float y0, float y1) {
+  crop_override_ = true;
+  crop_[0] = x0, crop_[1] = x1, crop_[2] = y0, crop_[3] = y1;
+}
+
+void SceneBuilder::warn_once(const ribparse::SourceLoc& loc, const std::string& what,
+                             const std::string& why) {
+  if (!warned_.insert(what).second) return;
+  ribparse::Diagnostic d;
+  d.loc = loc;
+  d.severity = ribparse::Severity::Warning;
+  d.code = ribparse::ErrorCode::Unimplement;
+  d.message = fmt::format("{} is not supported: {} (reported once)", what, why);
+  sink_.report(d);
+}
+
+void SceneBuilder::error(const ribparse::SourceLoc& loc, const std::string& message) {
+  ++errors_;
+  ribparse::Diagnostic d;
+  d.loc = loc;
+  d.severity = ribparse::Severity::Error;
+  d.code = ribparse::ErrorCode::Consistency;
+  d.message = message;
+  sink_.report(d);
+}
+
+Attributes& SceneBuilder::attrs_mut() {
+  if (st_->attrs_shared) {
+    st_->attrs = std::make_shared<Attributes>(*st_->attrs);
+    st_->attrs_shared = false;
+  }
+  return *st_->attrs;
+}
+
+M44 SceneBuilder::to_camera() const {
+  return st_->in_world ? st_->ctm * st_->world_to_camera : st_->ctm;
+}
+
+bool SceneBuilder::motion_skip() {
+  if (!st_->in_motion) return false;
+  return st_->motion_count++ > 0;  // only the first sample of a motion block is used
+}
+
+bool SceneBuilder::record(const ribparse::SourceLoc& loc, std::function<void()> call) {
+  if (!st_->recording) return false;
+  st_->current.push_back({st_->ctm * st_->object_begin_ctm.inverse(), std::move(call)});
+  return true;
+}
+
+ShaderUse SceneBuilder::make_shader(const ribparse::SourceLoc& loc, std::string_view name,
+                                    const ribparse::ParamList& params) {
+  ShaderUse s;
+  s.name = std::string(name);
+  s.params = params;
+  for (const auto& p : params) p.looked_up = true;
+  s.shader_to_camera = to_camera();
+  s.loc = loc;
+  return s;
+}
+
+// ---------------------------------------------------------------- frames and world
+
+void SceneBuilder::frame_begin(const ribparse::SourceLoc&, int frame) {
+  st_->option_stack.push_back(st_->options);
+  st_->options.frame = frame;
+}
+
+void SceneBuilder::frame_end(const ribparse::SourceLoc&) {
+  if (!st_->option_stack.empty()) {
+    st_->options = st_->option_stack.back();
+    st_->option_stack.pop_back();
+  }
+  st_->lights.clear();
+  st_->light_handles.clear();
+}
+
+void SceneBuilder::world_begin(const ribparse::SourceLoc&) {
+  st_->world_to_camera = st_->ctm;
+  st_->options.camera.world_to_camera = st_->ctm;
+  st_->coordsys["camera"] = M44();
+  st_->coordsys["world"] = st_->ctm;
+  st_->ctm = M44();
+  st_->in_world = true;
+  st_->objects.clear();
+}
+
+void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
+  Scene scene;
+  scene.options = st_->options;
+  Options& o = scene.options;
+  if (crop_override_) std::copy(crop_, crop_ + 4, o.camera.crop);
+  scene.camera = Camera(o.camera);
+  HiderOptions& h = o.hider;
+  h.xres = scene.camera.xres(), h.yres = scene.camera.yres();
+  h.pixel_aspect = o.camera.pixel_aspect;
+  h.crop = crop_window_pixels(h.xres, h.yres, o.camera.crop[0], o.camera.crop[1],
+                              o.camera.crop[2], o.camera.crop[3]);
+  h.near_clip = o.camera.near_clip;
+  h.far_clip = o.camera.far_clip;
+  scene.lights = st_->lights;
+  scene.objects = std::move(st_->objects);
+  scene.coordinate_systems = st_->coordsys;
+  scene.primitive_count = st_->seq;
+  scene.rib_path = rib_path_;
+  st_->objects.clear();
+  st_->in_world = false;
+  st_->ctm = st_->world_to_camera;
+  // Lights and objects defined in the world block end with it.
+  st_->lights.erase(std::remove_if(st_->lights.begin(), st_->lights.end(),
+                                   [](const Light&) { return false; }),
+                    st_->lights.end());
+  ++frames_;
+  if (on_frame_) on_frame_(scene);
+  (void)loc;
+}
+
+// ---------------------------------------------------------------- camera options
+
+void SceneBuilder::format(const ribparse::SourceLoc&, int xres, int yres, float aspect) {
+  auto& c = st_->options.camera;
+  if (xres > 0) c.xres = xres;
+  if (yres > 0) c.yres = yres;
+  c.pixel_aspect = aspect > 0 ? aspect : 1.0f;
+}
+void SceneBuilder::frame_aspect_ratio(const ribparse::SourceLoc&, float aspect) {
+  st_->options.camera.frame_aspect = aspect;
+}
+void SceneBuilder::screen_window(const ribparse::SourceLoc&, float l, float r, float b, float t) {
+  auto& c = st_->options.camera;
+  c.screen_window_set = true;
+  c.screen[0] = l, c.screen[1] = r, c.screen[2] = b, c.screen[3] = t;
+}
+void SceneBuilder::crop_window(const ribparse::SourceLoc&, float x0, float x1, float y0, float y1) {
+  auto& c = st_->options.camera;
+  c.crop[0] = std::clamp(x0, 0.0f, 1.0f), c.crop[1] = std::clamp(x1, 0.0f, 1.0f);
+  c.crop[2] = std::clamp(y0, 0.0f, 1.0f), c.crop[3] = std::clamp(y1, 0.0f, 1.0f);
+}
+void SceneBuilder::projection(const ribparse::SourceLoc& loc, std::string_view name,
+                              const ribparse::ParamList& params) {
+  auto& c = st_->options.camera;
+  if (name == "perspective") {
+    c.projection = ProjectionKind::Perspective;
+    c.fov = params.get_float("fov", 90.0f);
+  } else if (name == "orthographic" || name.empty() || name == "null") {
+    c.projection = ProjectionKind::Orthographic;
+  } else {
+    warn_once(loc, fmt::format("Projection \"{}\"", name), "orthographic is used instead");
+    c.projection = ProjectionKind::Orthographic;
+  }
+  st_->ctm = M44();  // transforms after Projection define world → camera
+}
+void SceneBuilder::clipping(const ribparse::SourceLoc&, float hither, float yon) {
+  auto& c = st_->options.camera;
+  c.near_clip = std::max(hither, 1e-10f);
+  c.far_clip = std::max(yon, c.near_clip);
+}
+void SceneBuilder::clipping_plane(const ribparse::SourceLoc&, float x, float y, float z, float nx,
+                                  float ny, float nz) {
+  M44 m = to_camera();
+  V3 p, n;
+  m.multVecMatrix(V3(x, y, z), p);
+  m.inverse().transposed().multDirMatrix(V3(nx, ny, nz), n);
+  st_->options.camera.clip_planes.push_back({p, n.normalized()});
+}
+void SceneBuilder::depth_of_field(const ribparse::SourceLoc& loc, float fstop, float, float) {
+  if (fstop < 1e30f) warn_once(loc, "DepthOfField", "a pinhole camera is used");
+}
+void SceneBuilder::shutter(const ribparse::SourceLoc& loc, float open, float close) {
+  if (close != open) warn_once(loc, "Shutter (motion blur)", "the shutter-open geometry is used");
+}
+
+// ---------------------------------------------------------------- display options
+
+void SceneBuilder::pixel_variance(const ribparse::SourceLoc& loc, float) {
+  warn_once(loc, "PixelVariance", "the pixel samples are fixed");
+}
+void SceneBuilder::pixel_samples(const ribparse::SourceLoc&, float xs, float ys) {
+  st_->options.hider.xsamples = std::max(1, int(std::lround(xs)));
+  st_->options.hider.ysamples = std::max(1, int(std::lround(ys)));
+}
+void SceneBuilder::pixel_filter(const ribparse::SourceLoc& loc, std::string_view filter, float xw,
+                                float yw) {
+  FilterType t;
+  if (!parse_filter_type(filter, t)) {
+    warn_once(loc, fmt::format("PixelFilter \"{}\"", filter), "the gaussian filter is used");
+    t = FilterType::gaussian;
+  }
+  st_->options.hider.filter = PixelFilter{t, std::max(xw, 1e-3f), std::max(yw, 1e-3f)};
+}
+void SceneBuilder::exposure(const ribparse::SourceLoc&, float gain, float gamma) {
+  st_->options.hider.gain = gain;
+  st_->options.hider.gamma = gamma > 0 ? gamma : 1.0f;
+}
+void SceneBuilder::imager(const ribparse::SourceLoc& loc, std::string_view name,
+                          const ribparse::ParamList& params) {
+  if (name.empty() || name == "null") st_->options.imager = ShaderUse{};
+  else st_->options.imager = make_shader(loc, name, params);
+}
+void SceneBuilder::quantize(const ribparse::SourceLoc&, std::string_view type, int one, int min,
+                            int max, float dither) {
+  Quantize q{one, min, max, dither};
+  if (type == "rgba") st_->options.hider.quantize_rgba = q;
+  else if (type == "z") st_->options.hider.quantize_z = q;
+}
+void SceneBuilder::display(const ribparse::SourceLoc& loc, std::string_view name,
+                           std::string_view type, std::string_view mode,
+                           const ribparse::ParamList& params) {
+  DisplayRequest d;
+  d.additional = !name.empty() && name[0] == '+';
+  d.name = std::string(d.additional ? name.substr(1) : name);
+  d.type = std::string(type);
+  d.mode = std::string(mode);
+  if (auto q = params.get_ints("quantize"); q.size() >= 3) {
+    Quantize qq{q[0], q[1], q[2], params.get_float("dither", 0.5f)};
+    d.quantize = qq;
+  } else if (auto qf = params.get_floats("quantize"); qf.size() >= 3) {
+    d.quantize = Quantize{int(qf[0]), int(qf[1]), int(qf[2]), params.get_float("dither", 0.5f)};
+  }
+  if (auto o = params.get_ints("origin"); o.size() >= 2) d.origin = std::array<int, 2>{o[0], o[1]};
+  if (params.get_string("idtype", "") == "float") d.id_as_float = true;
+  for (const auto& p : params) p.looked_up = true;
+  auto& list = st_->options.displays;
+  if (!d.additional) list.clear();
+  list.push_back(std::move(d));
+  (void)loc;
+}
+void SceneBuilder::hider(const ribparse::SourceLoc& loc, std::string_view type,
+                         const ribparse::ParamList& params) {
+  if (type == "null") {
+    st_->options.hider_type = "null";
+    return;
+  }
+  if (type != "hidden") {
+    warn_once(loc, fmt::format("Hider \"{}\"", type), "the \"hidden\" hider is used");
+  }
+  st_->options.hider_type = "hidden";
+  auto& h = st_->options.hider;
+  h.jitter = params.get_int("jitter", h.jitter ? 1 : 0) != 0;
+  std::string df = params.get_string("depthfilter", "");
+  if (!df.empty() && !parse_depth_filter(df, h.depth_filter))
+    warn_once(loc, fmt::format("depthfilter \"{}\"", df), "\"min\" is used");
+}
+void SceneBuilder::color_samples(const ribparse::SourceLoc& loc, std::span<const float> nRGB,
+                                 std::span<const float>) {
+  if (nRGB.size() != 9) warn_once(loc, "ColorSamples", "colours stay RGB");
+}
+void SceneBuilder::relative_detail(const ribparse::SourceLoc&, float detail) {
+  st_->options.relative_detail = detail;
+}
+void SceneBuilder::option(const ribparse::SourceLoc& loc, std::string_view name,
+                          const ribparse::ParamList& params) {
+  Options& o = st_->options;
+  if (name == "searchpath") {
+    auto set = [&](const char* key, std::vector<std::string>& path) {
+      if (const ribparse::Param* p = params.find(key); p && !p->strings.empty())
+        path = split_path(p->strings[0], path);
+    };
+    set("shader", o.shader_path);
+    set("texture", o.texture_path);
+    set("archive", o.archive_path);
+    set("procedural", o.procedural_path);
+    return;
+  }
+  if (name == "limits") {
+    if (auto b = params.get_ints("bucketsize"); b.size() >= 2) {
+      o.bucket_size[0] = std::clamp(b[0], 1, 1024), o.bucket_size[1] = std::clamp(b[1], 1, 1024);
+    } else if (auto bf = params.get_floats("bucketsize"); bf.size() >= 2) {
+      o.bucket_size[0] = std::clamp(int(bf[0]), 1, 1024);
+      o.bucket_size[1] = std::clamp(int(bf[1]), 1, 1024);
+    }
+    if (auto g = params.get_ints("gridsize"); !g.empty()) o.grid_size = std::clamp(g[0], 1, 1 << 16);
+    else if (auto gf = params.get_floats("gridsize"); !gf.empty())
+      o.grid_size = std::clamp(int(gf[0]), 1, 1 << 16);
+    for (const auto& p : params) p.looked_up = true;
+    o.user["limits"] = params;
+    return;
+  }
+  for (const auto& p : params) p.looked_up = true;
+  o.user[std::string(name)] = params;
+  (void)loc;
+}
+
+// ---------------------------------------------------------------- attributes
+
+void SceneBuilder::attribute_begin(const ribparse::SourceLoc&) {
+  st_->stack.push_back({true, st_->attrs, st_->ctm});
+  st_->attrs_shared = true;
+}
+void SceneBuilder::attribute_end(const ribparse::SourceLoc& loc) {
+  while (!st_->stack.empty() && !st_->stack.back().attribute) st_->stack.pop_back();
+  if (st_->stack.empty()) {
+    error(loc, "AttributeEnd without AttributeBegin");
+    return;
+  }
+  st_->attrs = st_->stack.back().attrs;
+  st_->ctm = st_->stack.back().ctm;
+  st_->attrs_shared = true;
+  st_->stack.pop_back();
+}
+void SceneBuilder::color(const ribparse::SourceLoc&, std::span<const float> c) {
+  if (motion_skip()) return;
+  if (c.size() >= 3) attrs_mut().color = V3(c[0], c[1], c[2]);
+  else if (c.size() == 1) attrs_mut().color = V3(c[0]);
+}
+void SceneBuilder::opacity(const ribparse::SourceLoc&, std::span<const float> c) {
+  if (motion_skip()) return;
+  if (c.size() >= 3) attrs_mut().opacity = V3(c[0], c[1], c[2]);
+  else if (c.size() == 1) attrs_mut().opacity = V3(c[0]);
+}
+void SceneBuilder::texture_coordinates(const ribparse::SourceLoc&, const std::array<float, 8>& st) {
+  attrs_mut().texture_coords = st;
+}
+void SceneBuilder::light_source(const ribparse::SourceLoc& loc, std::string_view name,
+                                std::string_view handle, const ribparse::ParamList& params) {
+  if (motion_skip()) return;
+  Light l;
+  l.shader = make_shader(loc, name, params);
+  l.handle = std::string(handle);
+  uint32_t index = uint32_t(st_->lights.size());
+  st_->lights.push_back(std::move(l));
+  st_->light_handles[std::string(handle)] = index;
+  attrs_mut().lights.push_back(index);
+}
+void SceneBuilder::area_light_source(const ribparse::SourceLoc& loc, std::string_view name,
+                                     std::string_view handle, const ribparse::ParamList& params) {
+  warn_once(loc, "AreaLightSource", "it behaves as LightSource (its geometry is rendered)");
+  light_source(loc, name, handle, params);
+  if (!st_->lights.empty()) st_->lights.back().area = true;
+}
+void SceneBuilder::illuminate(const ribparse::SourceLoc& loc, std::string_view handle, bool on) {
+  auto it = st_->light_handles.find(std::string(handle));
+  if (it == st_->light_handles.end()) {
+    error(loc, fmt::format("Illuminate: unknown light handle \"{}\"", handle));
+    return;
+  }
+  auto& lights = attrs_mut().lights;
+  auto pos = std::find(lights.begin(), lights.end(), it->second);
+  if (on && pos == lights.end()) lights.push_back(it->second);
+  if (!on && pos != lights.end()) lights.erase(pos);
+}
+void SceneBuilder::surface(const ribparse::SourceLoc& loc, std::string_view name,
+                           const ribparse::ParamList& params) {
+  if (motion_skip()) return;
+  attrs_mut().surface = make_shader(loc, name, params);
+}
+void SceneBuilder::displacement(const ribparse::SourceLoc& loc, std::string_view name,
+                                const ribparse::ParamList& params) {
+  if (motion_skip()) return;
+  attrs_mut().displacement = make_shader(loc, name, params);
+}
+void SceneBuilder::atmosphere(const ribparse::SourceLoc& loc, std::string_view name,
+                              const ribparse::ParamList& params) {
+  if (motion_skip()) return;
+  attrs_mut().atmosphere = make_shader(loc, name, params);
+}
+void SceneBuilder::interior(const ribparse::SourceLoc& loc, std::string_view name,
+                            const ribparse::ParamList& params) {
+  attrs_mut().interior = make_shader(loc, name, params);
+}
+void SceneBuilder::exterior(const ribparse::SourceLoc& loc, std::string_view name,
+                            const ribparse::ParamList& params) {
+  attrs_mut().exterior = make_shader(loc, name, params);
+}
+void SceneBuilder::shading_rate(const ribparse::SourceLoc&, float size) {
+  attrs_mut().shading_rate = std::max(size, 1e-3f);
+}
+void SceneBuilder::shading_interpolation(const ribparse::SourceLoc&, std::string_view type) {
+  attrs_mut().smooth_shading = type == "smooth";
+}
+void SceneBuilder::matte(const ribparse::SourceLoc&, bool on) { attrs_mut().matte = on; }
+void SceneBuilder::bound(const ribparse::SourceLoc&, const ribparse::Bound&) {
+  // A hint only: every primitive computes its own (tighter) bound.
+}
+void SceneBuilder::detail(const ribparse::SourceLoc& loc, const ribparse::Bound&) {
+  warn_once(loc, "Detail (level of detail)",
+            "representations whose DetailRange includes infinity are rendered");
+}
+void SceneBuilder::detail_range(const ribparse::SourceLoc& loc, float, float, float,
+                                float maxv) {
+  warn_once(loc, "DetailRange (level of detail)",
+            "representations whose DetailRange includes infinity are rendered");
+  attrs_mut().lod_hidden = maxv < 1e37f;
+}
+void SceneBuilder::geometric_approximation(const ribparse::SourceLoc& loc, std::string_view type,
+                                           float) {
+  warn_once(loc, fmt::format("GeometricApproximation \"{}\"", type), "ShadingRate alone decides");
+}
+void SceneBuilder::orientation(const ribparse::SourceLoc&, std::string_view o) {
+  bool lefthanded = to_camera().determinant() >= 0;
+  if (o == "outside") attrs_mut().inside_orientation = false;
+  else if (o == "inside") attrs_mut().inside_orientation = true;
+  else if (o == "lh") attrs_mut().inside_orientation = !lefthanded;
+  else if (o == "rh") attrs_mut().inside_orientation = lefthanded;
+}
+void SceneBuilder::reverse_orientation(const ribparse::SourceLoc&) {
+  attrs_mut().inside_orientation = !st_->attrs->inside_orientation;
+}
+void SceneBuilder::sides(const ribparse::SourceLoc&, int sides) {
+  attrs_mut().sides = sides == 1 ? 1 : 2;
+}
+void SceneBuilder::attribute(const ribparse::SourceLoc& loc, std::string_view name,
+                             const ribparse::ParamList& params) {
+  Attributes& a = attrs_mut();
+  if (name == "identifier") {
+    std::string n = params.get_string("name", "");
+    if (!n.empty()) a.identifier = n;
+  } else if (name == "displacementbound") {
+    a.displacement_bound = std::max(0.0f, params.get_float("sphere", a.displacement_bound));
+    a.displacement_bound_space = params.get_string("coordinatesystem", a.displacement_bound_space);
+  }
+  for (const auto& p : params) p.looked_up = true;
+  auto& user = a.user[std::string(name)];
+  // Later values of the same parameter replace earlier ones.
+  ribparse::ParamList merged;
+  for (const auto& p : user)
+    if (!params.peek(p.name)) merged.add() = p;
+  for (const auto& p : params) merged.add() = p;
+  user = merged;
+  (void)loc;
+}
+void SceneBuilder::basis(const ribparse::SourceLoc&, const ribparse::Basis& u, int ustep,
+                         const ribparse::Basis& v, int vstep) {
+  Attributes& a = attrs_mut();
+  std::copy(u.m.begin(), u.m.end(), a.ubasis.begin());
+  std::copy(v.m.begin(), v.m.end(), a.vbasis.begin());
+  a.ustep = std::max(1, ustep), a.vstep = std::max(1, vstep);
+  a.bicubic_bezier_u = u.name == "bezier";
+  a.bicubic_bezier_v = v.name == "bezier";
+}
+void SceneBuilder::trim_curve(const ribparse::SourceLoc& loc, std::span<const int>,
+                              std::span<const int>, std::span<const float>,
+                              std::span<const float>, std::span<const float>,
+                              std::span<const int>, std::span<const float>,
+                              std::span<const float>, std::span<const float>) {
+  warn_once(loc, "TrimCurve", "NuPatch arrives with the later primitives");
+}
+
+// ---------------------------------------------------------------- transformations
+
+void SceneBuilder::identity(const ribparse::SourceLoc&) {
+  if (motion_skip()) return;
+  st_->ctm = M44();
+}
+void SceneBuilder::transform(const ribparse::SourceLoc&, const ribparse::Matrix& m) {
+  if (motion_skip()) return;
+  st_->ctm = to_m44(m);
+}
+void SceneBuilder::concat_transform(const ribparse::SourceLoc&, const ribparse::Matrix& m) {
+  if (motion_skip()) return;
+  st_->ctm = to_m44(m) * st_->ctm;
+}
+void SceneBuilder::perspective(const ribparse::SourceLoc&, float fov) {
+  if (motion_skip()) return;
+  float t = std::tan(std::clamp(fov, 1e-3f, 179.9f) * 0.5f * kDegToRad);
+  M44 p(1 / t, 0, 0, 0, 0, 1 / t, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0);
+  st_->ctm = p * st_->ctm;
+}
+void SceneBuilder::translate(const ribparse::SourceLoc&, float dx, float dy, float dz) {
+  if (motion_skip()) return;
+  M44 m;
+  m.setTranslation(V3(dx, dy, dz));
+  st_->ctm = m * st_->ctm;
+}
+void SceneBuilder::rotate(const ribparse::SourceLoc&, float angle, float dx, float dy, float dz) {
+  if (motion_skip()) return;
+  V3 axis(dx, dy, dz);
+  if (axis.length() == 0) return;
+  M44 m;
+  m.setAxisAngle(axis.normalized(), angle * kDegToRad);
+  st_->ctm = m * st_->ctm;
+}
+void SceneBuilder::scale(const ribparse::SourceLoc&, float sx, float sy, float sz) {
+  if (motion_skip()) return;
+  M44 m;
+  m.setScale(V3(sx, sy, sz));
+  st_->ctm = m * st_->ctm;
+}
+void SceneBuilder::skew(const ribparse::SourceLoc&, float angle, float dx1, float dy1, float dz1,
+                        float dx2, float dy2, float dz2) {
+  if (motion_skip()) return;
+  // Points shift parallel to v2 by an amount proportional to their component along a (the unit
+  // vector perpendicular to v2 in the plane of v1 and v2), so that v1 turns by `angle` towards v2.
+  V3 v1(dx1, dy1, dz1), v2(dx2, dy2, dz2);
+  if (v1.length() == 0 || v2.length() == 0) return;
+  V3 b = v2.normalized();
+  V3 a1 = v1 - b * (v1 ^ b);
+  if (a1.length() == 0) return;
+  V3 a = a1.normalized();
+  float p = v1 ^ a, q = v1 ^ b;
+  float alpha = std::atan2(q, p), target = alpha + angle * kDegToRad;
+  if (!(target > -0.5f * float(M_PI) + 1e-4f && target < 0.5f * float(M_PI) - 1e-4f)) return;
+  float d = std::tan(target) - q / p;
+  M44 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[r][c] += d * a[r] * b[c];
+  st_->ctm = m * st_->ctm;
+}
+void SceneBuilder::coordinate_system(const ribparse::SourceLoc&, std::string_view space) {
+  st_->coordsys[std::string(space)] = to_camera();
+}
+void SceneBuilder::coord_sys_transform(const ribparse::SourceLoc& loc, std::string_view space) {
+  auto it = st_->coordsys.find(std::string(space));
+  if (it == st_->coordsys.end()) {
+    error(loc, fmt::format("CoordSysTransform: unknown coordinate system \"{}\"", space));
+    return;
+  }
+  st_->ctm = st_->in_world ? it->second * st_->world_to_camera.inverse() : it->second;
+}
+void SceneBuilder::transform_begin(const ribparse::SourceLoc&) {
+  st_->stack.push_back({false, nullptr, st_->ctm});
+}
+void SceneBuilder::transform_end(const ribparse::SourceLoc& loc) {
+  if (st_->stack.empty() || st_->stack.back().attribute) {
+    error(loc, "TransformEnd without TransformBegin");
+    return;
+  }
+  st_->ctm = st_->stack.back().ctm;
+  st_->stack.pop_back();
+}
+
+// ---------------------------------------------------------------- objects
+
+void SceneBuilder::add_object(const ribparse::SourceLoc& loc, std::string_view request,
+                              std::vector<PrimitivePtr> prims) {
+  if (prims.empty()) return;
+  Object o;
+  const Attributes& a = *st_->attrs;
+  if (!a.identifier.empty()) {
+    o.name = a.identifier;
+  } else {
+    int n = ++st_->name_counts[std::string(request)];
+    o.name = fmt::format("{}_{}", request, n);
+  }
+  o.attributes = st_->attrs;
+  st_->attrs_shared = true;
+  o.object_to_camera = to_camera();
+  o.loc = loc;
+  o.request = std::string(request);
+  for (auto& p : prims) o.primitives.push_back(std::shared_ptr<const Primitive>(std::move(p)));
+  st_->objects.push_back(std::move(o));
+}
+
+void SceneBuilder::quadric(const ribparse::SourceLoc& loc, std::string_view request,
+                           const void* qp, const ribparse::ParamList& params) {
+  if (st_->attrs->lod_hidden) return;
+  const auto& q = *static_cast<const detail::QuadricParams*>(qp);
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  detail::build_quadric(q, info, uint32_t(st_->objects.size()), st_->seq, prims);
+  add_object(loc, request, std::move(prims));
+}
+
+#define DICE_RECORD(...)                                          \
+  if (motion_skip()) return;                                      \
+  if (record(loc, [=, this, params = ribparse::ParamList(params)] { __VA_ARGS__; })) return;
+
+void SceneBuilder::sphere(const ribparse::SourceLoc& loc, float radius, float zmin, float zmax,
+                          float thetamax, const ribparse::ParamList& params) {
+  DICE_RECORD(sphere(loc, radius, zmin, zmax, thetamax, params))
+  detail::QuadricParams q;
+  q.kind = detail::QuadricKind::Sphere, q.a = radius, q.b = zmin, q.c = zmax, q.thetamax = thetamax;
+  quadric(loc, "Sphere", &q, params);
+}
+void SceneBuilder::cone(const ribparse::SourceLoc& loc, float height, float radius, float thetamax,
+                        const ribparse::ParamList& params) {
+  DICE_RECORD(cone(loc, height, radius, thetamax, params))
+  detail::QuadricParams q;
+  q.kind = detail::QuadricKind::Cone, q.a = height, q.b = radius, q.thetamax = thetamax;
+  quadric(loc, "Cone", &q, params);
+}
+void SceneBuilder::cylinder(const ribparse::SourceLoc& loc, float radius, float zmin, float zmax,
+                            float thetamax, const ribparse::ParamList& params) {
+  DICE_RECORD(cylinder(loc, radius, zmin, zmax, thetamax, params))
+  detail::QuadricParams q;
+  q.kind = detail::QuadricKind::Cylinder, q.a = radius, q.b = zmin, q.c = zmax;
+  q.thetamax = thetamax;
+  quadric(loc, "Cylinder", &q, params);
+}
+void SceneBuilder::hyperboloid(const ribparse::SourceLoc& loc, const std::array<float, 3>& p1,
+                               const std::array<float, 3>& p2, float thetamax,
+                               const ribparse::ParamList& params) {
+  DICE_RECORD(hyperboloid(loc, p1, p2, thetamax, params))
+  detail::QuadricParams q;
+  q.kind = detail::QuadricKind::Hyperboloid;
+  q.p1 = V3(p1[0], p1[1], p1[2]), q.p2 = V3(p2[0], p2[1], p2[2]), q.thetamax = thetamax;
+  quadric(loc, "Hyperboloid", &q, params);
+}
+void SceneBuilder::paraboloid(const ribparse::SourceLoc& loc, float rmax, float zmin, float zmax,
+                              float thetamax, const ribparse::ParamList& params) {
+  DICE_RECORD(paraboloid(loc, rmax, zmin, zmax, thetamax, params))
+  detail::QuadricParams q;
+  q.kind = detail::QuadricKind::Paraboloid, q.a = rmax, q.b = zmin, q.c = zmax;
+  q.thetamax = thetamax;
+  quadric(loc, "Paraboloid", &q, params);
+}
+void SceneBuilder::disk(const ribparse::SourceLoc& loc, float height, float radius, float thetamax,
+                        const ribparse::ParamList& params) {
+  DICE_RECORD(disk(loc, height, radius, thetamax, params))
+  detail::QuadricParams q;
+  q.kind = detail::QuadricKind::Disk, q.a = height, q.b = radius, q.thetamax = thetamax;
+  quadric(loc, "Disk", &q, params);
+}
+void SceneBuilder::torus(const ribparse::SourceLoc& loc, float rmaj, float rmin, float phimin,
+                         float phimax, float thetamax, const ribparse::ParamList& params) {
+  DICE_RECORD(torus(loc, rmaj, rmin, phimin, phimax, thetamax, params))
+  detail::QuadricParams q;
+  q.kind = detail::QuadricKind::Torus, q.a = rmaj, q.b = rmin, q.c = phimin, q.d = phimax;
+  q.thetamax = thetamax;
+  quadric(loc, "Torus", &q, params);
+}
+
+void SceneBuilder::polygons_common(const ribparse::SourceLoc& loc, std::string_view request,
+                                   std::vector<int> nloops, std::vector<int> nverts,
+                                   std::vector<int> verts, const ribparse::ParamList& params) {
+  if (st_->attrs->lod_hidden) return;
+  std::vector<V3> P = detail::read_positions(params);
+  if (P.empty()) {
+    error(loc, fmt::format("{}: no \"P\" given", request));
+    return;
+  }
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  info->polygon = true;
+  std::vector<PrimitivePtr> prims;
+  std::string err;
+  if (!detail::build_polygons(nloops, nverts, verts, P, info, uint32_t(st_->objects.size()),
+                              st_->seq, prims, &err)) {
+    error(loc, fmt::format("{}: {}", request, err));
+    return;
+  }
+  add_object(loc, request, std::move(prims));
+}
+
+void SceneBuilder::polygon(const ribparse::SourceLoc& loc, int nvertices,
+                           const ribparse::ParamList& params) {
+  DICE_RECORD(polygon(loc, nvertices, params))
+  std::vector<int> verts(static_cast<size_t>(std::max(0, nvertices)));
+  for (int i = 0; i < nvertices; ++i) verts[size_t(i)] = i;
+  polygons_common(loc, "Polygon", {1}, {nvertices}, verts, params);
+}
+void SceneBuilder::general_polygon(const ribparse::SourceLoc& loc, std::span<const int> nvertices,
+                                   const ribparse::ParamList& params) {
+  std::vector<int> nv(nvertices.begin(), nvertices.end());
+  DICE_RECORD(general_polygon(loc, nv, params))
+  int total = 0;
+  for (int n : nv) total += std::max(0, n);
+  std::vector<int> verts(static_cast<size_t>(total));
+  for (int i = 0; i < total; ++i) verts[size_t(i)] = i;
+  polygons_common(loc, "GeneralPolygon", {int(nv.size())}, nv, verts, params);
+}
+void SceneBuilder::points_polygons(const ribparse::SourceLoc& loc, std::span<const int> nvertices,
+                                   std::span<const int> vertices,
+                                   const ribparse::ParamList& params) {
+  std::vector<int> nv(nvertices.begin(), nvertices.end()), vs(vertices.begin(), vertices.end());
+  DICE_RECORD(points_polygons(loc, nv, vs, params))
+  std::vector<int> nl(nv.size(), 1);
+  polygons_common(loc, "PointsPolygons", nl, nv, vs, params);
+}
+void SceneBuilder::points_general_polygons(const ribparse::SourceLoc& loc,
+                                           std::span<const int> nloops,
+                                           std::span<const int> nvertices,
+                                           std::span<const int> vertices,
+                                           const ribparse::ParamList& params) {
+  std::vector<int> nl(nloops.begin(), nloops.end()), nv(nvertices.begin(), nvertices.end()),
+      vs(vertices.begin(), vertices.end());
+  DICE_RECORD(points_general_polygons(loc, nl, nv, vs, params))
+  polygons_common(loc, "PointsGeneralPolygons", nl, nv, vs, params);
+}
+
+void SceneBuilder::patch(const ribparse::SourceLoc& loc, std::string_view type,
+                         const ribparse::ParamList& params) {
+  std::string t(type);
+  DICE_RECORD(patch(loc, t, params))
+  int n = type == "bicubic" ? 4 : 2;
+  patch_mesh_impl(loc, type, n, "nonperiodic", n, "nonperiodic", params);
+}
+void SceneBuilder::patch_mesh(const ribparse::SourceLoc& loc, std::string_view type, int nu,
+                              std::string_view uwrap, int nv, std::string_view vwrap,
+                              const ribparse::ParamList& params) {
+  std::string t(type), uw(uwrap), vw(vwrap);
+  DICE_RECORD(patch_mesh(loc, t, nu, uw, nv, vw, params))
+  patch_mesh_impl(loc, type, nu, uwrap, nv, vwrap, params);
+}
+void SceneBuilder::patch_mesh_impl(const ribparse::SourceLoc& loc, std::string_view type, int nu,
+                                   std::string_view uwrap, int nv, std::string_view vwrap,
+                                   const ribparse::ParamList& params) {
+  if (st_->attrs->lod_hidden) return;
+  bool bicubic = type == "bicubic";
+  if (!bicubic && type != "bilinear") {
+    error(loc, fmt::format("PatchMesh: unknown type \"{}\"", type));
+    return;
+  }
+  std::vector<V3> P = detail::read_positions(params, nu, nv);
+  const char* request = (nu == (bicubic ? 4 : 2) && nv == nu && uwrap == "nonperiodic" &&
+                         vwrap == "nonperiodic")
+                            ? "Patch"
+                            : "PatchMesh";
+  if (P.empty()) {
+    error(loc, fmt::format("{}: no \"P\", \"Pw\" or \"Pz\" given", request));
+    return;
+  }
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  std::string err;
+  if (!detail::build_patch_mesh(bicubic, nu, uwrap == "periodic", nv, vwrap == "periodic", P,
+                                info, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
+    error(loc, fmt::format("{}: {}", request, err));
+    return;
+  }
+  add_object(loc, request, std::move(prims));
+}
+
+// Primitives of the later issue: valid requests, reported once and skipped.
+void SceneBuilder::nu_patch(const ribparse::SourceLoc& loc, int, int, std::span<const float>,
+                            float, float, int, int, std::span<const float>, float, float,
+                            const ribparse::ParamList&) {
+  warn_once(loc, "NuPatch", "not rendered yet");
+}
+void SceneBuilder::subdivision_mesh(const ribparse::SourceLoc& loc, std::string_view,
+                                    std::span<const int>, std::span<const int>,
+                                    std::span<const std::string>, std::span<const int>,
+                                    std::span<const int>, std::span<const float>,
+                                    const ribparse::ParamList&) {
+  warn_once(loc, "SubdivisionMesh", "not rendered yet");
+}
+void SceneBuilder::points(const ribparse::SourceLoc& loc, int, const ribparse::ParamList&) {
+  warn_once(loc, "Points", "not rendered yet");
+}
+void SceneBuilder::curves(const ribparse::SourceLoc& loc, std::string_view, std::span<const int>,
+                          std::string_view, const ribparse::ParamList&) {
+  warn_once(loc, "Curves", "not rendered yet");
+}
+void SceneBuilder::blobby(const ribparse::SourceLoc& loc, int, std::span<const int>,
+                          std::span<const float>, std::span<const std::string>,
+                          const ribparse::ParamList&) {
+  warn_once(loc, "Blobby", "not rendered yet");
+}
+void SceneBuilder::procedural(const ribparse::SourceLoc& loc, std::string_view name,
+                              std::span<const std::string>, const ribparse::Bound&) {
+  warn_once(loc, fmt::format("Procedural \"{}\"", name), "not rendered yet");
+}
+void SceneBuilder::geometry(const ribparse::SourceLoc& loc, std::string_view type,
+                            const ribparse::ParamList&) {
+  warn_once(loc, fmt::format("Geometry \"{}\"", type), "no implementation-specific geometry");
+}
+void SceneBuilder::solid_begin(const ribparse::SourceLoc& loc, std::string_view op) {
+  if (op != "primitive") warn_once(loc, "SolidBegin (CSG)", "primitives render as surfaces");
+}
+void SceneBuilder::solid_end(const ribparse::SourceLoc&) {}
+
+void SceneBuilder::object_begin(const ribparse::SourceLoc& loc, std::string_view handle) {
+  if (st_->recording) {
+    error(loc, "ObjectBegin inside an object definition");
+    return;
+  }
+  st_->recording = true;
+  st_->defining = std::string(handle);
+  st_->object_begin_ctm = st_->ctm;
+  st_->current.clear();
+  st_->stack.push_back({true, st_->attrs, st_->ctm});
+  st_->attrs_shared = true;
+}
+void SceneBuilder::object_end(const ribparse::SourceLoc& loc) {
+  if (!st_->recording) {
+    error(loc, "ObjectEnd without ObjectBegin");
+    return;
+  }
+  st_->recording = false;
+  st_->retained[st_->defining] = std::move(st_->current);
+  st_->current.clear();
+  attribute_end(loc);
+}
+void SceneBuilder::object_instance(const ribparse::SourceLoc& loc, std::string_view handle) {
+  auto it = st_->retained.find(std::string(handle));
+  if (it == st_->retained.end()) {
+    error(loc, fmt::format("ObjectInstance: unknown object \"{}\"", handle));
+    return;
+  }
+  if (st_->instancing > 8) {
+    error(loc, "ObjectInstance nested too deeply");
+    return;
+  }
+  if (st_->recording) {
+    std::string h(handle);
+    record(loc, [this, loc, h] { object_instance(loc, h); });
+    return;
+  }
+  ++st_->instancing;
+  M44 saved = st_->ctm;
+  for (const Recorded& r : it->second) {
+    st_->ctm = r.relative * saved;
+    r.call();
+  }
+  st_->ctm = saved;
+  --st_->instancing;
+}
+void SceneBuilder::motion_begin(const ribparse::SourceLoc& loc, std::span<const float>) {
+  warn_once(loc, "MotionBegin (motion blur)", "the first sample of each motion block is used");
+  st_->in_motion = true;
+  st_->motion_count = 0;
+}
+void SceneBuilder::motion_end(const ribparse::SourceLoc&) {
+  st_->in_motion = false;
+  st_->motion_count = 0;
+}
+void SceneBuilder::make_texture(const ribparse::SourceLoc& loc, std::string_view, std::string_view,
+                                std::string_view, std::string_view, std::string_view, float, float,
+                                const ribparse::ParamList&) {
+  warn_once(loc, "MakeTexture", "render textures with buffy's texture tools");
+}
+void SceneBuilder::make_lat_long_environment(const ribparse::SourceLoc& loc, std::string_view,
+                                             std::string_view, std::string_view, float, float,
+                                             const ribparse::ParamList&) {
+  warn_once(loc, "MakeLatLongEnvironment", "render textures with buffy's texture tools");
+}
+void SceneBuilder::make_cube_face_environment(const ribparse::SourceLoc& loc,
+                                              std::span<const std::string>, std::string_view,
+                                              float, std::string_view, float, float,
+                                              const ribparse::ParamList&) {
+  warn_once(loc, "MakeCubeFaceEnvironment", "render textures with buffy's texture tools");
+}
+void SceneBuilder::make_shadow(const ribparse::SourceLoc& loc, std::string_view, std::string_view,
+                               const ribparse::ParamList&) {
+  warn_once(loc, "MakeShadow", "render textures with buffy's texture tools");
+}
+
+}  // namespace dice

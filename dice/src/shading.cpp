@@ -1,0 +1,218 @@
+// Shading bridge: shader instances from RIB calls, grid globals into slander's ShadingGrid,
+// renderer services (coordinate systems, clipping) and the default surface.
+#include "shading.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace dice::detail {
+
+void SharedSink::report(const slander::Diagnostic& d) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (d.severity == slander::Severity::Error) ++errors_;
+  constexpr int kLimit = 20;
+  if (reported_ > kLimit) return;
+  ribparse::Diagnostic r;
+  r.loc.file = ribparse::intern_file_name(d.loc.file);
+  r.loc.line = d.loc.line, r.loc.col = d.loc.col;
+  r.severity = d.severity == slander::Severity::Error     ? ribparse::Severity::Error
+               : d.severity == slander::Severity::Warning ? ribparse::Severity::Warning
+                                                          : ribparse::Severity::Info;
+  r.message = d.message;
+  r.source_line = d.source_line;
+  r.caret_col = d.caret_col;
+  if (++reported_ > kLimit) {
+    r.message = "too many shading messages; further ones are not shown";
+    r.source_line.clear();
+    r.caret_col = 0;
+  }
+  to_.report(r);
+}
+
+bool Services::space_to_current(std::string_view space, Imath::M44f& m) {
+  const Camera& cam = scene_.camera;
+  if (space == "camera" || space == "current") {
+    m = M44();
+  } else if (space == "world") {
+    m = cam.world_to_camera();
+  } else if (space == "screen") {
+    m = cam.camera_to_screen().inverse();
+  } else if (space == "NDC") {
+    m = cam.camera_to_ndc().inverse();
+  } else if (space == "raster") {
+    m = cam.camera_to_raster().inverse();
+  } else if (auto it = scene_.coordinate_systems.find(std::string(space));
+             it != scene_.coordinate_systems.end()) {
+    m = it->second;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool Services::option(std::string_view name, slander::ParamValue& out) {
+  const Camera& cam = scene_.camera;
+  if (name == "Format") {
+    out.name = "Format";
+    out.type = slander::TypeSpec{slander::BaseType::Float, 3};
+    out.floats = {float(cam.xres()), float(cam.yres()), cam.options().pixel_aspect};
+    return true;
+  }
+  if (name == "FrameAspectRatio") {
+    out = slander::ParamValue::of_float("FrameAspectRatio",
+                                        float(cam.xres()) * cam.options().pixel_aspect / float(cam.yres()));
+    return true;
+  }
+  return false;
+}
+
+void Services::clipping(float& near_plane, float& far_plane) {
+  near_plane = scene_.camera.near_clip();
+  far_plane = scene_.camera.far_clip();
+}
+
+std::unique_ptr<slander::ShaderInstance> make_instance(std::shared_ptr<const slander::Program> p,
+                                                       const ShaderUse& use) {
+  auto inst = std::make_unique<slander::ShaderInstance>(std::move(p));
+  inst->shader_to_current = use.shader_to_camera;
+  using PT = ribparse::ParamType;
+  M44 normal_m = use.shader_to_camera.inverse().transposed();
+  for (const ribparse::Param& rp : use.params) {
+    slander::ParamValue v;
+    v.name = rp.name;
+    slander::BaseType base = slander::BaseType::Float;
+    switch (rp.type) {
+      case PT::Color: base = slander::BaseType::Color; break;
+      case PT::Point:
+      case PT::HPoint: base = slander::BaseType::Point; break;
+      case PT::Vector: base = slander::BaseType::Vector; break;
+      case PT::Normal: base = slander::BaseType::Normal; break;
+      case PT::Matrix: base = slander::BaseType::Matrix; break;
+      case PT::String: base = slander::BaseType::String; break;
+      default: base = slander::BaseType::Float; break;
+    }
+    v.type = slander::TypeSpec{base, rp.array_size > 1 ? rp.array_size : 0};
+    if (rp.type == PT::String) {
+      v.strings = rp.strings;
+    } else if (rp.type == PT::Integer || rp.type == PT::Bool) {
+      v.floats.assign(rp.ints.begin(), rp.ints.end());
+    } else if (rp.type == PT::HPoint) {
+      for (size_t i = 0; i + 3 < rp.floats.size(); i += 4) {
+        float w = rp.floats[i + 3] != 0 ? rp.floats[i + 3] : 1.0f;
+        for (int c = 0; c < 3; ++c) v.floats.push_back(rp.floats[i + size_t(c)] / w);
+      }
+    } else {
+      v.floats = rp.floats;
+    }
+    // Points, vectors and normals are given in the space current at the shader call.
+    if (base == slander::BaseType::Point || base == slander::BaseType::Vector ||
+        base == slander::BaseType::Normal) {
+      for (size_t i = 0; i + 2 < v.floats.size(); i += 3) {
+        V3 a(v.floats[i], v.floats[i + 1], v.floats[i + 2]), r;
+        if (base == slander::BaseType::Point) use.shader_to_camera.multVecMatrix(a, r);
+        else if (base == slander::BaseType::Vector) use.shader_to_camera.multDirMatrix(a, r);
+        else normal_m.multDirMatrix(a, r);
+        v.floats[i] = r.x, v.floats[i + 1] = r.y, v.floats[i + 2] = r.z;
+      }
+    }
+    inst->set_param(std::move(v));
+  }
+  return inst;
+}
+
+namespace {
+void copy3(slander::ShadingGrid& sg, slander::Global gl, const Vec3Array& a, size_t n) {
+  std::memcpy(sg.comp(gl, 0), a.x.data(), n * sizeof(float));
+  std::memcpy(sg.comp(gl, 1), a.y.data(), n * sizeof(float));
+  std::memcpy(sg.comp(gl, 2), a.z.data(), n * sizeof(float));
+}
+void copy1(slander::ShadingGrid& sg, slander::Global gl, const std::vector<float>& a, size_t n) {
+  std::memcpy(sg.comp(gl, 0), a.data(), n * sizeof(float));
+}
+slander::BaseType base_of(VarType t) {
+  switch (t) {
+    case VarType::Color: return slander::BaseType::Color;
+    case VarType::Point: return slander::BaseType::Point;
+    case VarType::Vector: return slander::BaseType::Vector;
+    case VarType::Normal: return slander::BaseType::Normal;
+    case VarType::Matrix: return slander::BaseType::Matrix;
+    case VarType::String: return slander::BaseType::String;
+    default: return slander::BaseType::Float;
+  }
+}
+}  // namespace
+
+void fill_shading_grid(const Grid& g, const Object& obj, bool perspective, uint32_t object_id,
+                       const PieceKey& key, slander::ShadingGrid& sg) {
+  using slander::Global;
+  size_t n = g.size();
+  copy3(sg, Global::P, g.P, n);
+  copy3(sg, Global::N, g.N, n);
+  copy3(sg, Global::Ng, g.Ng, n);
+  copy3(sg, Global::dPdu, g.dPdu, n);
+  copy3(sg, Global::dPdv, g.dPdv, n);
+  copy3(sg, Global::Cs, g.Cs, n);
+  copy3(sg, Global::Os, g.Os, n);
+  copy1(sg, Global::u, g.u, n);
+  copy1(sg, Global::v, g.v, n);
+  copy1(sg, Global::s, g.s, n);
+  copy1(sg, Global::t, g.t, n);
+  sg.fill(Global::du, g.du);
+  sg.fill(Global::dv, g.dv);
+  // I: from the eye to the point (orthographic: along +z).
+  std::memcpy(sg.comp(Global::I, 2), g.P.z.data(), n * sizeof(float));
+  if (perspective) {
+    std::memcpy(sg.comp(Global::I, 0), g.P.x.data(), n * sizeof(float));
+    std::memcpy(sg.comp(Global::I, 1), g.P.y.data(), n * sizeof(float));
+  } else {
+    std::memset(sg.comp(Global::I, 0), 0, n * sizeof(float));
+    std::memset(sg.comp(Global::I, 1), 0, n * sizeof(float));
+  }
+  sg.fill(Global::E, 0, 0, 0);
+  sg.fill(Global::Ci, 0, 0, 0);
+  sg.fill(Global::Oi, 0, 0, 0);
+  sg.fill(Global::dPdtime, 0, 0, 0);
+  sg.fill(Global::time, 0);
+  sg.fill(Global::dtime, 0);
+  sg.fill(Global::ncomps, 3);
+  sg.fill(Global::alpha, 1);
+  sg.primvars.clear();
+  for (const GridVar& v : g.vars) {
+    slander::PrimVar pv;
+    pv.name = v.name;
+    pv.type = slander::TypeSpec{base_of(v.type), v.array_size > 1 ? v.array_size : 0};
+    pv.varying = !v.uniform;
+    pv.data = v.data;
+    pv.strings = v.strings;
+    sg.primvars.push_back(std::move(pv));
+  }
+  // A stable seed per object and piece, so a debug session reproduces random().
+  uint64_t h = 1469598103934665603ull;
+  for (uint64_t x : {uint64_t(object_id), key.root, key.path}) {
+    h ^= x;
+    h *= 1099511628211ull;
+  }
+  sg.id = h;
+  sg.object_to_current = obj.object_to_camera;
+}
+
+void default_surface(slander::ShadingGrid& sg) {
+  using slander::Global;
+  int n = sg.npoints();
+  const float *nx = sg.comp(Global::N, 0), *ny = sg.comp(Global::N, 1), *nz = sg.comp(Global::N, 2);
+  const float *ix = sg.comp(Global::I, 0), *iy = sg.comp(Global::I, 1), *iz = sg.comp(Global::I, 2);
+  for (int i = 0; i < n; ++i) {
+    float ln = std::sqrt(nx[i] * nx[i] + ny[i] * ny[i] + nz[i] * nz[i]);
+    float li = std::sqrt(ix[i] * ix[i] + iy[i] * iy[i] + iz[i] * iz[i]);
+    float d = ln > 0 && li > 0 ? std::fabs(nx[i] * ix[i] + ny[i] * iy[i] + nz[i] * iz[i]) / (ln * li)
+                               : 1.0f;
+    float k = 0.2f + 0.8f * d;
+    for (int c = 0; c < 3; ++c) {
+      float os = sg.comp(Global::Os, c)[i];
+      sg.comp(Global::Ci, c)[i] = os * sg.comp(Global::Cs, c)[i] * k;
+      sg.comp(Global::Oi, c)[i] = os;
+    }
+  }
+}
+
+}  // namespace dice::detail

@@ -1,0 +1,64 @@
+// Internal: the bridge between diced grids and the shading VM.
+//   Grid (dice) --fill_shading_grid--> slander::ShadingGrid --ShadingEngine--> Ci, Oi, P, N
+// ShadingContext holds the shader instances of one render (one set per distinct Attributes,
+// lights shared), built once in Renderer::prepare and read-only afterwards.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "dice/renderer.h"
+#include "dice/scene.h"
+#include "slander/grid.h"
+#include "slander/shading_engine.h"
+
+namespace dice::detail {
+
+struct ShaderSet {
+  std::unique_ptr<slander::ShaderInstance> surface, displacement, atmosphere, interior, exterior;
+  slander::ShaderGroup group;
+  bool default_surface = true;  // no usable surface shader: the built-in default
+};
+
+// Thread-safe forwarding of slander diagnostics into the RIB-side sink, with a cap so a shader
+// failing on every grid reports a bounded number of messages.
+class SharedSink : public slander::DiagnosticSink {
+ public:
+  explicit SharedSink(ribparse::DiagnosticSink& to) : to_(to) {}
+  void report(const slander::Diagnostic& d) override;
+  int errors() const { return errors_; }
+
+ private:
+  ribparse::DiagnosticSink& to_;
+  std::mutex mutex_;
+  int reported_ = 0;
+  int errors_ = 0;
+};
+
+class Services : public slander::RendererServices {
+ public:
+  Services(const Scene& scene, slander::Textures* textures) : scene_(scene), textures_(textures) {}
+  bool space_to_current(std::string_view space, Imath::M44f& m) override;
+  bool option(std::string_view name, slander::ParamValue& out) override;
+  void clipping(float& near_plane, float& far_plane) override;
+  slander::Textures* textures() override { return textures_; }
+
+ private:
+  const Scene& scene_;
+  slander::Textures* textures_;
+};
+
+// A RIB shader call as a ShaderInstance (parameter values converted, points to camera space).
+std::unique_ptr<slander::ShaderInstance> make_instance(std::shared_ptr<const slander::Program> p,
+                                                       const ShaderUse& use);
+
+// Copies the diced grid's globals and primitive variables into `sg` (sized nu × nv).
+void fill_shading_grid(const Grid& g, const Object& obj, bool perspective, uint32_t object_id,
+                       const PieceKey& key, slander::ShadingGrid& sg);
+
+// Ci = Os·Cs·(0.2 + 0.8·|N̂·Î|), Oi = Os: the surface used when none is given or found.
+void default_surface(slander::ShadingGrid& sg);
+
+}  // namespace dice::detail
