@@ -58,6 +58,15 @@ struct Param {
   bool literal = true;
   std::string text;  // for string defaults: the expected string contents
 };
+Param num(std::string name, std::string type, double value) {
+  return Param{std::move(name), std::move(type), value, true, ""};
+}
+Param expr(std::string name, std::string type) {
+  return Param{std::move(name), std::move(type), 0, false, ""};
+}
+Param str(std::string name, std::string text) {
+  return Param{std::move(name), "string", 0, true, std::move(text)};
+}
 
 struct Standard {
   std::string name;
@@ -69,57 +78,57 @@ const std::vector<Standard>& standard_shaders() {
   static const std::vector<Standard> shaders = {
       {"null", "surface", {}},
       {"constant", "surface", {}},
-      {"matte", "surface", {{"Ka", "float", 1}, {"Kd", "float", 1}}},
-      {"metal", "surface", {{"Ka", "float", 1}, {"Ks", "float", 1}, {"roughness", "float", 0.1}}},
+      {"matte", "surface", {num("Ka", "float", 1), num("Kd", "float", 1)}},
+      {"metal", "surface", {num("Ka", "float", 1), num("Ks", "float", 1), num("roughness", "float", 0.1)}},
       {"shinymetal",
        "surface",
-       {{"Ka", "float", 1},
-        {"Ks", "float", 1},
-        {"Kr", "float", 1},
-        {"roughness", "float", 0.1},
-        {"texturename", "string", 0, true, ""}}},
+       {num("Ka", "float", 1),
+        num("Ks", "float", 1),
+        num("Kr", "float", 1),
+        num("roughness", "float", 0.1),
+        str("texturename", "")}},
       {"plastic",
        "surface",
-       {{"Ka", "float", 1},
-        {"Kd", "float", 0.5},
-        {"Ks", "float", 0.5},
-        {"roughness", "float", 0.1},
-        {"specularcolor", "color", 1}}},
+       {num("Ka", "float", 1),
+        num("Kd", "float", 0.5),
+        num("Ks", "float", 0.5),
+        num("roughness", "float", 0.1),
+        num("specularcolor", "color", 1)}},
       {"paintedplastic",
        "surface",
-       {{"Ka", "float", 1},
-        {"Kd", "float", 0.5},
-        {"Ks", "float", 0.5},
-        {"roughness", "float", 0.1},
-        {"specularcolor", "color", 1},
-        {"texturename", "string", 0, true, ""}}},
-      {"ambientlight", "light", {{"intensity", "float", 1}, {"lightcolor", "color", 1}}},
+       {num("Ka", "float", 1),
+        num("Kd", "float", 0.5),
+        num("Ks", "float", 0.5),
+        num("roughness", "float", 0.1),
+        num("specularcolor", "color", 1),
+        str("texturename", "")}},
+      {"ambientlight", "light", {num("intensity", "float", 1), num("lightcolor", "color", 1)}},
       {"distantlight",
        "light",
-       {{"intensity", "float", 1},
-        {"lightcolor", "color", 1},
-        {"from", "point", 0, false},
-        {"to", "point", 0, false}}},
+       {num("intensity", "float", 1),
+        num("lightcolor", "color", 1),
+        expr("from", "point"),
+        expr("to", "point")}},
       {"pointlight",
        "light",
-       {{"intensity", "float", 1}, {"lightcolor", "color", 1}, {"from", "point", 0, false}}},
+       {num("intensity", "float", 1), num("lightcolor", "color", 1), expr("from", "point")}},
       {"spotlight",
        "light",
-       {{"intensity", "float", 1},
-        {"lightcolor", "color", 1},
-        {"from", "point", 0, false},
-        {"to", "point", 0, false},
-        {"coneangle", "float", 0, false},
-        {"conedeltaangle", "float", 0, false},
-        {"beamdistribution", "float", 2}}},
+       {num("intensity", "float", 1),
+        num("lightcolor", "color", 1),
+        expr("from", "point"),
+        expr("to", "point"),
+        expr("coneangle", "float"),
+        expr("conedeltaangle", "float"),
+        num("beamdistribution", "float", 2)}},
       {"depthcue",
        "volume",
-       {{"mindistance", "float", 0}, {"maxdistance", "float", 1}, {"background", "color", 0}}},
-      {"fog", "volume", {{"distance", "float", 1}, {"background", "color", 0}}},
+       {num("mindistance", "float", 0), num("maxdistance", "float", 1), num("background", "color", 0)}},
+      {"fog", "volume", {num("distance", "float", 1), num("background", "color", 0)}},
       {"bumpy",
        "displacement",
-       {{"Km", "float", 1}, {"amplitude", "float", 1}, {"texturename", "string", 0, true, ""}}},
-      {"background", "imager", {{"background", "color", 1}}},
+       {num("Km", "float", 1), num("amplitude", "float", 1), str("texturename", "")}},
+      {"background", "imager", {num("background", "color", 1)}},
   };
   return shaders;
 }
