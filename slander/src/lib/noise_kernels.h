@@ -161,13 +161,15 @@ inline float snoise4(float x, float y, float z, float t, std::uint32_t seed,
     f[d][0] = l[d].f;
     f[d][1] = l[d].f - 1.0f;
   }
+  // Hash prefixes are shared between corners: 2 + 4 + 8 + 16 mixes instead of 64.
+  std::uint32_t hx[2], hxy[4], hxyz[8];
+  for (int bx = 0; bx < 2; ++bx) hx[bx] = hash_step(seed, c[0][bx]);
+  for (int k = 0; k < 4; ++k) hxy[k] = hash_step(hx[k & 1], c[1][k >> 1]);
+  for (int k = 0; k < 8; ++k) hxyz[k] = hash_step(hxy[k & 3], c[2][k >> 2]);
   float n[16];
   for (int corner = 0; corner < 16; ++corner) {
     const int bx = corner & 1, by = (corner >> 1) & 1, bz = (corner >> 2) & 1, bt = corner >> 3;
-    std::uint32_t h = hash_step(seed, c[0][bx]);
-    h = hash_step(h, c[1][by]);
-    h = hash_step(h, c[2][bz]);
-    h = hash_step(h, c[3][bt]);
+    const std::uint32_t h = hash_step(hxyz[corner & 7], c[3][bt]);
     n[corner] = grad4(h, f[0][bx], f[1][by], f[2][bz], f[3][bt]);
   }
   const float u = fade(l[0].f), v = fade(l[1].f), w = fade(l[2].f), s = fade(l[3].f);

@@ -25,4 +25,14 @@ gtest_discover_tests(slander_lib_test)
 add_executable(slander_lib_texture_test texture_test.cpp)
 target_link_libraries(slander_lib_texture_test PRIVATE slander_lib PkgConfig::OIIO GTest::gtest_main
   buffy_warnings)
-gtest_discover_tests(slander_lib_texture_test)
+# OIIO 2.4's TextureSystem::destroy() frees with a mismatched sized delete inside libOpenImageIO
+# (not our code); AddressSanitizer builds must not abort on it.
+gtest_discover_tests(slander_lib_texture_test
+  PROPERTIES ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
+
+# Speed figures (a program that prints them, never a test).
+if(BUFFY_BUILD_BENCH AND TARGET benchmark::benchmark)
+  add_executable(slander_lib_bench lib_bench.cpp)
+  target_link_libraries(slander_lib_bench PRIVATE slander_lib PkgConfig::OIIO benchmark::benchmark
+    buffy_warnings)
+endif()
