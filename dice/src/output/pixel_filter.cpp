@@ -76,6 +76,30 @@ float blackman_harris1(float t) {
 
 }  // namespace
 
+float filter_eval_1d(FilterType type, float t, float width) {
+  const float h = 0.5f * width;
+  if (!(t >= -h && t < h)) return 0.0f;
+  switch (type) {
+    case FilterType::box: return 1.0f;
+    case FilterType::triangle: return std::max(0.0f, 1.0f - std::fabs(t) / h);
+    case FilterType::gaussian: {
+      const float g = t * 2.0f / width;
+      return std::exp(-2.0f * g * g);
+    }
+    case FilterType::sinc: return sinc1(t);
+    case FilterType::mitchell: return mitchell1(t * 4.0f / width);
+    case FilterType::blackman_harris: return blackman_harris1(t / width + 0.5f);
+    case FilterType::catmull_rom: {
+      // Not separable; its profile along an axis.
+      const float r = std::fabs(t);
+      if (r >= 2.0f) return 0.0f;
+      if (r < 1.0f) return 3.0f * r * r * r - 5.0f * r * r + 2.0f;
+      return -r * r * r + 5.0f * r * r - 8.0f * r + 4.0f;
+    }
+  }
+  return 0.0f;
+}
+
 float filter_eval(const PixelFilter& f, float x, float y) {
   const float hx = 0.5f * f.xwidth, hy = 0.5f * f.ywidth;
   // Half-open support, so a box of width 1 gives each sample to exactly one pixel.

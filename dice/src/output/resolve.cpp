@@ -14,6 +14,34 @@ void SampleBuffer::composite(size_t s, SampleValue& out, float* aov_out,
                              std::vector<std::int32_t>& order) const {
   out = SampleValue{};
   out.z2 = opaque_z2_[s];
+  if (list_[s] < 0) {
+    // Fast path (the common case): at most one opaque fragment. Same arithmetic as below.
+    const std::int32_t fi = opaque_[s];
+    if (fi < 0) {
+      std::fill(aov_out, aov_out + aov_floats_, 0.0f);
+      return;
+    }
+    const Fragment& f = fragments_[size_t(fi)];
+    float o[3];
+    for (int c = 0; c < 3; ++c) o[c] = std::clamp(f.oi[c], 0.0f, 1.0f);
+    out.fragments = 1;
+    if (!f.matte) {
+      out.r = f.ci[0];
+      out.g = f.ci[1];
+      out.b = f.ci[2];
+      out.a = (o[0] + o[1] + o[2]) * (1.0f / 3.0f);
+    }
+    if (o[0] >= options_.z_threshold && o[1] >= options_.z_threshold && o[2] >= options_.z_threshold)
+      out.z = f.z;
+    if ((o[0] + o[1] + o[2]) * (1.0f / 3.0f) >= options_.pick_threshold) {
+      out.id = f.id;
+      const float* src = fragment_aovs_.data() + size_t(fi) * size_t(aov_floats_);
+      std::copy(src, src + aov_floats_, aov_out);
+    } else {
+      std::fill(aov_out, aov_out + aov_floats_, 0.0f);
+    }
+    return;
+  }
   std::fill(aov_out, aov_out + aov_floats_, 0.0f);
   order.clear();
   const float zo = opaque_z_[s];
@@ -95,6 +123,26 @@ void SampleBuffer::resolve(PixelBlock& block) const {
   const PixelFilter& filter = options_.filter;
   const int mx = margin(filter.xwidth), my = margin(filter.ywidth);
   const int sw = sample_pixels_.width();
+  // Separable filters: each sample's 1-D weights towards the 2m+1 pixel columns and rows it can
+  // reach, computed once instead of once per (pixel, sample) pair.
+  const bool separable = filter_is_separable(filter.type);
+  const int nwx = 2 * mx + 1, nwy = 2 * my + 1;
+  std::vector<float> wx, wy;
+  if (separable) {
+    wx.resize(nsamples * size_t(nwx));
+    wy.resize(nsamples * size_t(nwy));
+    size_t s = 0;
+    for (int py = sample_pixels_.y0; py < sample_pixels_.y1; ++py)
+      for (int px = sample_pixels_.x0; px < sample_pixels_.x1; ++px)
+        for (int k = 0; k < spp; ++k, ++s) {
+          for (int i = 0; i < nwx; ++i)  // target column x = px + i - mx
+            wx[s * size_t(nwx) + size_t(i)] =
+                filter_eval_1d(filter.type, sx_[s] - (float(px + i - mx) + 0.5f), filter.xwidth);
+          for (int j = 0; j < nwy; ++j)
+            wy[s * size_t(nwy) + size_t(j)] =
+                filter_eval_1d(filter.type, sy_[s] - (float(py + j - my) + 0.5f), filter.ywidth);
+        }
+  }
   std::vector<double> acc(size_t(4 + aov_floats_));
   std::vector<std::uint32_t> ids;
   std::vector<int> counts;
@@ -111,7 +159,10 @@ void SampleBuffer::resolve(PixelBlock& block) const {
               size_t(spp);
           for (int k = 0; k < spp; ++k) {
             const size_t s = base + size_t(k);
-            const float w = filter_eval(filter, sx_[s] - cx, sy_[s] - cy);
+            const float w =
+                separable ? wx[s * size_t(nwx) + size_t(x - px + mx)] *
+                                wy[s * size_t(nwy) + size_t(y - py + my)]
+                          : filter_eval(filter, sx_[s] - cx, sy_[s] - cy);
             if (w == 0.0f) continue;
             wsum += w;
             const SampleValue& v = value[s];

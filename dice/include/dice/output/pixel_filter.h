@@ -34,4 +34,9 @@ float filter_eval(const PixelFilter& f, float x, float y);
 // True if filter_eval(f, x, y) == g(x) * h(y) for this filter type.
 bool filter_is_separable(FilterType type);
 
+// For a separable filter: its 1-D factor at offset t for the given width (xwidth for x, ywidth
+// for y), so filter_eval(f, x, y) equals filter_eval_1d(f.type, x, f.xwidth) *
+// filter_eval_1d(f.type, y, f.ywidth) up to rounding. 0 outside [-width/2, width/2).
+float filter_eval_1d(FilterType type, float t, float width);
+
 }  // namespace dice

@@ -64,9 +64,15 @@ TEST(DiceOutput, SeparableFiltersFactor) {
     ASSERT_NE(c, 0.0f);
     for (float x : {-1.3f, -0.2f, 0.7f, 1.4f})
       for (float y : {-2.1f, -0.4f, 0.9f, 2.3f})
+      {
         EXPECT_NEAR(dice::filter_eval(f, x, y) * c, dice::filter_eval(f, x, 0) * dice::filter_eval(f, 0, y),
                     1e-5f)
             << dice::filter_type_name(t) << " at " << x << "," << y;
+        // The 1-D factors the resolver uses give the same 2-D weight.
+        EXPECT_NEAR(dice::filter_eval(f, x, y),
+                    dice::filter_eval_1d(t, x, f.xwidth) * dice::filter_eval_1d(t, y, f.ywidth), 1e-5f)
+            << dice::filter_type_name(t) << " at " << x << "," << y;
+      }
   }
 }
 
