@@ -251,7 +251,10 @@ void TextureAccess::set_search_path(std::string_view path) {
   impl_->reported.clear();
 }
 
-std::string TextureAccess::resolve(std::string_view name) const { return impl_->find(name); }
+std::string TextureAccess::resolve(std::string_view name) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  return impl_->find(name);
+}
 
 bool TextureAccess::texture(std::string_view name, const TextureOptions& opt, FloatArg s,
                             FloatArg t, FloatArg dsdx, FloatArg dtdx, FloatArg dsdy,

@@ -122,7 +122,8 @@ TEST_F(SlanderLibTextureTest, FilteringWidensWithTheFootprint) {
   EXPECT_NEAR(lookup("checker.tx", 0.5f, 0.5f, 1.0f), 0.5f, 0.02f);
   // "width" 0 turns the filtering off again.
   sl::TextureOptions sharp_opt;
-  ASSERT_TRUE(sharp_opt.apply("width", sl::FloatArg{&sharp_opt.fill, 0}));  // fill is 0 here
+  const float no_width = 0.0f;
+  ASSERT_TRUE(sharp_opt.apply("width", sl::FloatArg::uniform(&no_width)));
   EXPECT_NEAR(lookup("checker.tx", 4.5f / 64, 4.5f / 64, 0.5f, sharp_opt), 1.0f, 1e-3f);
 }
 
