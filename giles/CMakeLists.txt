@@ -9,7 +9,7 @@ add_library(giles STATIC
   src/preprocessor.cpp
   src/slc_writer.cpp
   src/source.cpp)
-target_include_directories(giles PUBLIC include PRIVATE src ${CMAKE_SOURCE_DIR}/slander/include)
+target_include_directories(giles PUBLIC include PRIVATE src ${CMAKE_CURRENT_SOURCE_DIR}/../slander/include)
 target_link_libraries(giles PRIVATE buffy_warnings)
 
 add_executable(giles_cli tools/giles_main.cpp)

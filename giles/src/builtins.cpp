@@ -149,8 +149,8 @@ int global_access(const std::string& k, const std::string& n, bool in_light_bloc
     return 0;
   }
   if (k == "imager") {
-    if (n == "Ci" || n == "Oi") return 2;
-    if (n == "P" || n == "alpha") return 1;
+    if (n == "Ci" || n == "Oi" || n == "alpha") return 2;  // App. A's background writes alpha
+    if (n == "P") return 1;
     return 0;
   }
   return 0;

@@ -625,7 +625,10 @@ void Lowerer::store(const LVal& lv, Val v, SourceLoc loc) {
     error(loc, "cannot assign whole arrays");
     return;
   }
-  v = convert(v, lv.type, loc);
+  // `mov` itself casts float -> triple/matrix: no temporary needed for a plain variable.
+  bool mov_casts = lv.index < 0 && v.type.scalar(Base::Float) &&
+                   (lv.type.is_triple() || lv.type.scalar(Base::Matrix));
+  if (!mov_casts) v = convert(v, lv.type, loc);
   if (!v.ok()) return;
   SourceLoc save = loc_;
   loc_ = loc;
@@ -1380,13 +1383,20 @@ void Lowerer::gen_decl(const Stmt& s) {
     std::string uname = unique_name(base);
     bool varying = d.storage == Storage::Varying ||
                    (d.storage == Storage::Default && varying_needed_.count(uname));
+    // A `uniform` local of a function inlined under a varying condition runs with a partial
+    // mask: it becomes varying in that instance (same values, legal for the VM).
+    Storage declared = d.storage;
+    if (d.storage == Storage::Uniform && !frames_.empty() && frames_.back().entry_varying_depth > 0) {
+      varying = true;
+      declared = Storage::Varying;
+    }
     if (d.output) warning(v.loc, "'output' has no effect on a local variable");
     int sym = add_sym(SymKind::Local, uname, v.type, varying);
     user_locals_.push_back({sym, v.loc, v.name});
     Var var;
     var.sym = sym;
     var.type = v.type;
-    var.declared = d.storage;
+    var.declared = declared;
     var.kind = SymKind::Local;
     var.name = v.name;
     if (v.init) {

@@ -56,7 +56,7 @@ Preprocessor::Preprocessor(SourceManager& sm, DiagEngine& diags, const Options& 
 
 void Preprocessor::push_file(uint32_t file, std::string dir) {
   files_.push_back({file, std::make_unique<Lexer>(sm_.text(file), file, diags_), std::move(dir),
-                    conds_.size()});
+                    conds_.size(), {}});
 }
 
 bool Preprocessor::enter_file(const std::string& path) {
@@ -93,8 +93,18 @@ Preprocessor::Raw Preprocessor::next_raw() {
   }
   while (!files_.empty()) {
     FileInput& f = files_.back();
-    Token t = f.lexer->next();
-    if (t.kind != TokKind::Eof) return {t, true};
+    if (!f.pending.empty()) {
+      Token t = std::move(f.pending.back());
+      f.pending.pop_back();
+      return {t, true};
+    }
+    if (!f.ended) {
+      Token t = f.lexer->next();
+      if (t.kind != TokKind::Eof) return {t, true};
+      f.ended = true;  // report the end once (it ends a directive line), pop on the next read
+      Raw r{t, true, true};
+      return r;
+    }
     while (conds_.size() > f.cond_base) {
       diags_.error(conds_.back().loc, "unterminated conditional directive");
       conds_.pop_back();
@@ -110,8 +120,14 @@ std::vector<Token> Preprocessor::directive_line() {
   std::vector<Token> line;
   for (;;) {
     Raw r = next_raw();
+    if (r.file_end) break;
     if (r.t.kind == TokKind::Eof || r.t.bol || !r.from_file) {
-      push_back(std::move(r));
+      // A token read ahead from a file goes back to that file, so that an #include pushed by
+      // this directive is read before it.
+      if (r.from_file && r.t.kind != TokKind::Eof && !files_.empty())
+        files_.back().pending.push_back(std::move(r.t));
+      else
+        push_back(std::move(r));
       break;
     }
     line.push_back(std::move(r.t));
@@ -127,6 +143,7 @@ Token Preprocessor::next() {
       return eof;
     }
     Raw r = next_raw();
+    if (r.file_end) continue;
     if (r.from_file && r.t.bol && r.t.punct("#")) {
       directive(r.t);
       continue;
@@ -143,6 +160,7 @@ Token Preprocessor::next() {
         }
         if (it->second.function_like) {
           Raw n = next_raw();
+          while (n.file_end) n = next_raw();
           bool paren = n.t.punct("(");
           push_back(std::move(n));
           if (!paren) return t;
@@ -164,6 +182,7 @@ bool Preprocessor::collect_args(const Token& name, const Macro& m,
   args.emplace_back();
   for (;;) {
     Raw r = next_raw();
+    if (r.file_end) continue;
     if (r.t.kind == TokKind::Eof) {
       if (!r.from_file) push_back(r);  // keep a sentinel for its owner
       diags_.error(name.loc, "unterminated invocation of macro '" + name.text + "'");

@@ -43,6 +43,8 @@ class Preprocessor {
     std::unique_ptr<Lexer> lexer;
     std::string dir;
     size_t cond_base;
+    std::vector<Token> pending;  // the token that ended a directive line (read ahead)
+    bool ended = false;          // the lexer reached the end; popped on the next read
   };
   struct Buffer {
     std::vector<Token> toks;
@@ -60,6 +62,7 @@ class Preprocessor {
   struct Raw {
     Token t;
     bool from_file = false;
+    bool file_end = false;  // end of one (included) file: not the end of the input
   };
 
   Raw next_raw();
