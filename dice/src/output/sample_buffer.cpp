@@ -216,10 +216,14 @@ void SampleBuffer::insert(const MicroGrid& grid) {
 void SampleBuffer::insert_triangle(const Triangle& t, const MicroGrid& grid, const int* aov_map) {
   const int spx0 = sample_pixels_.x0, spy0 = sample_pixels_.y0;
   const int pw = sample_pixels_.width();
-  const int px0 = std::max(spx0, int(std::floor(t.bx0)));
-  const int px1 = std::min(sample_pixels_.x1 - 1, int(std::floor(t.bx1)));
-  const int py0 = std::max(spy0, int(std::floor(t.by0)));
-  const int py1 = std::min(sample_pixels_.y1 - 1, int(std::floor(t.by1)));
+  // Clamp in float first: raster bounds can be far beyond int range near the eye.
+  auto to_pixel = [](float v, int lo, int hi) {
+    return int(std::floor(std::clamp(v, float(lo), float(hi))));
+  };
+  const int px0 = to_pixel(t.bx0, spx0, sample_pixels_.x1 - 1);
+  const int px1 = to_pixel(t.bx1, spx0, sample_pixels_.x1 - 1);
+  const int py0 = to_pixel(t.by0, spy0, sample_pixels_.y1 - 1);
+  const int py1 = to_pixel(t.by1, spy0, sample_pixels_.y1 - 1);
   if (px0 > px1 || py0 > py1) return;
   const int spp = xs_ * ys_;
   const float near_clip = options_.near_clip, far_clip = options_.far_clip;

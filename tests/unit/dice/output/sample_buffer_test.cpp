@@ -261,3 +261,14 @@ TEST(DiceOutput, AovsFollowThePickedSurfaceAndAreInterpolated) {
   EXPECT_NEAR(block.aov[1][2][block.index(1, 2)], 1.0f, 1e-6f);
   EXPECT_NEAR(block.aov[2][0][block.index(1, 2)], 0.0f, 1e-6f);
 }
+
+TEST(DiceOutput, HugeMicropolygonsNearTheEyeCoverTheBucket) {
+  // Raster positions far outside int range (a grid right in front of the lens).
+  SampleBuffer sb(box_options(2, 2, true), {});
+  sb.reset({16, 16, 32, 32});
+  OwnedGrid g = OwnedGrid::rect(-3e20f, -2e20f, 4e20f, 5e20f, 1.0f, 2, 2, {1, 1, 1}, {1, 1, 1});
+  sb.insert(g.view());
+  PixelBlock block;
+  sb.resolve(block);
+  for (float a : block.a) ASSERT_FLOAT_EQ(a, 1.0f);
+}
