@@ -3,15 +3,34 @@
 add_library(slander_tables INTERFACE)
 target_include_directories(slander_tables INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
-set(SLANDER_CORE_SOURCES)
-foreach(src diagnostics.cpp types.cpp grid.cpp loader.cpp disasm.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${src})
-    list(APPEND SLANDER_CORE_SOURCES src/${src})
-  endif()
-endforeach()
-if(SLANDER_CORE_SOURCES)
-  add_library(slander ${SLANDER_CORE_SOURCES})
-  target_include_directories(slander PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(slander PUBLIC Imath::Imath PRIVATE buffy_warnings fmt::fmt PkgConfig::OIIO)
+set(SLANDER_LIB_SOURCES)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/sources.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/src/lib/sources.cmake)
+endif()
+
+add_library(slander
+  src/diagnostics.cpp
+  src/types.cpp
+  src/grid.cpp
+  src/builtin_table.cpp
+  src/loader.cpp
+  src/disasm.cpp
+  src/interp.cpp
+  src/kernels_ops.cpp
+  src/kernels_call.cpp
+  src/builtins_math.cpp
+  src/builtins_geom.cpp
+  src/builtins_string.cpp
+  src/builtins_texture.cpp
+  src/lighting.cpp
+  src/engine.cpp
+  src/debug.cpp
+  ${SLANDER_LIB_SOURCES}
+)
+target_include_directories(slander PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(slander PUBLIC Imath::Imath PRIVATE buffy_warnings fmt::fmt PkgConfig::OIIO Threads::Threads)
+list(FIND SLANDER_LIB_SOURCES src/lib/texture_access.cpp _slander_tex)
+if(NOT _slander_tex EQUAL -1)
+  target_compile_definitions(slander PRIVATE SLANDER_HAVE_TEXTURE_ACCESS=1)
 endif()

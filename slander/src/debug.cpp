@@ -1,0 +1,376 @@
+// The debugger's Execution: one shader run on one grid, advanced by steps. It drives the same
+// interpreter as rendering with a DebugHook that decides, before each instruction, whether to
+// pause (step counts, line changes, inlined-call depth, breakpoints with hit counts and
+// conditions, a caller's predicate). Inspection copies symbol values, the running mask and
+// statistics out of the VM state at the stop.
+#include "slander/debug.h"
+
+#include <cmath>
+#include <cstring>
+
+#include "engine.h"
+
+namespace slander {
+
+std::string_view stop_reason_name(StopReason r) {
+  switch (r) {
+    case StopReason::Step: return "step";
+    case StopReason::Breakpoint: return "breakpoint";
+    case StopReason::Predicate: return "predicate";
+    case StopReason::Finished: return "finished";
+    case StopReason::Error: return "error";
+  }
+  return "?";
+}
+
+float SymbolValues::at(int point, int comp, int elem) const {
+  int nc = type.ncomp();
+  std::size_t k = (static_cast<std::size_t>(elem) * nc + comp) * npoints + (npoints > 1 ? point : 0);
+  return k < floats.size() ? floats[k] : 0.0f;
+}
+
+std::optional<BreakCondition> parse_break_condition(std::string_view text) {
+  static const std::pair<std::string_view, BreakCondition::Cmp> ops[] = {
+      {"<=", BreakCondition::Cmp::Le}, {">=", BreakCondition::Cmp::Ge}, {"==", BreakCondition::Cmp::Eq},
+      {"!=", BreakCondition::Cmp::Ne}, {"<", BreakCondition::Cmp::Lt},  {">", BreakCondition::Cmp::Gt}};
+  for (auto& [tok, cmp] : ops) {
+    std::size_t p = text.find(tok);
+    if (p == std::string_view::npos) continue;
+    auto trim = [](std::string_view s) {
+      while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+      while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+      return s;
+    };
+    std::string_view lhs = trim(text.substr(0, p)), rhs = trim(text.substr(p + tok.size()));
+    if (lhs.empty() || rhs.empty()) return std::nullopt;
+    std::string num(rhs);
+    char* end = nullptr;
+    float v = std::strtof(num.c_str(), &end);
+    if (end != num.c_str() + num.size()) return std::nullopt;
+    BreakCondition c;
+    c.symbol = std::string(lhs);
+    c.cmp = cmp;
+    c.value = v;
+    return c;
+  }
+  return std::nullopt;
+}
+
+struct Execution::State : detail::DebugHook {
+  Execution* owner = nullptr;
+  detail::Exec x;
+  detail::EngineCtx ctx;
+  std::vector<std::vector<float>> saved;  // grid globals at construction
+  bool prepared = false;
+  // hook state
+  int mode = 0;
+  const std::function<bool(const Execution&)>* pred = nullptr;
+  int steps = 0;
+  int start_line = 0, start_file = -1, start_depth = 0;
+  int target_line = 0;
+  std::string target_file;
+  int prev_pc = -1;
+  bool first = true;
+  StopReason reason = StopReason::Step;
+
+  bool line_event(int pc) const {
+    if (prev_pc < 0) return true;
+    CodeLocation a = x.prog->location(pc), b = x.prog->location(prev_pc);
+    return a.line != b.line || a.file != b.file || pc != prev_pc + 1;
+  }
+
+  bool before(detail::Exec& ex) override {
+    int pc = ex.pc;
+    bool skip_checks = first;
+    first = false;
+    bool ev = line_event(pc);
+    CodeLocation loc = ex.prog->location(pc);
+    bool stop = false;
+    if (!skip_checks) {
+      switch (mode) {
+        case 0: stop = true; break;  // one instruction
+        case 1: case 2: {            // line into / over
+          bool depth_ok = mode == 1 || detail::exec_fn_depth(ex) <= start_depth;
+          stop = ev && depth_ok && (loc.line != start_line || loc.file != start_file || pc <= prev_pc);
+          break;
+        }
+        case 3: stop = detail::exec_fn_depth(ex) < start_depth; break;  // out
+        case 5: {
+          if (ev && loc.line == target_line && loc.file >= 0) {
+            const std::string& f = ex.prog->files()[loc.file];
+            std::vector<int> pcs = ex.prog->pcs_for_line(target_file, target_line);
+            (void)f;
+            stop = !pcs.empty() && std::find(pcs.begin(), pcs.end(), pc) != pcs.end();
+            if (!stop && !pcs.empty()) {
+              CodeLocation want = ex.prog->location(pcs[0]);
+              stop = want.file == loc.file;
+            }
+          }
+          break;
+        }
+        case 6: stop = pred && (*pred)(*owner); break;
+        default: break;
+      }
+      if (stop) reason = mode == 6 ? StopReason::Predicate : StopReason::Step;
+    }
+    // breakpoints count every arrival at their line (also the first instruction of a call)
+    if (!stop && ev && loc.file >= 0) {
+      for (auto& bp : owner->breakpoints_) {
+        if (!bp.enabled || bp.line != loc.line) continue;
+        std::vector<int> pcs = ex.prog->pcs_for_line(bp.file, bp.line);
+        bool at = false;
+        for (int p : pcs)
+          if (ex.prog->location(p).file == loc.file) at = true;
+        if (!at) continue;
+        if (skip_checks && mode != 7) continue;  // resuming from this very stop
+        if (bp.condition && !condition_holds(*bp.condition)) continue;
+        ++bp.hits;
+        if (bp.hit_target == 0 || bp.hits == bp.hit_target) {
+          stop = true;
+          reason = StopReason::Breakpoint;
+        }
+      }
+    }
+    if (stop) return true;
+    prev_pc = pc;
+    return false;
+  }
+
+  bool condition_holds(const BreakCondition& c) const {
+    std::string name = c.symbol;
+    int comp = 0;
+    std::size_t br = name.find('[');
+    std::size_t dot = name.find('.');
+    if (br != std::string::npos && name.back() == ']') {
+      comp = std::atoi(name.substr(br + 1).c_str());
+      name = name.substr(0, br);
+    } else if (dot != std::string::npos && dot + 2 == name.size()) {
+      char k = name[dot + 1];
+      comp = k == 'x' || k == 'r' ? 0 : k == 'y' || k == 'g' ? 1 : 2;
+      name = name.substr(0, dot);
+    }
+    int s = x.prog->find_symbol(name);
+    if (s < 0) return false;
+    const Symbol& sy = x.prog->symbols()[s];
+    if (sy.type.base == BaseType::String || comp < 0 || comp >= sy.type.ncomp() * sy.type.elements()) return false;
+    const float* p = x.data[s] + comp * x.cstep[s];
+    int cnt = sy.varying ? x.n : 1;
+    bool any = false, all = true;
+    for (int i = 0; i < cnt; ++i) {
+      if (cnt > 1 && !x.active(i)) continue;
+      float v = p[i];
+      bool h = false;
+      switch (c.cmp) {
+        case BreakCondition::Cmp::Lt: h = v < c.value; break;
+        case BreakCondition::Cmp::Le: h = v <= c.value; break;
+        case BreakCondition::Cmp::Gt: h = v > c.value; break;
+        case BreakCondition::Cmp::Ge: h = v >= c.value; break;
+        case BreakCondition::Cmp::Eq: h = v == c.value; break;
+        case BreakCondition::Cmp::Ne: h = v != c.value; break;
+      }
+      any |= h;
+      all &= h;
+    }
+    return c.all_points ? all && cnt > 0 : any;
+  }
+};
+
+Execution::Execution(ShadingEngine& engine, ShadingGrid& grid, const ShaderInstance& shader,
+                     const ShaderGroup* group)
+    : engine_(engine), grid_(grid), shader_(shader), group_(group), state_(std::make_unique<State>()) {
+  state_->owner = this;
+  for (int g = 0; g < kGlobalCount; ++g) {
+    Global gl = static_cast<Global>(g);
+    int nc = TypeSpec{global_type(gl), 0}.ncomp();
+    int n = global_varying(gl) ? grid.npoints() : 1;
+    std::vector<float> v;
+    for (int c = 0; c < nc; ++c) v.insert(v.end(), grid.comp(gl, c), grid.comp(gl, c) + n);
+    state_->saved.push_back(std::move(v));
+  }
+  state_->x.budget = engine.instruction_budget();
+  reset();
+}
+
+Execution::~Execution() = default;
+
+void Execution::reset() {
+  State& s = *state_;
+  for (int g = 0; g < kGlobalCount; ++g) {
+    Global gl = static_cast<Global>(g);
+    int nc = TypeSpec{global_type(gl), 0}.ncomp();
+    int n = global_varying(gl) ? grid_.npoints() : 1;
+    for (int c = 0; c < nc; ++c) std::memcpy(grid_.comp(gl, c), s.saved[g].data() + c * n, sizeof(float) * n);
+  }
+  auto& im = engine_.impl();
+  if (group_) {
+    im.lights.resize(group_->lights.size());
+    for (std::size_t i = 0; i < group_->lights.size(); ++i) {
+      im.lights[i].light = group_->lights[i];
+      im.lights[i].valid = false;
+    }
+  } else {
+    im.lights.clear();
+  }
+  if (shader_.program && shader_.program->type() == ShaderType::Surface) {
+    grid_.fill(Global::Ci, 0.0f, 0.0f, 0.0f);
+    grid_.fill(Global::Oi, 1.0f, 1.0f, 1.0f);
+  }
+  std::uint64_t budget = s.x.budget;
+  detail::init_ctx(s.ctx, engine_, grid_, shader_, group_);
+  s.prepared = shader_.program && detail::prepare_exec(s.x, s.ctx, grid_, shader_, budget);
+  if (!s.prepared && shader_.program) s.x.failed = true;
+  s.prev_pc = -1;
+  s.first = true;
+}
+
+StopReason Execution::advance(int mode, const std::function<bool(const Execution&)>* pred) {
+  State& s = *state_;
+  if (!s.prepared || s.x.failed) return StopReason::Error;
+  if (s.x.done) return StopReason::Finished;
+  s.mode = mode;
+  s.pred = pred;
+  s.first = true;
+  CodeLocation loc = s.x.prog->location(s.x.pc);
+  s.start_line = loc.line;
+  s.start_file = loc.file;
+  s.start_depth = detail::exec_fn_depth(s.x);
+  detail::RunResult r = detail::exec_run(s.x, &s);
+  if (r == detail::RunResult::Error) return StopReason::Error;
+  if (r == detail::RunResult::Done) return StopReason::Finished;
+  return s.reason;
+}
+
+StopReason Execution::step_instruction() { return advance(0, nullptr); }
+StopReason Execution::step_line() { return advance(1, nullptr); }
+StopReason Execution::step_over() { return advance(2, nullptr); }
+StopReason Execution::step_out() { return advance(3, nullptr); }
+StopReason Execution::run() { return advance(4, nullptr); }
+StopReason Execution::run_to_line(std::string_view file, int line) {
+  state_->target_file = std::string(file);
+  state_->target_line = line;
+  return advance(5, nullptr);
+}
+StopReason Execution::run_until(const std::function<bool(const Execution&)>& pred) { return advance(6, &pred); }
+
+int Execution::add_breakpoint(std::string file, int line, int hit_target, std::optional<BreakCondition> condition) {
+  Breakpoint bp;
+  bp.id = next_bp_id_++;
+  bp.file = std::move(file);
+  bp.line = line;
+  bp.hit_target = hit_target;
+  bp.condition = std::move(condition);
+  breakpoints_.push_back(std::move(bp));
+  return breakpoints_.back().id;
+}
+bool Execution::remove_breakpoint(int id) {
+  for (auto it = breakpoints_.begin(); it != breakpoints_.end(); ++it)
+    if (it->id == id) {
+      breakpoints_.erase(it);
+      return true;
+    }
+  return false;
+}
+void Execution::clear_breakpoints() { breakpoints_.clear(); }
+
+bool Execution::finished() const { return state_->x.done; }
+bool Execution::failed() const { return state_->x.failed; }
+int Execution::pc() const { return state_->x.pc; }
+CodeLocation Execution::location() const { return state_->x.prog ? state_->x.prog->location(state_->x.pc) : CodeLocation{}; }
+std::string Execution::location_text() const { return state_->x.prog ? state_->x.prog->location_text(state_->x.pc) : ""; }
+
+std::vector<StackFrame> Execution::call_stack() const {
+  const detail::Exec& x = state_->x;
+  std::vector<StackFrame> out;
+  if (!x.prog) return out;
+  // innermost first: the current location, then each inlined call site outwards
+  std::vector<const detail::Frame*> fns;
+  for (const auto& f : x.frames)
+    if (f.kind == detail::FrameKind::Func) fns.push_back(&f);
+  int pc = x.pc;
+  for (int k = static_cast<int>(fns.size()) - 1; k >= 0; --k) {
+    StackFrame sf;
+    sf.function = x.prog->code()[fns[k]->op_pc].str;
+    sf.pc = pc;
+    sf.location = x.prog->location(pc);
+    out.push_back(sf);
+    pc = fns[k]->op_pc;
+  }
+  StackFrame top;
+  top.function = "";
+  top.pc = pc;
+  top.location = x.prog->location(pc);
+  out.push_back(top);
+  return out;
+}
+
+int Execution::npoints() const { return grid_.npoints(); }
+std::span<const std::uint8_t> Execution::mask() const {
+  const detail::Exec& x = state_->x;
+  if (x.done || !x.mask) return {x.full_mask.data(), static_cast<std::size_t>(x.n)};
+  return {x.mask, static_cast<std::size_t>(x.n)};
+}
+int Execution::active_count() const {
+  int c = 0;
+  for (auto m : mask()) c += m;
+  return c;
+}
+
+std::optional<SymbolValues> Execution::values(std::string_view name) const {
+  const detail::Exec& x = state_->x;
+  if (!x.prog) return std::nullopt;
+  int s = x.prog->find_symbol(name);
+  if (s < 0) return std::nullopt;
+  const Symbol& sy = x.prog->symbols()[s];
+  SymbolValues v;
+  v.name = sy.name;
+  v.type = sy.type;
+  v.varying = sy.varying;
+  v.npoints = sy.varying ? x.n : 1;
+  if (sy.type.base == BaseType::String) {
+    v.strings = x.str[s];
+    return v;
+  }
+  int comps = sy.type.ncomp() * sy.type.elements();
+  for (int c = 0; c < comps; ++c) {
+    const float* p = x.data[s] + c * x.cstep[s];
+    v.floats.insert(v.floats.end(), p, p + v.npoints);
+  }
+  return v;
+}
+
+std::optional<VarStats> Execution::stats(std::string_view name, int component) const {
+  auto v = values(name);
+  if (!v || v->type.base == BaseType::String) return std::nullopt;
+  auto m = mask();
+  int comps = v->type.ncomp() * v->type.elements();
+  VarStats st;
+  double sum = 0, sum2 = 0;
+  bool firstv = true;
+  for (int c = 0; c < comps; ++c) {
+    if (component >= 0 && c != component) continue;
+    for (int i = 0; i < v->npoints; ++i) {
+      if (v->npoints > 1 && !m[i]) continue;
+      float f = v->floats[static_cast<std::size_t>(c) * v->npoints + i];
+      if (std::isnan(f)) { ++st.nan; continue; }
+      if (std::isinf(f)) { ++st.inf; continue; }
+      if (firstv) { st.min = st.max = f; firstv = false; }
+      st.min = std::min<double>(st.min, f);
+      st.max = std::max<double>(st.max, f);
+      sum += f;
+      sum2 += static_cast<double>(f) * f;
+      ++st.count;
+    }
+  }
+  if (st.count > 0) {
+    st.mean = sum / st.count;
+    st.stddev = std::sqrt(std::max(0.0, sum2 / st.count - st.mean * st.mean));
+  }
+  return st;
+}
+
+std::uint64_t Execution::executed() const { return state_->x.executed; }
+void Execution::set_instruction_budget(std::uint64_t n) { state_->x.budget = n; }
+const std::vector<Diagnostic>& Execution::errors() const { return state_->x.errors; }
+const Program& Execution::program() const { return *shader_.program; }
+
+}  // namespace slander

@@ -1,0 +1,409 @@
+// ShadingEngine: runs shader instances over grids. For each run: bind the program's symbols to
+// storage (globals alias the grid's arrays), bind parameters (primitive variable > RIB value >
+// init block > constant default), run main with every point active, then collect faults.
+// Lights run lazily on the surface's grid (light_result) and are cached per light per grid.
+#include "engine.h"
+
+#include <cstring>
+
+#include "lib/color_spaces.h"
+#ifdef SLANDER_HAVE_TEXTURE_ACCESS
+#include "lib/texture_access.h"
+#endif
+
+namespace slander {
+
+// ---- small public types ----
+ParamValue ParamValue::of_float(std::string name, float f) {
+  ParamValue v;
+  v.name = std::move(name);
+  v.type = {BaseType::Float, 0};
+  v.floats = {f};
+  return v;
+}
+ParamValue ParamValue::of_triple(std::string name, BaseType base, float x, float y, float z) {
+  ParamValue v;
+  v.name = std::move(name);
+  v.type = {base, 0};
+  v.floats = {x, y, z};
+  return v;
+}
+ParamValue ParamValue::of_string(std::string name, std::string s) {
+  ParamValue v;
+  v.name = std::move(name);
+  v.type = {BaseType::String, 0};
+  v.strings = {std::move(s)};
+  return v;
+}
+
+ShaderInstance::ShaderInstance(std::shared_ptr<const Program> p) : program(std::move(p)) {}
+void ShaderInstance::set_param(ParamValue v) {
+  for (auto& p : params)
+    if (p.name == v.name) {
+      p = std::move(v);
+      return;
+    }
+  params.push_back(std::move(v));
+}
+const ParamValue* ShaderInstance::find_param(std::string_view name) const {
+  for (const auto& p : params)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+void RendererServices::trace(const RayBatch& r, float* red, float* g, float* b) {
+  for (int i = 0; i < r.n; ++i)
+    if (!r.mask || r.mask[i]) red[i] = g[i] = b[i] = 0.0f;
+}
+void RendererServices::transmission(const RayBatch& r, float* red, float* g, float* b) {
+  for (int i = 0; i < r.n; ++i)
+    if (!r.mask || r.mask[i]) red[i] = g[i] = b[i] = 1.0f;
+}
+void RendererServices::occlusion(const RayBatch& r, float, float* out) {
+  for (int i = 0; i < r.n; ++i)
+    if (!r.mask || r.mask[i]) out[i] = 0.0f;
+}
+
+Textures::Textures(DiagnosticSink* sink) {
+#ifdef SLANDER_HAVE_TEXTURE_ACCESS
+  access_ = std::make_unique<lib::TextureAccess>([sink](std::string_view m) {
+    if (!sink) return;
+    Diagnostic d;
+    d.severity = Severity::Warning;
+    d.message = std::string(m);
+    sink->report(d);
+  });
+#else
+  (void)sink;
+#endif
+}
+Textures::~Textures() = default;
+void Textures::set_search_path(std::string_view path) {
+#ifdef SLANDER_HAVE_TEXTURE_ACCESS
+  access_->set_search_path(path);
+#else
+  (void)path;
+#endif
+}
+lib::TextureAccess& Textures::access() { return *access_; }
+
+namespace detail {
+
+void report_once(Exec& x, const std::string& message) {
+  if (!x.ctx) return;
+  for (const auto& m : x.ctx->reported)
+    if (m == message) return;
+  x.ctx->reported.push_back(message);
+  if (!x.ctx->sink) return;
+  Diagnostic d;
+  d.severity = Severity::Warning;
+  d.message = message;
+  if (x.prog) {
+    CodeLocation loc = x.prog->location(x.pc);
+    if (loc.file >= 0) d.loc.file = x.prog->files()[loc.file];
+    d.loc.line = loc.line;
+    d.loc.col = loc.col;
+  }
+  x.ctx->sink->report(d);
+}
+
+bool space_to_current(Exec& x, std::string_view space, Imath::M44f& m) {
+  m.makeIdentity();
+  if (space == "current") return true;
+  EngineCtx* c = x.ctx;
+  if (space == "shader" && c && c->inst) {
+    m = c->inst->shader_to_current;
+    return true;
+  }
+  if (space == "object" && c && c->grid) {
+    m = c->grid->object_to_current;
+    return true;
+  }
+  if (c && c->services && c->services->space_to_current(space, m)) return true;
+  if (space == "camera") return true;  // current is camera space
+  report_once(x, "unknown coordinate system '" + std::string(space) + "' (using current)");
+  m.makeIdentity();
+  return false;
+}
+
+void init_ctx(EngineCtx& ctx, ShadingEngine& e, ShadingGrid& grid, const ShaderInstance& inst,
+              const ShaderGroup* group) {
+  ctx.engine = &e;
+  ctx.grid = &grid;
+  ctx.inst = &inst;
+  ctx.group = group;
+  ctx.services = e.services();
+  ctx.sink = &e.sink();
+  ctx.lights = &e.impl().lights;
+  ctx.current_light = -1;
+  ctx.is_light = false;
+  ctx.light_out = nullptr;
+  for (int k = 0; k < 5; ++k) {
+    ctx.finished[k] = e.impl().finished_grid[k] == &grid ? e.impl().finished[k] : nullptr;
+  }
+}
+
+namespace {
+
+bool type_fits(const TypeSpec& param, const TypeSpec& value) {
+  if (param.elements() != value.elements()) return false;
+  if (param.is_triple() && value.is_triple()) return true;
+  return param.base == value.base;
+}
+
+// Copies floats given per element/component (uniform) into a symbol's storage, broadcast.
+void store_uniform(Exec& x, int s, const std::vector<float>& f, const std::vector<std::string>& str) {
+  const Symbol& sy = x.sym(s);
+  int cnt = sy.varying ? x.n : 1;
+  if (sy.type.base == BaseType::String) {
+    for (int e = 0; e < sy.type.elements() && e < static_cast<int>(str.size()); ++e)
+      for (int i = 0; i < cnt; ++i) x.str[s][e * cnt + i] = str[e];
+    return;
+  }
+  int comps = sy.type.ncomp() * sy.type.elements();
+  for (int c = 0; c < comps && c < static_cast<int>(f.size()); ++c) {
+    float* p = x.d(s) + c * x.cs(s);
+    for (int i = 0; i < cnt; ++i) p[i] = f[c];
+  }
+}
+
+}  // namespace
+
+bool prepare_exec(Exec& x, EngineCtx& ctx, ShadingGrid& grid, const ShaderInstance& inst,
+                  std::uint64_t budget) {
+  const Program& prog = *inst.program;
+  exec_bind_storage(x, prog, grid.npoints(), grid.stride(), grid.nu(), grid.nv());
+  x.ctx = &ctx;
+  x.budget = budget;
+  const auto& syms = prog.symbols();
+  for (std::size_t s = 0; s < syms.size(); ++s) {
+    if (syms[s].kind != SymKind::Global) continue;
+    Global g = static_cast<Global>(syms[s].global);
+    if (ctx.light_out) {
+      LightResult& lr = *ctx.light_out;
+      float* base = nullptr;
+      if (g == Global::L) base = lr.L(0);
+      else if (g == Global::Cl) base = lr.Cl(0);
+      else if (g == Global::Ol) base = lr.Ol(0);
+      else if (g == Global::Ps) base = lr.L(0) + 9 * lr.stride;
+      else if (g == Global::P) base = lr.L(0) + 12 * lr.stride;
+      if (base) {
+        x.data[s] = base;
+        continue;
+      }
+    }
+    x.data[s] = grid.comp(g, 0);
+  }
+  // parameters in declaration order
+  for (int s : prog.parameters()) {
+    const Symbol& sy = syms[s];
+    const PrimVar* pv = ctx.light_out ? nullptr : grid.find_primvar(sy.name);
+    if (pv && type_fits(sy.type, pv->type) && (sy.varying || !pv->varying)) {
+      int comps = sy.type.ncomp() * sy.type.elements();
+      if (sy.type.base == BaseType::String) {
+        store_uniform(x, s, {}, pv->strings);
+      } else if (!pv->varying) {
+        store_uniform(x, s, pv->data, {});
+      } else if (static_cast<int>(pv->data.size()) >= comps * x.n) {
+        for (int c = 0; c < comps; ++c)
+          std::memcpy(x.d(s) + c * x.cs(s), pv->data.data() + static_cast<std::size_t>(c) * x.n, sizeof(float) * x.n);
+      }
+      continue;
+    }
+    if (const ParamValue* v = inst.find_param(sy.name)) {
+      if (type_fits(sy.type, v->type) || (sy.type.base == v->type.base && !sy.type.is_array())) {
+        store_uniform(x, s, v->floats, v->strings);
+        continue;
+      }
+      report_once(x, "parameter '" + sy.name + "' of shader '" + prog.name() + "' is " + type_name(sy.type) + ", the value given is " + type_name(v->type) + " (ignored)");
+    }
+    if (sy.init_begin >= 0 && sy.init_end > sy.init_begin) {
+      exec_start(x, sy.init_begin, sy.init_end);
+      if (exec_run(x, nullptr) != RunResult::Done) return false;
+    }
+  }
+  exec_start(x, prog.main_begin(), prog.main_end());
+  return true;
+}
+
+void collect_faults(const Exec& x, std::vector<FaultCount>& out) {
+  for (std::size_t s = 0; s < x.faults.size(); ++s) {
+    const SymFaults& f = x.faults[s];
+    if (!f.nan && !f.inf && !f.div_zero && !f.domain) continue;
+    FaultCount fc;
+    fc.symbol = x.prog->symbols()[s].name;
+    fc.nan = f.nan;
+    fc.inf = f.inf;
+    fc.div_zero = f.div_zero;
+    fc.domain = f.domain;
+    out.push_back(fc);
+  }
+}
+
+void report_errors(const Exec& x, DiagnosticSink& sink) {
+  for (const auto& e : x.errors) sink.report(e);
+}
+
+// Runs light li of the group on x's grid for the given positions, or returns the cached result.
+LightResult* light_result(Exec& x, int li, const float* px, const float* py, const float* pz, int pv) {
+  if (!x.ctx || !x.ctx->lights || li < 0 || li >= static_cast<int>(x.ctx->lights->size())) return nullptr;
+  LightResult& lr = (*x.ctx->lights)[li];
+  int n = x.n;
+  const float* pp[3] = {px, py, pz};
+  if (lr.valid && static_cast<int>(lr.pos.size()) == 3 * n) {
+    bool same = true;
+    for (int c = 0; c < 3 && same; ++c)
+      for (int i = 0; i < n; ++i)
+        if (lr.pos[c * n + i] != pp[c][pv ? i : 0]) {
+          same = false;
+          break;
+        }
+    if (same) return &lr;
+  }
+  if (!lr.light || !lr.light->program) return nullptr;
+  ShadingGrid& grid = *x.ctx->grid;
+  if (lr.stride != x.stride || !lr.buf) {
+    lr.stride = x.stride;
+    lr.buf = make_aligned_floats(static_cast<std::size_t>(15) * x.stride);
+  }
+  lr.pos.resize(3 * n);
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < n; ++i) {
+      float v = pp[c][pv ? i : 0];
+      lr.pos[c * n + i] = v;
+      lr.L(0)[(9 + c) * lr.stride + i] = v;  // Ps
+    }
+  const Imath::M44f& s2c = lr.light->shader_to_current;
+  for (int c = 0; c < 3; ++c) {
+    std::fill(lr.L(c), lr.L(c) + lr.stride, 0.0f);
+    std::fill(lr.Cl(c), lr.Cl(c) + lr.stride, 0.0f);
+    std::fill(lr.Ol(c), lr.Ol(c) + lr.stride, 1.0f);
+    std::fill(lr.L(0) + (12 + c) * lr.stride, lr.L(0) + (13 + c) * lr.stride, s2c[3][c]);  // P: light origin
+  }
+  if (!lr.exec) lr.exec = std::make_unique<Exec>();
+  if (!lr.ctx) lr.ctx = std::make_shared<EngineCtx>();
+  EngineCtx& lc = *lr.ctx;
+  init_ctx(lc, *x.ctx->engine, grid, *lr.light, x.ctx->group);
+  lc.lights = nullptr;
+  lc.is_light = true;
+  lc.light_out = &lr;
+  Exec& le = *lr.exec;
+  bool ok = prepare_exec(le, lc, grid, *lr.light, x.budget) && exec_run(le, nullptr) == RunResult::Done;
+  if (!ok && x.ctx->sink) report_errors(le, *x.ctx->sink);
+  lr.ambient = true;
+  for (const auto& in : lr.light->program->code())
+    if (op_flags(in.op) & OPF_LIGHT) lr.ambient = false;
+  lr.lit.assign(x.stride, 0);
+  if (lr.ambient) std::fill(lr.lit.begin(), lr.lit.begin() + n, 1);
+  else std::copy(le.lit.begin(), le.lit.begin() + n, lr.lit.begin());
+  lr.valid = true;
+  return &lr;
+}
+
+}  // namespace detail
+
+// ---- ShadingEngine ----
+ShadingEngine::ShadingEngine(RendererServices* services, DiagnosticSink* sink)
+    : services_(services), impl_(std::make_unique<Impl>()) {
+  static NullSink null_sink;
+  sink_ = sink ? sink : &null_sink;
+}
+ShadingEngine::~ShadingEngine() = default;
+
+namespace {
+
+bool run_stage(ShadingEngine& e, ShadingEngine::Impl& im, ShadingGrid& grid, const ShaderInstance* inst,
+               const ShaderGroup* group, std::vector<FaultCount>& faults, std::uint64_t budget) {
+  if (!inst || !inst->program) return true;
+  int t = static_cast<int>(inst->program->type());
+  if (!im.stage[t]) im.stage[t] = std::make_unique<detail::Exec>();
+  if (!im.stage_ctx[t]) im.stage_ctx[t] = std::make_shared<detail::EngineCtx>();
+  detail::Exec& x = *im.stage[t];
+  detail::EngineCtx& ctx = *im.stage_ctx[t];
+  detail::init_ctx(ctx, e, grid, *inst, group);
+  bool ok = detail::prepare_exec(x, ctx, grid, *inst, budget) &&
+            detail::exec_run(x, nullptr) == detail::RunResult::Done;
+  detail::collect_faults(x, faults);
+  if (!ok) detail::report_errors(x, e.sink());
+  im.finished[t] = &x;
+  im.finished_grid[t] = &grid;
+  return ok;
+}
+
+void reset_lights(ShadingEngine::Impl& im, const ShaderGroup& group) {
+  im.lights.resize(group.lights.size());
+  for (std::size_t i = 0; i < group.lights.size(); ++i) {
+    im.lights[i].light = group.lights[i];
+    im.lights[i].valid = false;
+  }
+}
+
+}  // namespace
+
+bool ShadingEngine::run_displacement(ShadingGrid& grid, const ShaderGroup& group) {
+  faults_.clear();
+  for (int k = 0; k < 5; ++k) impl_->finished_grid[k] = nullptr;
+  return run_stage(*this, *impl_, grid, group.displacement, &group, faults_, budget_);
+}
+
+bool ShadingEngine::run_surface(ShadingGrid& grid, const ShaderGroup& group) {
+  faults_.clear();
+  reset_lights(*impl_, group);
+  int st = static_cast<int>(ShaderType::Surface), vt = static_cast<int>(ShaderType::Volume);
+  impl_->finished_grid[st] = impl_->finished_grid[vt] = nullptr;
+  grid.fill(Global::Ci, 0.0f, 0.0f, 0.0f);
+  grid.fill(Global::Oi, 1.0f, 1.0f, 1.0f);
+  return run_stage(*this, *impl_, grid, group.surface, &group, faults_, budget_);
+}
+
+bool ShadingEngine::run_atmosphere(ShadingGrid& grid, const ShaderGroup& group) {
+  faults_.clear();
+  return run_stage(*this, *impl_, grid, group.atmosphere, &group, faults_, budget_);
+}
+
+bool ShadingEngine::shade(ShadingGrid& grid, const ShaderGroup& group) {
+  std::vector<FaultCount> all;
+  bool ok = run_displacement(grid, group);
+  all = faults_;
+  ok = run_surface(grid, group) && ok;
+  all.insert(all.end(), faults_.begin(), faults_.end());
+  ok = run_atmosphere(grid, group) && ok;
+  all.insert(all.end(), faults_.begin(), faults_.end());
+  faults_ = std::move(all);
+  return ok;
+}
+
+bool ShadingEngine::run_imager(ShadingGrid& grid, const ShaderInstance& imager) {
+  faults_.clear();
+  return run_stage(*this, *impl_, grid, &imager, nullptr, faults_, budget_);
+}
+
+bool ShadingEngine::run_light(ShadingGrid& grid, const ShaderInstance& light) {
+  faults_.clear();
+  ShaderGroup g;
+  g.lights = {&light};
+  reset_lights(*impl_, g);
+  detail::Exec x;
+  detail::EngineCtx ctx;
+  ShaderInstance dummy(light.program);
+  detail::init_ctx(ctx, *this, grid, dummy, &g);
+  x.ctx = &ctx;
+  x.n = grid.npoints();
+  x.stride = grid.stride();
+  x.budget = budget_;
+  detail::LightResult* lr = detail::light_result(x, 0, grid.comp(Global::P, 0), grid.comp(Global::P, 1),
+                                                 grid.comp(Global::P, 2), 1);
+  if (!lr) return false;
+  for (int c = 0; c < 3; ++c) {
+    float* L = grid.comp(Global::L, c);
+    for (int i = 0; i < grid.npoints(); ++i) L[i] = -lr->L(c)[i];
+    std::memcpy(grid.comp(Global::Cl, c), lr->Cl(c), sizeof(float) * grid.npoints());
+    std::memcpy(grid.comp(Global::Ol, c), lr->Ol(c), sizeof(float) * grid.npoints());
+  }
+  if (lr->exec) detail::collect_faults(*lr->exec, faults_);
+  bool ok = !lr->exec || !lr->exec->failed;
+  impl_->lights.clear();
+  return ok;
+}
+
+}  // namespace slander

@@ -1,0 +1,64 @@
+// What a running shader knows about its surroundings: the grid, the shader instance, the group
+// (lights and message-passing partners), the renderer's services, and the engine's light cache.
+// Built-ins that need the renderer (spaces, lights, textures, rays, messages) go through here.
+#pragma once
+
+#include <Imath/ImathMatrix.h>
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "exec.h"
+
+namespace slander::detail {
+
+// One light's results on one grid (the light shader ran with Ps = the illuminance position).
+struct EngineCtx;
+
+struct LightResult {
+  const ShaderInstance* light = nullptr;
+  std::shared_ptr<EngineCtx> ctx;  // the light run's context
+  bool valid = false;
+  bool ambient = false;  // no illuminate/solar: contributes to ambient() only
+  std::vector<float> pos;  // the positions it was computed for (3 * n), for cache checks
+  AlignedFloats buf;       // L (light -> surface), Cl, Ol, Ps, P: 15 arrays of stride floats
+  int stride = 0;
+  std::vector<std::uint8_t> lit;
+  std::unique_ptr<Exec> exec;  // the finished light run (for lightsource())
+  float* L(int c) { return buf.get() + c * stride; }
+  float* Cl(int c) { return buf.get() + (3 + c) * stride; }
+  float* Ol(int c) { return buf.get() + (6 + c) * stride; }
+};
+
+struct EngineCtx {
+  ShadingEngine* engine = nullptr;
+  ShadingGrid* grid = nullptr;
+  const ShaderInstance* inst = nullptr;
+  const ShaderGroup* group = nullptr;
+  RendererServices* services = nullptr;
+  DiagnosticSink* sink = nullptr;
+  // Lights of the group (cache shared by every illuminance/diffuse/... of this surface run).
+  std::vector<LightResult>* lights = nullptr;
+  // The light whose illuminance body is running (lightsource()), or -1.
+  int current_light = -1;
+  // Finished runs of this grid's other shaders, for surface()/displacement()/atmosphere().
+  const Exec* finished[5] = {nullptr, nullptr, nullptr, nullptr, nullptr};  // by ShaderType
+  // For a light run: the light-private arrays P/L/Cl/Ol and the illuminated points.
+  bool is_light = false;
+  LightResult* light_out = nullptr;  // a light run writes its L/Cl/Ol here
+  std::vector<std::string> reported;  // faults reported once per message
+};
+
+// "space" -> matrix mapping its points to current. false (and a one-time report) if unknown.
+bool space_to_current(Exec& x, std::string_view space, Imath::M44f& m);
+// Reports a runtime warning once per distinct text (texture missing, unknown space ...).
+void report_once(Exec& x, const std::string& message);
+
+// Lights (lighting.cpp): the cached result of light `li` for positions P (SoA pointers with
+// component step), running it if needed.
+LightResult* light_result(Exec& x, int li, const float* px, const float* py, const float* pz, int pstep_v);
+int light_count(const Exec& x);
+
+}  // namespace slander::detail
