@@ -28,10 +28,14 @@ struct MapPoint {
 };
 MapPoint project(const DepthMap& map, const Imath::V3f& world);
 
-// Fraction of `samples` stratified, jittered samples over the footprint (centre (s,t), edge
-// vectors (ds1,dt1) and (ds2,dt2) spanning the parallelogram) whose stored depth is nearer than
-// depth - bias. Samples outside the map count as lit. jitter_seed makes it deterministic.
+// Filter weights over the footprint (a, b ∈ [-½, ½] along its two edges).
+enum class PcfFilter : std::uint8_t { Box, Triangle, Gaussian, CatmullRom };
+
+// Weighted fraction of `samples` stratified, jittered samples over the footprint (centre (s,t),
+// edge vectors (ds1,dt1) and (ds2,dt2) spanning the parallelogram) whose stored depth is nearer
+// than depth - bias. Samples outside the map count as lit. jitter_seed makes it deterministic.
 float pcf(const DepthMap& map, float s, float t, float ds1, float dt1, float ds2, float dt2,
-          float depth, float bias, int samples, std::uint32_t jitter_seed);
+          float depth, float bias, int samples, std::uint32_t jitter_seed,
+          PcfFilter filter = PcfFilter::Box);
 
 }  // namespace slander::lib::detail

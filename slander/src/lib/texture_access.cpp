@@ -156,6 +156,15 @@ namespace {
 
 float blur_at(const FloatArg& a, int i) { return a.data ? a[i] : 0.0f; }
 
+detail::PcfFilter pcf_filter(TextureFilter f) {
+  switch (f) {
+    case TextureFilter::Triangle: return detail::PcfFilter::Triangle;
+    case TextureFilter::Gaussian: return detail::PcfFilter::Gaussian;
+    case TextureFilter::CatmullRom: return detail::PcfFilter::CatmullRom;
+    default: return detail::PcfFilter::Box;
+  }
+}
+
 void zero_outputs(float* const* out, int nchannels, int n, Mask mask) {
   for (int c = 0; c < nchannels; ++c)
     for (int i = 0; i < n; ++i)
@@ -422,7 +431,7 @@ bool TextureAccess::shadow(std::string_view name, const TextureOptions& opt, con
     ds1 += sb;
     dt2 += tb;
     out[i] = detail::pcf(*map, c.s, c.t, ds1, dt1, ds2, dt2, c.depth, blur_at(opt.bias, i), samples,
-                         static_cast<std::uint32_t>(i));
+                         static_cast<std::uint32_t>(i), pcf_filter(opt.filter));
   }
   return true;
 }
@@ -459,7 +468,8 @@ bool TextureAccess::shadow_quad(std::string_view name, const TextureOptions& opt
     const float ds = (smax - smin) * opt.swidth + blur_at(opt.sblur, i);
     const float dt = (tmax - tmin) * opt.twidth + blur_at(opt.tblur, i);
     out[i] = detail::pcf(*map, 0.5f * (smin + smax), 0.5f * (tmin + tmax), ds, 0.0f, 0.0f, dt,
-                         depth, blur_at(opt.bias, i), samples, static_cast<std::uint32_t>(i));
+                         depth, blur_at(opt.bias, i), samples, static_cast<std::uint32_t>(i),
+                         pcf_filter(opt.filter));
   }
   return true;
 }

@@ -72,3 +72,21 @@ TEST(SlanderLibFormat, FaultsAreReportedAndOutputStaysDefined) {
   EXPECT_EQ(fmt("%d", {FV::of_float(std::nanf(""))}), "0");
   EXPECT_EQ(fmt("%d", {FV::of_float(1e30f)}), "9223372036854775807");
 }
+
+TEST(SlanderLibFormat, RandomPatternsNeverCrash) {
+  const char alphabet[] = "%%%fdgsxpcm.*-+ #0123456789lhq";
+  std::uint32_t state = 99;
+  const std::vector<FV> args = {FV::of_float(1.5f), FV::of_triple({1, 2, 3}), FV::of_string("s"),
+                                FV::of_matrix(Imath::M44f()), FV::of_float(-1e30f)};
+  for (int k = 0; k < 3000; ++k) {
+    std::string pattern;
+    state = state * 1664525U + 1013904223U;
+    const int len = 1 + static_cast<int>((state >> 16) % 16);
+    for (int c = 0; c < len; ++c) {
+      state = state * 1664525U + 1013904223U;
+      pattern += alphabet[(state >> 16) % (sizeof alphabet - 1)];
+    }
+    const std::string out = sl::sl_format(pattern, args);
+    EXPECT_LT(out.size(), 64u * 1024u) << pattern;
+  }
+}

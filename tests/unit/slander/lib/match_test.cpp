@@ -85,3 +85,29 @@ TEST(SlanderLibMatch, CompiledRegexIsReusable) {
   sl::Regex copy = *re;
   EXPECT_TRUE(copy.search("shadow_0.tx"));
 }
+
+TEST(SlanderLibMatch, RandomPatternsNeverCrash) {
+  // Patterns assembled from regex metacharacters: each either compiles or reports an error, and
+  // every compiled one searches a subject without trouble.
+  const char alphabet[] = "ab()[]{}|*+?^$.\\-,0123:^";
+  std::uint32_t state = 7;
+  int compiled = 0;
+  for (int k = 0; k < 3000; ++k) {
+    std::string pattern;
+    state = state * 1664525U + 1013904223U;
+    const int len = 1 + static_cast<int>((state >> 16) % 24);
+    for (int c = 0; c < len; ++c) {
+      state = state * 1664525U + 1013904223U;
+      pattern += alphabet[(state >> 16) % (sizeof alphabet - 1)];
+    }
+    std::string error;
+    const auto re = sl::Regex::compile(pattern, &error);
+    if (re) {
+      ++compiled;
+      (void)re->search("aab(b)ab{2}a$b^a");
+    } else {
+      EXPECT_FALSE(error.empty()) << pattern;
+    }
+  }
+  EXPECT_GT(compiled, 100);
+}

@@ -298,6 +298,33 @@ TEST_F(SlanderLibTextureTest, ShadowsArePercentageCloserFiltered) {
   }
 }
 
+TEST_F(SlanderLibTextureTest, ShadowFiltersWeightTheFootprint) {
+  // A footprint a quarter of which lies over the occluder (x < 0): a box gives about 1/4,
+  // filters that favour the centre (which is lit) give less, and every result stays in [0,1].
+  const float p[3] = {0.25f, 0.0f, 10.0f}, dx[3] = {1.0f, 0, 0}, dy[3] = {0, 1.0f, 0};
+  float box = -1, tri = -1, gauss = -1, cr = -1;
+  auto run = [&](const char* filter, float* out) {
+    sl::TextureOptions opt;
+    const float samples = 256.0f;
+    opt.apply("samples", sl::FloatArg::uniform(&samples));
+    ASSERT_TRUE(opt.apply("filter", std::string_view(filter)));
+    ASSERT_TRUE(tex_->shadow("light_shadow.tx", opt, sl::TripleArg::uniform(p), sl::TripleArg::uniform(dx),
+                             sl::TripleArg::uniform(dy), M44f(), out, 1));
+  };
+  run("box", &box);
+  run("triangle", &tri);
+  run("gaussian", &gauss);
+  run("catmull-rom", &cr);
+  EXPECT_NEAR(box, 0.25f, 0.05f);
+  EXPECT_LT(tri, box);
+  EXPECT_LT(gauss, box);
+  EXPECT_LT(cr, box);
+  for (float v : {tri, gauss, cr}) {
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LE(v, 1.0f);
+  }
+}
+
 TEST_F(SlanderLibTextureTest, TextureInfo) {
   sl::TextureInfoValue v;
   ASSERT_TRUE(tex_->textureinfo("checker.tx", "resolution", M44f(), &v));
