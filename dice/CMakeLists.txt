@@ -1,8 +1,10 @@
-# dice: the REYES renderer. Scene side (this file's sources): SceneBuilder, camera, primitives,
-# split/dice, shading orchestration, the bucket driver. Output side (hider, filters,
-# framebuffer, displays): dice/src/output/sources.cmake, which defines the `dice_output` library
-# that `dice` links (so its sources compile once).
-set(DICE_SOURCES
+# dice: the REYES renderer.
+#   dice_scene  the scene side that needs no shading VM: camera, grids, primitives and their
+#               bound/split/dice, SceneBuilder (RiTarget). Unit-testable on its own.
+#   dice        everything: dice_scene + shading orchestration (slander), the bucket renderer,
+#               the shader library, and the output side (hider, filters, framebuffer, displays:
+#               dice/src/output/sources.cmake defines `dice_output`, linked here).
+set(DICE_SCENE_SOURCES
   src/camera.cpp
   src/grid.cpp
   src/surface.cpp
@@ -12,27 +14,36 @@ set(DICE_SOURCES
   src/primvars.cpp
   src/scene_builder.cpp
 )
-foreach(src renderer.cpp shading.cpp shader_search.cpp)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${src})
-    list(APPEND DICE_SOURCES src/${src})
-  endif()
-endforeach()
+set(DICE_RENDER_SOURCES
+  src/shading.cpp
+  src/shader_search.cpp
+  src/renderer.cpp
+)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/output/sources.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/src/output/sources.cmake)
 endif()
 
-add_library(dice ${DICE_SOURCES})
-target_include_directories(dice PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+add_library(dice_scene STATIC ${DICE_SCENE_SOURCES})
+target_include_directories(dice_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(dice PUBLIC ribparse Imath::Imath PRIVATE buffy_warnings fmt::fmt TBB::tbb)
+target_link_libraries(dice_scene PUBLIC ribparse Imath::Imath PRIVATE buffy_warnings fmt::fmt)
 if(TARGET dice_output)
-  target_link_libraries(dice PUBLIC dice_output)
+  # Scene options carry the hider options and display requests.
+  target_link_libraries(dice_scene PUBLIC dice_output)
 endif()
-if(TARGET slander)
-  target_link_libraries(dice PUBLIC slander)
-endif()
-if(TARGET giles_lib)
-  target_link_libraries(dice PRIVATE giles_lib)
-  target_compile_definitions(dice PRIVATE DICE_HAVE_GILES=1)
+
+if(TARGET slander AND TARGET dice_output)
+  add_library(dice ${DICE_RENDER_SOURCES})
+  target_include_directories(dice PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(dice PUBLIC dice_scene dice_output slander
+                        PRIVATE buffy_warnings fmt::fmt TBB::tbb)
+  foreach(giles_lib giles giles_compiler)
+    if(TARGET ${giles_lib})
+      target_link_libraries(dice PRIVATE ${giles_lib})
+      target_compile_definitions(dice PRIVATE DICE_HAVE_GILES=1)
+      break()
+    endif()
+  endforeach()
 endif()

@@ -27,10 +27,11 @@ std::shared_ptr<PrimitiveInfo> make_info(const ribparse::ParamList& params, cons
   auto info = std::make_shared<PrimitiveInfo>();
   info->to_camera = to_camera;
   info->normal_to_camera = to_camera.inverse().transposed();
-  bool lefthanded = to_camera.determinant() >= 0;  // camera space is left-handed
-  bool inside = attrs && attrs->inside_orientation;
-  // "outside" (the default) keeps dPdu×dPdv in a left-handed space; flip when they disagree.
-  info->flip_normals = lefthanded ? inside : !inside;
+  // Normals are dPdu×dPdv in camera space, flipped where the current orientation differs from
+  // the handedness of the current coordinate system (camera space is left-handed).
+  bool cs_rh = to_camera.determinant() < 0;
+  bool orient_rh = attrs && attrs->orientation_rh;
+  info->flip_normals = cs_rh != orient_rh;
   info->attrs = std::move(attrs);
   for (const ribparse::Param& p : params) {
     if (p.name == "P" || p.name == "Pw" || p.name == "Pz" || p.name == "Np") {

@@ -472,14 +472,14 @@ void SceneBuilder::geometric_approximation(const ribparse::SourceLoc& loc, std::
   warn_once(loc, fmt::format("GeometricApproximation \"{}\"", type), "ShadingRate alone decides");
 }
 void SceneBuilder::orientation(const ribparse::SourceLoc&, std::string_view o) {
-  bool lefthanded = to_camera().determinant() >= 0;
-  if (o == "outside") attrs_mut().inside_orientation = false;
-  else if (o == "inside") attrs_mut().inside_orientation = true;
-  else if (o == "lh") attrs_mut().inside_orientation = !lefthanded;
-  else if (o == "rh") attrs_mut().inside_orientation = lefthanded;
+  bool cs_rh = to_camera().determinant() < 0;  // camera space is left-handed
+  if (o == "outside") attrs_mut().orientation_rh = cs_rh;
+  else if (o == "inside") attrs_mut().orientation_rh = !cs_rh;
+  else if (o == "lh") attrs_mut().orientation_rh = false;
+  else if (o == "rh") attrs_mut().orientation_rh = true;
 }
 void SceneBuilder::reverse_orientation(const ribparse::SourceLoc&) {
-  attrs_mut().inside_orientation = !st_->attrs->inside_orientation;
+  attrs_mut().orientation_rh = !st_->attrs->orientation_rh;
 }
 void SceneBuilder::sides(const ribparse::SourceLoc&, int sides) {
   attrs_mut().sides = sides == 1 ? 1 : 2;

@@ -63,7 +63,9 @@ struct Attributes {
   bool smooth_shading = false;   // ShadingInterpolation "smooth"
   bool matte = false;
   int sides = 2;
-  bool inside_orientation = false;  // Orientation "inside"/"rh" (or ReverseOrientation)
+  // The current orientation, absolute (RISpec §4.2.11): true = right-handed. "outside" sets it to
+  // the handedness of the current coordinate system; normals flip where the two disagree.
+  bool orientation_rh = false;
   float displacement_bound = 0;     // radius, in displacement_bound_space units
   std::string displacement_bound_space = "object";
   std::string identifier;

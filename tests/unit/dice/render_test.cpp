@@ -1,0 +1,194 @@
+// Whole-frame renders with known answers: coverage of a disk is π r² pixels, a 50% grey plane
+// averages 0.5, output is identical for 1 and 2 threads, picking ids, crop windows, matte, and
+// the debugger's re-dicing of one object.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "dice/renderer.h"
+#include "dice/scene_builder.h"
+#include "ribparse/parser.h"
+#include "slander/grid.h"
+
+using namespace dice;
+
+namespace {
+struct Frame {
+  ribparse::CollectingSink sink;
+  std::vector<Scene> scenes;
+  std::unique_ptr<Framebuffer> fb;
+  std::unique_ptr<ShaderLibrary> lib;
+  std::unique_ptr<Renderer> renderer;
+  RenderStats stats;
+};
+
+std::unique_ptr<Frame> render(const std::string& rib, int threads = 0) {
+  auto f = std::make_unique<Frame>();
+  SceneBuilder builder(f->sink, [&](Scene& s) { f->scenes.push_back(std::move(s)); });
+  ribparse::parse_string(rib, "test.rib", builder, f->sink);
+  EXPECT_EQ(f->scenes.size(), 1u) << f->sink.text();
+  if (f->scenes.empty()) return f;
+  const Scene& s = f->scenes[0];
+  f->lib = std::make_unique<ShaderLibrary>(f->sink, std::vector<std::string>{BUFFY_SHADER_DIR});
+  f->renderer = std::make_unique<Renderer>(s, *f->lib, f->sink);
+  EXPECT_TRUE(f->renderer->prepare());
+  f->fb = std::make_unique<Framebuffer>(s.options.hider, std::vector<AovSpec>{});
+  RenderOptions ro;
+  ro.threads = threads;
+  EXPECT_TRUE(f->renderer->render(*f->fb, ro)) << f->sink.text();
+  f->stats = f->renderer->stats();
+  return f;
+}
+
+double channel_sum(const Framebuffer& fb, int c) {
+  double sum = 0;
+  for (size_t i = c; i < fb.rgba().size(); i += 4) sum += fb.rgba()[i];
+  return sum;
+}
+
+const char* kOrtho = R"(
+  Format 64 64 1
+  ScreenWindow -1 1 -1 1
+  PixelSamples 4 4
+  PixelFilter "box" 1 1
+)";
+}  // namespace
+
+TEST(DiceRender, DiskCoversPiRSquaredPixels) {
+  auto f = render(std::string(kOrtho) + R"(
+    WorldBegin
+      Translate 0 0 5
+      Disk 0 0.5 360
+    WorldEnd)");
+  ASSERT_TRUE(f->fb);
+  double expected = M_PI * 0.25 / ((2.0 / 64) * (2.0 / 64));  // 804.2 pixels
+  EXPECT_NEAR(channel_sum(*f->fb, 3), expected, expected * 0.005);
+  EXPECT_GT(f->stats.grids, 0u);
+  EXPECT_GT(f->stats.micropolygons, 100u);
+}
+
+TEST(DiceRender, ConstantShadedDiskColour) {
+  auto f = render(std::string(kOrtho) + R"(
+    WorldBegin
+      Translate 0 0 5
+      Color [1 0.5 0]
+      Surface "constant"
+      Disk 0 0.5 360
+    WorldEnd)");
+  ASSERT_TRUE(f->fb);
+  double expected = M_PI * 0.25 / ((2.0 / 64) * (2.0 / 64));
+  EXPECT_NEAR(channel_sum(*f->fb, 0), expected, expected * 0.005) << f->sink.text();
+  EXPECT_NEAR(channel_sum(*f->fb, 1), 0.5 * expected, expected * 0.005);
+  EXPECT_NEAR(channel_sum(*f->fb, 2), 0.0, 1e-6);
+}
+
+TEST(DiceRender, GreyPlaneAveragesHalf) {
+  auto f = render(std::string(kOrtho) + R"(
+    WorldBegin
+      Color [0.5 0.5 0.5]
+      Surface "constant"
+      Polygon "P" [-2 -2 3  -2 2 3  2 2 3  2 -2 3]
+    WorldEnd)");
+  ASSERT_TRUE(f->fb);
+  double n = 64.0 * 64.0;
+  EXPECT_NEAR(channel_sum(*f->fb, 0) / n, 0.5, 1e-4) << f->sink.text();
+  EXPECT_NEAR(channel_sum(*f->fb, 3) / n, 1.0, 1e-4);
+}
+
+TEST(DiceRender, SameImageForOneAndTwoThreads) {
+  std::string rib = R"(
+    Format 96 72 1
+    Projection "perspective" "fov" [40]
+    Option "limits" "bucketsize" [16 16] "gridsize" [64]
+    Translate 0 0 6
+    WorldBegin
+      Color [0.8 0.3 0.2]
+      Sphere 1 -1 1 360
+      Translate 1.2 0.5 1
+      Opacity [0.5 0.5 0.5]
+      Torus 0.8 0.25 0 360 360
+      Translate -2.5 -1 2
+      Opacity [1 1 1]
+      Cone 1.5 0.7 300
+    WorldEnd)";
+  auto a = render(rib, 1), b = render(rib, 2);
+  ASSERT_TRUE(a->fb && b->fb);
+  EXPECT_EQ(a->fb->rgba(), b->fb->rgba());
+  EXPECT_EQ(a->fb->ids(), b->fb->ids());
+  EXPECT_EQ(a->stats.grids, b->stats.grids);
+  EXPECT_GT(channel_sum(*a->fb, 3), 100.0);
+}
+
+TEST(DiceRender, PickingIdsAndObjectTable) {
+  auto f = render(std::string(kOrtho) + R"(
+    WorldBegin
+      Translate 0 0 5
+      AttributeBegin
+        Attribute "identifier" "name" ["left"]
+        Translate -0.5 0 0
+        Disk 0 0.3 360
+      AttributeEnd
+      Translate 0.5 0 0
+      Sphere 0.3 -0.3 0.3 360
+    WorldEnd)");
+  ASSERT_TRUE(f->fb);
+  uint32_t left = f->fb->id_at(16, 32), right = f->fb->id_at(48, 32);
+  EXPECT_NE(left, 0u);
+  EXPECT_NE(right, 0u);
+  EXPECT_NE(left, right);
+  EXPECT_EQ(f->fb->id_at(0, 0), 0u);
+  ASSERT_TRUE(f->renderer->object(left));
+  EXPECT_EQ(f->renderer->object(left)->name, "left");
+  EXPECT_EQ(f->renderer->object(right)->request, "Sphere");
+}
+
+TEST(DiceRender, CropWindowRendersOnlyItsPixels) {
+  auto f = render(std::string(kOrtho) + R"(
+    CropWindow 0 0.5 0 1
+    WorldBegin
+      Polygon "P" [-2 -2 3  -2 2 3  2 2 3  2 -2 3]
+    WorldEnd)");
+  ASSERT_TRUE(f->fb);
+  EXPECT_EQ(f->fb->width(), 32);
+  EXPECT_EQ(f->fb->height(), 64);
+  EXPECT_NEAR(channel_sum(*f->fb, 3), 32.0 * 64.0, 1e-2);
+}
+
+TEST(DiceRender, MatteHidesWithoutAlpha) {
+  auto f = render(std::string(kOrtho) + R"(
+    WorldBegin
+      AttributeBegin
+        Matte 1
+        Polygon "P" [-2 -2 3  -2 2 3  0 2 3  0 -2 3]
+      AttributeEnd
+      Polygon "P" [-2 -2 4  -2 2 4  2 2 4  2 -2 4]
+    WorldEnd)");
+  ASSERT_TRUE(f->fb);
+  EXPECT_NEAR(f->fb->rgba_at(10, 30)[3], 0.0f, 1e-6f);
+  EXPECT_NEAR(f->fb->rgba_at(50, 30)[3], 1.0f, 1e-6f);
+}
+
+TEST(DiceRender, GridsOfObjectAreDeterministic) {
+  auto f = render(std::string(kOrtho) + R"(
+    WorldBegin
+      Translate 0 0 5
+      Sphere 0.8 -0.8 0.8 360
+    WorldEnd)");
+  ASSERT_TRUE(f->renderer);
+  std::vector<std::vector<float>> first, second;
+  auto collect = [&](std::vector<std::vector<float>>& out) {
+    return f->renderer->grids_of_object(1, [&](DebugGrid& g) {
+      EXPECT_EQ(g.shading->npoints(), int(g.grid->size()));
+      EXPECT_EQ(g.grid->raster.size(), g.grid->size());
+      out.emplace_back(g.shading->comp(slander::Global::P, 2),
+                       g.shading->comp(slander::Global::P, 2) + g.shading->npoints());
+      return true;
+    });
+  };
+  ASSERT_TRUE(collect(first));
+  ASSERT_TRUE(collect(second));
+  EXPECT_EQ(first, second);
+  EXPECT_EQ(first.size(), f->stats.grids);
+  EXPECT_FALSE(f->renderer->grids_of_object(99, [](DebugGrid&) { return true; }));
+}
