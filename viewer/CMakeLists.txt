@@ -12,12 +12,24 @@ target_include_directories(buffy_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(buffy_viewer_core PUBLIC buffy_warnings fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::OIIO)
 
-# The engine that drives the real renderer and VM, once those modules exist.
-if(TARGET dice AND TARGET slander AND TARGET ribparse AND TARGET giles)
+# The engine that drives the real renderer and VM, once those modules exist (dice's renderer
+# source is checked too: the dice target exists before its Renderer is implemented).
+set(BUFFY_GILES_LIB "")
+foreach(t giles_lib giles_compiler giles)
+  if(NOT BUFFY_GILES_LIB AND TARGET ${t})
+    get_target_property(type ${t} TYPE)
+    if(NOT type STREQUAL "EXECUTABLE")
+      set(BUFFY_GILES_LIB ${t})
+    endif()
+  endif()
+endforeach()
+if(TARGET dice AND TARGET slander AND TARGET ribparse AND BUFFY_GILES_LIB
+   AND EXISTS ${CMAKE_SOURCE_DIR}/dice/src/renderer.cpp)
   target_sources(buffy_viewer_core PRIVATE engine_scene.cpp)
-  target_link_libraries(buffy_viewer_core PRIVATE dice slander ribparse giles)
+  target_link_libraries(buffy_viewer_core PRIVATE dice slander ribparse ${BUFFY_GILES_LIB})
   target_compile_definitions(buffy_viewer_core PUBLIC BUFFY_VIEWER_HAS_ENGINE=1)
 else()
+  message(STATUS "viewer: renderer modules not complete, `buffy view` is built without its engine")
   target_sources(buffy_viewer_core PRIVATE engine_none.cpp)
 endif()
 

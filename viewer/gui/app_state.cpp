@@ -91,8 +91,10 @@ bool AppState::pick(int x, int y) {
 bool AppState::recompile(const std::string& text) {
   const bool ok = session.recompile(text);
   changed();
+  // Back to the source view either way: on failure it shows the edited text with each error at
+  // its line (Edit opens that text again to fix it).
+  editing = false;
   if (ok) {
-    editing = false;
     message("recompiled " + session.shader_name() + ", re-ran to line " +
                 std::to_string(session.location().line),
             false);

@@ -113,11 +113,9 @@ bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
       text << in.rdbuf();
       app.editing = true;
       app.edit_buffer = text.str();
-      if (!app.recompile(app.edit_buffer)) {
-        std::string errors;
-        for (const CompileError& e : s.compile_errors()) errors += "\n" + e.message;
-        return fail(cmd, "recompile failed" + errors);
-      }
+      // Compile errors are not a failed command: they are shown at their lines (and listed in
+      // the state's compile_errors) until a later edit fixes them.
+      app.recompile(app.edit_buffer);
       return true;
     }
     case ScriptOp::Screenshot:

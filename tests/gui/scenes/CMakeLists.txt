@@ -1,0 +1,27 @@
+# GUI tests of `buffy view` on real scenes: the renderer renders, the picked object is re-diced and
+# its shader runs under slander's debugger. Scripts write state.json and screenshots into
+# <build>/tests/gui/out/<test>/; the shaders here are found next to the RIB.
+if(NOT TARGET buffy)
+  return()
+endif()
+set(S ${CMAKE_CURRENT_SOURCE_DIR})
+set(RIB ${S}/two_balls.rib)
+# scene_test(name [screenshots...])
+function(scene_test name)
+  gui_test(NAME scene_${name}
+    COMMAND $<TARGET_FILE:buffy> view ${RIB} --script ${S}/${name}.script
+    EXPECT ${S}/${name}.expect SHOTS ${ARGN})
+endfunction()
+scene_test(loop_breakpoint loop.png)
+scene_test(varying_if if.png)
+scene_test(varying_while while.png)
+scene_test(step_into into.png)
+scene_test(step_out out.png)
+scene_test(edit_recompile broken.png fixed.png)
+scene_test(edit_broken)
+gui_test(NAME scene_pick_background
+  COMMAND $<TARGET_FILE:buffy> view ${RIB} --script ${S}/pick_background.script
+  FAIL "pick_background.script:2:1: error: 'pick 2 2' failed: pick: no object at pixel")
+gui_test(NAME shader_preview
+  COMMAND $<TARGET_FILE:buffy> view ${S}/gui_calls.sl --script ${S}/shader_preview.script
+  EXPECT ${S}/shader_preview.expect SHOTS preview.png)

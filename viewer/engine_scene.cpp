@@ -1,0 +1,610 @@
+// The real SessionEngine (see scene_engine.h):
+//
+//   open:         RIB --ribparse--> dice::SceneBuilder --> Scene --> dice::Renderer (prepared)
+//                 (an .sl document: compiled by giles to learn its name, then a preview RIB
+//                 with that surface on a sphere goes the same way)
+//   start_render: a worker thread renders into a dice::Framebuffer; its bucket callback copies
+//                 each finished bucket into `frame_` under a mutex, which the GUI snapshots
+//   begin_debug:  Renderer::grids_of_object re-dices the object as the render did; each grid is
+//                 copied into a ShadingGrid we own, displaced, and gets a slander::Execution of
+//                 the surface shader (or of a program recompiled from edited source)
+//   step:         the same step on every grid's Execution; the first unfinished grid's location
+//                 is where the session stands
+//   read:         Execution::values → GridValues (+ mask, + raster positions of the grid)
+#include <dice/output/framebuffer.h>
+#include <dice/renderer.h>
+#include <dice/scene_builder.h>
+#include <dice/shader_library.h>
+#include <giles/compiler.h>
+#include <ribparse/parser.h>
+#include <slander/debug.h>
+#include <slander/program.h>
+#include <slander/shading_engine.h>
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#include "viewer/scene_engine.h"
+
+namespace buffy::viewer {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Instruction budget per grid per step command: a runaway loop becomes an error, not a hang.
+constexpr std::uint64_t kInstructionBudget = 200'000'000;
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string exe_path() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : p.string();
+}
+
+class RibSink : public ribparse::DiagnosticSink {
+ public:
+  explicit RibSink(MessageSink out) : out_(std::move(out)) {}
+  void report(const ribparse::Diagnostic& d) override {
+    if (d.severity == ribparse::Severity::Info) return;
+    std::string text = ribparse::format_diagnostic(d);
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    if (d.severity != ribparse::Severity::Warning) ++errors_;
+    if (out_) out_(text);
+  }
+  int errors() const { return errors_; }
+
+ private:
+  MessageSink out_;
+  int errors_ = 0;
+};
+
+class SlanderSink : public slander::DiagnosticSink {
+ public:
+  void report(const slander::Diagnostic& d) override {
+    std::string text = slander::format_diagnostic(d);
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    messages.push_back(text);
+  }
+  std::vector<std::string> messages;
+};
+
+CompileError to_compile_error(const giles::Diagnostic& d) {
+  std::string text = giles::format_diagnostic(d);
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  return CompileError{d.line, d.col, text};
+}
+
+// One grid of the object under the debugger: our copy of the shading grid, its Execution.
+struct DebugGridState {
+  std::unique_ptr<slander::ShadingGrid> grid;
+  slander::ShaderGroup group;
+  std::unique_ptr<slander::Execution> exec;
+  std::vector<float> raster;  // x, y per point (after displacement)
+};
+
+std::unique_ptr<slander::ShadingGrid> copy_grid(const slander::ShadingGrid& from) {
+  auto to = std::make_unique<slander::ShadingGrid>(from.nu(), from.nv());
+  for (int g = 0; g < slander::kGlobalCount; ++g) {
+    const auto global = static_cast<slander::Global>(g);
+    const int ncomp = slander::global_type(global) == slander::BaseType::Float ? 1 : 3;
+    const int n = slander::global_varying(global) ? from.npoints() : 1;
+    for (int c = 0; c < ncomp; ++c) std::copy_n(from.comp(global, c), n, to->comp(global, c));
+  }
+  to->primvars = from.primvars;
+  to->id = from.id;
+  to->object_to_current = from.object_to_current;
+  return to;
+}
+
+// "name", "name[2]", "name.x" (x y z, r g b): the symbol, and the element/component chosen.
+struct SymbolRef {
+  std::string symbol;
+  int index = -1;      // [i]: array element, or component of a triple
+  int component = -1;  // .x/.y/.z
+};
+
+std::optional<SymbolRef> parse_symbol_ref(const std::string& text) {
+  SymbolRef ref;
+  std::string s = text;
+  s.erase(std::remove_if(s.begin(), s.end(), [](char c) { return c == ' ' || c == '\t'; }), s.end());
+  if (s.empty()) return std::nullopt;
+  const std::size_t dot = s.find('.');
+  if (dot != std::string::npos) {
+    const std::string sw = s.substr(dot + 1);
+    static const std::string kNames[2] = {"xyz", "rgb"};
+    if (sw.size() != 1) return std::nullopt;
+    for (const auto& names : kNames)
+      if (names.find(sw[0]) != std::string::npos) ref.component = int(names.find(sw[0]));
+    if (ref.component < 0) return std::nullopt;
+    s = s.substr(0, dot);
+  }
+  const std::size_t open = s.find('[');
+  if (open != std::string::npos) {
+    if (s.back() != ']') return std::nullopt;
+    const std::string digits = s.substr(open + 1, s.size() - open - 2);
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit) || digits.size() > 6)
+      return std::nullopt;
+    ref.index = std::stoi(digits);
+    s = s.substr(0, open);
+  }
+  for (char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return std::nullopt;
+  ref.symbol = s;
+  return ref;
+}
+
+class SceneEngine : public SessionEngine {
+ public:
+  explicit SceneEngine(MessageSink sink) : sink_(std::move(sink)), rib_sink_(sink_) {}
+  ~SceneEngine() override {
+    wait_render();
+    end_debug();
+  }
+
+  bool open(const std::string& path, std::string& error) override {
+    wait_render();
+    end_debug();
+    std::error_code ec;
+    if (!fs::exists(path, ec)) {
+      error = fmt::format("{}: error: no such file", path);
+      return false;
+    }
+    std::optional<dice::Scene> scene;
+    dice::SceneBuilder builder(rib_sink_, [&](dice::Scene& s) {
+      if (!scene) scene = std::move(s);
+    });
+    const bool is_shader = fs::path(path).extension() == ".sl";
+    builder.set_rib_path(fs::absolute(path, ec).string());
+    if (is_shader) {
+      giles::Compiler compiler;
+      const giles::Result result = compiler.compile(path);
+      if (!result.ok) {
+        error = result.diagnostics_text();
+        while (!error.empty() && error.back() == '\n') error.pop_back();
+        return false;
+      }
+      ribparse::parse_string(preview_rib(result), path + " (preview)", builder, rib_sink_);
+    } else {
+      ribparse::parse_file(path, builder, rib_sink_);
+    }
+    if (!scene) {
+      error = fmt::format("{}: error: no frame in the scene (WorldBegin ... WorldEnd)", path);
+      return false;
+    }
+    scene_ = std::make_unique<dice::Scene>(std::move(*scene));
+    library_ = std::make_unique<dice::ShaderLibrary>(rib_sink_, dice::ShaderLibrary::default_standard_dirs(exe_path()));
+    renderer_ = std::make_unique<dice::Renderer>(*scene_, *library_, rib_sink_);
+    if (!renderer_->prepare()) {
+      error = fmt::format("{}: error: the scene's shaders could not be prepared", path);
+      return false;
+    }
+    std::lock_guard lock(frame_mutex_);
+    frame_ = RenderFrame{};
+    return true;
+  }
+
+  void start_render() override {
+    if (!renderer_ || rendering_) return;
+    wait_render();
+    {
+      std::lock_guard lock(frame_mutex_);
+      const int w = scene_->options.hider.xres, h = scene_->options.hider.yres;
+      const std::uint64_t version = frame_.version + 1;
+      frame_ = RenderFrame{};
+      frame_.width = w;
+      frame_.height = h;
+      frame_.rgba.assign(std::size_t(w) * h * 4, 0.0f);
+      frame_.ids.assign(std::size_t(w) * h, 0);
+      frame_.version = version;
+    }
+    rendering_ = true;
+    worker_ = std::thread([this] {
+      dice::Framebuffer fb(scene_->options.hider, {});
+      fb.set_bucket_callback([this](const dice::Framebuffer& f, const dice::PixelRect& b) { copy_bucket(f, b); });
+      dice::RenderOptions options;
+      options.progress = [this](int done, int total) {
+        std::lock_guard lock(frame_mutex_);
+        frame_.buckets_done = done;
+        frame_.buckets_total = total;
+      };
+      renderer_->render(fb, options);
+      std::lock_guard lock(frame_mutex_);
+      frame_.done = true;
+      ++frame_.version;
+      rendering_ = false;
+    });
+  }
+
+  void snapshot(RenderFrame& frame) override {
+    std::lock_guard lock(frame_mutex_);
+    if (frame.version == frame_.version && frame.done == frame_.done && frame.width == frame_.width &&
+        !frame.rgba.empty())
+      return;
+    frame = frame_;
+  }
+
+  void wait_render() override {
+    if (worker_.joinable()) worker_.join();
+  }
+
+  std::optional<ObjectInfo> object(std::uint32_t id) override {
+    if (!renderer_) return std::nullopt;
+    const dice::ObjectInfo* info = renderer_->object(id);
+    if (!info) return std::nullopt;
+    ObjectInfo out;
+    out.id = id;
+    out.name = info->name.empty() ? fmt::format("{}_{}", info->request, id) : info->name;
+    const auto dirs = library_->search_dirs(scene_->options.shader_path, scene_->rib_path);
+    auto add = [&](const char* kind, const std::string& name) {
+      if (!name.empty()) out.shaders.push_back({kind, name, source_for(name, dirs)});
+    };
+    add("displacement", info->displacement);
+    add("surface", info->surface);
+    for (const std::string& light : info->lights) add("light", light);
+    add("atmosphere", info->atmosphere);
+    return out;
+  }
+
+  bool begin_debug(std::uint32_t id, const std::string& source, std::vector<CompileError>& errors,
+                   std::string& error) override {
+    if (rendering_) {
+      error = "the render is still running: pick when it is done";
+      return false;
+    }
+    end_debug();
+    const dice::ObjectInfo* info = renderer_ ? renderer_->object(id) : nullptr;
+    if (!info) {
+      error = fmt::format("unknown object id {}", id);
+      return false;
+    }
+    const auto dirs = library_->search_dirs(scene_->options.shader_path, scene_->rib_path);
+    source_path_ = source_for(info->surface, dirs);
+    std::shared_ptr<const slander::Program> edited;
+    if (!source.empty()) {
+      giles::Compiler compiler;
+      const std::string name = source_path_.empty() ? info->surface + ".sl" : source_path_;
+      const giles::Result result = compiler.compile_buffer(source, name);
+      for (const giles::Diagnostic& d : result.diagnostics)
+        if (d.severity == giles::Severity::Error) errors.push_back(to_compile_error(d));
+      if (!result.ok) return false;
+      SlanderSink load_sink;
+      edited = slander::load_slc_text(result.slc, name, load_sink);
+      if (!edited) {
+        error = fmt::format("the recompiled shader does not load:\n{}", fmt::join(load_sink.messages, "\n"));
+        return false;
+      }
+      source_text_ = source;
+    } else {
+      source_text_ = source_path_.empty() ? std::string() : read_file(source_path_);
+    }
+    shading_ = std::make_unique<slander::ShadingEngine>(nullptr, &vm_sink_);
+    bool surface_found = false;
+    renderer_->grids_of_object(id, [&](dice::DebugGrid& dg) {
+      if (!dg.shading || !dg.shaders || !dg.shaders->surface) return true;
+      surface_found = true;
+      DebugGridState state;
+      state.grid = copy_grid(*dg.shading);
+      state.group = *dg.shaders;
+      grids_.push_back(std::move(state));
+      return grids_.size() < kMaxGrids;
+    });
+    if (grids_.empty()) {
+      error = surface_found ? "the object has no grids to shade"
+                            : fmt::format("object {} has no visible grids (or no surface shader)", out_name(*info));
+      return false;
+    }
+    const slander::ShaderInstance* base = grids_.front().group.surface;
+    if (edited) {
+      edited_instance_ = std::make_unique<slander::ShaderInstance>(edited);
+      edited_instance_->params = base->params;
+      edited_instance_->shader_to_current = base->shader_to_current;
+    }
+    for (DebugGridState& g : grids_) {
+      if (g.group.displacement) shading_->run_displacement(*g.grid, g.group);
+      std::vector<float> xs, ys;
+      renderer_->raster_positions(*g.grid, xs, ys);
+      g.raster.resize(xs.size() * 2);
+      for (std::size_t i = 0; i < xs.size(); ++i) g.raster[i * 2] = xs[i], g.raster[i * 2 + 1] = ys[i];
+      const slander::ShaderInstance& surface = edited_instance_ ? *edited_instance_ : *g.group.surface;
+      g.exec = std::make_unique<slander::Execution>(*shading_, *g.grid, surface, &g.group);
+      g.exec->set_instruction_budget(kInstructionBudget);
+    }
+    program_ = &grids_.front().exec->program();
+    shader_name_ = program_->name();
+    installed_.clear();
+    return true;
+  }
+
+  std::string shader_name() override { return shader_name_; }
+  std::string source_path() override { return source_path_; }
+  std::string source_text() override { return source_text_; }
+  int grid_count() override { return int(grids_.size()); }
+
+  StopReason step(Step kind, int target_line, const std::vector<Breakpoint>& breakpoints,
+                  std::string& error) override {
+    if (grids_.empty()) {
+      error = "no shader running";
+      return StopReason::Error;
+    }
+    if (!install_breakpoints(breakpoints, error)) return StopReason::Error;
+    const std::string file = main_file();
+    std::optional<StopReason> primary;
+    for (DebugGridState& g : grids_) {
+      slander::Execution& x = *g.exec;
+      if (x.finished()) continue;
+      slander::StopReason r = slander::StopReason::Finished;
+      switch (kind) {
+        case Step::Instruction: r = x.step_instruction(); break;
+        case Step::Line: r = x.step_line(); break;
+        case Step::Over: r = x.step_over(); break;
+        case Step::Out: r = x.step_out(); break;
+        case Step::Continue: r = x.run(); break;
+        case Step::RunToLine: r = x.run_to_line(file, target_line); break;
+      }
+      if (r == slander::StopReason::Error) {
+        std::string text;
+        for (const auto& d : x.errors()) text += slander::format_diagnostic(d);
+        while (!text.empty() && text.back() == '\n') text.pop_back();
+        error = text.empty() ? "the shader stopped with a runtime error" : text;
+        return StopReason::Error;
+      }
+      if (!primary) primary = convert(r);
+    }
+    if (!primary) return StopReason::Finished;
+    // Where the first grid stands decides: if it finished but others have not, it is "step".
+    return all_finished() ? StopReason::Finished : *primary == StopReason::Finished ? StopReason::Step : *primary;
+  }
+
+  SourceLocation location() override {
+    const slander::Execution* x = current();
+    if (!x) return {};
+    const slander::CodeLocation loc = x->location();
+    const auto& files = x->program().files();
+    return {loc.file >= 0 && loc.file < int(files.size()) ? files[loc.file] : std::string(), loc.line};
+  }
+
+  std::vector<std::string> call_stack() override {
+    std::vector<std::string> out;
+    const slander::Execution* x = current();
+    if (!x) return out;
+    const auto& files = x->program().files();
+    for (const slander::StackFrame& f : x->call_stack()) {
+      const std::string file = f.location.file >= 0 && f.location.file < int(files.size())
+                                   ? fs::path(files[f.location.file]).filename().string()
+                                   : std::string("?");
+      out.push_back(fmt::format("{}  {}:{}", f.function.empty() ? shader_name_ : f.function, file, f.location.line));
+    }
+    return out;
+  }
+
+  std::vector<VariableInfo> variables() override {
+    std::vector<VariableInfo> out;
+    if (!program_) return out;
+    for (const slander::Symbol& s : program_->symbols()) {
+      if (s.kind == slander::SymKind::Temp || s.kind == slander::SymKind::Const) continue;
+      if (s.type.base == slander::BaseType::String || s.type.base == slander::BaseType::Void) continue;
+      if (s.type.base == slander::BaseType::Matrix) continue;
+      if (std::any_of(out.begin(), out.end(), [&](const VariableInfo& v) { return v.name == s.name; })) continue;
+      out.push_back({s.name, slander::type_name(s.type), s.varying});
+    }
+    return out;
+  }
+
+  bool read(const std::string& name, std::vector<GridValues>& out, std::string& error) override {
+    out.clear();
+    const auto ref = parse_symbol_ref(name);
+    if (!ref) {
+      error = fmt::format("cannot inspect '{}': give a variable, name[i] or name.x", name);
+      return false;
+    }
+    for (DebugGridState& g : grids_) {
+      const auto values = g.exec->values(ref->symbol);
+      if (!values) {
+        error = fmt::format("no variable '{}' in shader {}", ref->symbol, shader_name_);
+        return false;
+      }
+      const int ncomp = values->type.ncomp();
+      if (ncomp != 1 && ncomp != 3) {
+        error = fmt::format("'{}' is a {}: only floats and triples can be shown", ref->symbol,
+                            slander::type_name(values->type));
+        return false;
+      }
+      int element = 0, component = ref->component;
+      if (ref->index >= 0) {
+        if (values->type.is_array()) element = ref->index;
+        else if (ncomp == 3 && component < 0) component = ref->index;
+        else {
+          error = fmt::format("'{}' is not an array", ref->symbol);
+          return false;
+        }
+        if (values->type.is_array() && element >= values->type.elements()) {
+          error = fmt::format("{}: index {} is past the end ({} elements)", ref->symbol, element, values->type.elements());
+          return false;
+        }
+      }
+      if (component >= 0 && ncomp != 3) {
+        error = fmt::format("'{}' has no components", ref->symbol);
+        return false;
+      }
+      GridValues grid;
+      grid.nu = g.grid->nu();
+      grid.nv = g.grid->nv();
+      grid.channels = component >= 0 ? 1 : ncomp;
+      const int n = grid.npoints();
+      grid.data.resize(std::size_t(n) * grid.channels);
+      for (int i = 0; i < n; ++i) {
+        const int p = values->npoints == 1 ? 0 : i;
+        if (component >= 0) grid.data[i] = values->at(p, component, element);
+        else
+          for (int c = 0; c < ncomp; ++c) grid.data[std::size_t(i) * ncomp + c] = values->at(p, c, element);
+      }
+      if (!g.exec->finished()) {
+        const auto mask = g.exec->mask();
+        grid.active.assign(mask.begin(), mask.end());
+        grid.active.resize(std::size_t(n), 0);
+      }
+      grid.raster = g.raster;
+      out.push_back(std::move(grid));
+    }
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t kMaxGrids = 4096;
+
+  static std::string out_name(const dice::ObjectInfo& info) {
+    return info.name.empty() ? fmt::format("{}_{}", info.request, info.id) : info.name;
+  }
+
+  static std::string preview_rib(const giles::Result& shader) {
+    return fmt::format(
+        "Format 480 360 1\n"
+        "PixelSamples 3 3\n"
+        "Projection \"perspective\" \"fov\" 28\n"
+        "Translate 0 0 5\n"
+        "WorldBegin\n"
+        "  LightSource \"ambientlight\" 1 \"intensity\" 0.15\n"
+        "  LightSource \"distantlight\" 2 \"intensity\" 1 \"from\" [-2 2 -3] \"to\" [0 0 0]\n"
+        "  AttributeBegin\n"
+        "    Attribute \"identifier\" \"name\" \"preview\"\n"
+        "    Color [0.8 0.8 0.8]\n"
+        "    Surface \"{}\"\n"
+        "    Rotate -90 1 0 0\n"
+        "    Sphere 1 -1 1 360\n"
+        "  AttributeEnd\n"
+        "WorldEnd\n",
+        shader.shader_name);
+  }
+
+  std::string source_for(const std::string& name, const std::vector<std::string>& dirs) const {
+    if (name.empty()) return {};
+    const std::string found = library_->find(name, dirs);
+    if (found.empty()) return {};
+    fs::path p(found);
+    if (p.extension() == ".sl") return found;
+    p.replace_extension(".sl");
+    std::error_code ec;
+    if (fs::exists(p, ec)) return p.string();
+    return {};
+  }
+
+  void copy_bucket(const dice::Framebuffer& f, const dice::PixelRect& b) {
+    std::lock_guard lock(frame_mutex_);
+    for (int y = b.y0; y < b.y1; ++y)
+      for (int x = b.x0; x < b.x1; ++x) {
+        if (!f.contains(x, y) || x < 0 || y < 0 || x >= frame_.width || y >= frame_.height) continue;
+        const std::size_t i = std::size_t(y) * frame_.width + x;
+        std::copy_n(f.rgba_at(x, y), 4, &frame_.rgba[i * 4]);
+        frame_.ids[i] = f.id_at(x, y);
+      }
+    ++frame_.version;
+  }
+
+  std::string main_file() const {
+    if (!program_ || program_->files().empty()) return {};
+    return program_->files().front();
+  }
+
+  bool install_breakpoints(const std::vector<Breakpoint>& breakpoints, std::string& error) {
+    if (breakpoints.size() == installed_.size() &&
+        std::equal(breakpoints.begin(), breakpoints.end(), installed_.begin(), [](const Breakpoint& a, const Breakpoint& b) {
+          return a.line == b.line && a.condition == b.condition;
+        }))
+      return true;
+    const std::string file = main_file();
+    std::vector<std::pair<int, std::optional<slander::BreakCondition>>> parsed;
+    for (const Breakpoint& b : breakpoints) {
+      std::optional<slander::BreakCondition> condition;
+      if (!b.condition.empty()) {
+        std::string text = b.condition;
+        bool all = false;
+        if (text.rfind("all ", 0) == 0) all = true, text = text.substr(4);
+        else if (text.rfind("any ", 0) == 0) text = text.substr(4);
+        condition = slander::parse_break_condition(text);
+        if (!condition) {
+          error = fmt::format("breakpoint at line {}: cannot use the condition '{}' (write [any|all] "
+                              "VARIABLE OP NUMBER, OP one of < <= > >= == !=)",
+                              b.line, b.condition);
+          return false;
+        }
+        condition->all_points = all;
+      }
+      parsed.emplace_back(b.line, condition);
+    }
+    for (DebugGridState& g : grids_) {
+      g.exec->clear_breakpoints();
+      for (const auto& [line, condition] : parsed) g.exec->add_breakpoint(file, line, 0, condition);
+    }
+    installed_ = breakpoints;
+    return true;
+  }
+
+  static StopReason convert(slander::StopReason r) {
+    switch (r) {
+      case slander::StopReason::Step: return StopReason::Step;
+      case slander::StopReason::Breakpoint: return StopReason::Breakpoint;
+      case slander::StopReason::Predicate: return StopReason::Step;
+      case slander::StopReason::Finished: return StopReason::Finished;
+      case slander::StopReason::Error: return StopReason::Error;
+    }
+    return StopReason::Error;
+  }
+
+  bool all_finished() const {
+    return std::all_of(grids_.begin(), grids_.end(), [](const DebugGridState& g) { return g.exec->finished(); });
+  }
+
+  const slander::Execution* current() const {
+    for (const DebugGridState& g : grids_)
+      if (!g.exec->finished()) return g.exec.get();
+    return grids_.empty() ? nullptr : grids_.front().exec.get();
+  }
+
+  void end_debug() {
+    grids_.clear();  // executions go before the engine and instances they point to
+    edited_instance_.reset();
+    shading_.reset();
+    program_ = nullptr;
+    installed_.clear();
+  }
+
+  MessageSink sink_;
+  RibSink rib_sink_;
+  SlanderSink vm_sink_;
+  std::unique_ptr<dice::Scene> scene_;
+  std::unique_ptr<dice::ShaderLibrary> library_;
+  std::unique_ptr<dice::Renderer> renderer_;
+  std::thread worker_;
+  std::atomic<bool> rendering_{false};
+  std::mutex frame_mutex_;
+  RenderFrame frame_;
+
+  std::unique_ptr<slander::ShadingEngine> shading_;
+  std::unique_ptr<slander::ShaderInstance> edited_instance_;
+  std::vector<DebugGridState> grids_;
+  const slander::Program* program_ = nullptr;
+  std::vector<Breakpoint> installed_;
+  std::string shader_name_, source_path_, source_text_;
+};
+
+}  // namespace
+
+std::unique_ptr<SessionEngine> make_scene_engine(MessageSink sink) {
+  return std::make_unique<SceneEngine>(std::move(sink));
+}
+
+}  // namespace buffy::viewer
