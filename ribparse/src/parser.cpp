@@ -192,6 +192,10 @@ void Parser::Impl::error_req(std::string message, ErrorCode code) {
   report(Severity::Error, code, req_loc, req_offset, req_name() + ": " + message);
 }
 
+void Parser::Impl::error_plain(std::string message, ErrorCode code) {
+  report(Severity::Error, code, req_loc, req_offset, std::move(message));
+}
+
 void Parser::Impl::warn_req(std::string message) {
   report(Severity::Warning, ErrorCode::NoError, req_loc, req_offset, req_name() + ": " + message);
 }
@@ -412,7 +416,7 @@ bool Parser::Impl::pop_block(BlockKind kind, const char* begin_name) {
   auto it = std::find_if(blocks.rbegin(), blocks.rend(),
                          [&](const Block& b) { return b.kind == kind; });
   if (it == blocks.rend()) {
-    error_req(std::string("without a matching ") + begin_name, ErrorCode::Nesting);
+    error_plain(req_name() + " without a matching " + begin_name, ErrorCode::Nesting);
     return false;
   }
   // Close the blocks opened inside it (each one an error), innermost first.
@@ -421,9 +425,9 @@ bool Parser::Impl::pop_block(BlockKind kind, const char* begin_name) {
     blocks.pop_back();
     std::string where = std::string(inner.loc.file) + ":" + std::to_string(inner.loc.line) +
                         ":" + std::to_string(inner.loc.col);
-    error_req(std::string(block_begin_name(inner.kind)) + " at " + where + " is not closed (" +
-                  std::string(block_end_name(inner.kind)) + " missing)",
-              ErrorCode::Nesting);
+    error_plain(std::string(block_begin_name(inner.kind)) + " at " + where +
+                    " is not closed before " + req_name(),
+                ErrorCode::Nesting);
     if (inner.restores_attributes) attr = std::move(inner.saved_attr);
     if (inner.restores_options) opt = std::move(inner.saved_opt);
     close_block_on_target(inner, req_loc);

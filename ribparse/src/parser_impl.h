@@ -165,6 +165,7 @@ struct Parser::Impl {
               std::string message);
   void error_at(const detail::Token& t, std::string message, ErrorCode code = ErrorCode::Syntax);
   void error_req(std::string message, ErrorCode code);  // at the request keyword
+  void error_plain(std::string message, ErrorCode code);  // at the request, no "Name: " prefix
   void warn_req(std::string message);
   std::string req_name() const;
 

@@ -205,7 +205,7 @@ void Parser::Impl::handle_MotionBegin() {
 void Parser::Impl::handle_MotionEnd() {
   if (!expect_no_args()) return;
   if (motion.active && motion.count != motion.times.size())
-    error_req("the motion block has " + std::to_string(motion.count) + " requests for " +
+    error_req("the motion block has " + std::to_string(motion.count) + " request(s) for its " +
                   std::to_string(motion.times.size()) + " times",
               ErrorCode::BadMotion);
   if (!pop_block(BlockKind::Motion, "MotionBegin")) return;
@@ -908,7 +908,7 @@ void Parser::Impl::handle_ElseIf() {
   std::string expr;
   if (!arg_string(&expr, "condition") || !expect_no_args()) return;
   if (conditionals.empty()) {
-    error_req("without IfBegin", ErrorCode::Nesting);
+    error_plain(req_name() + " without IfBegin", ErrorCode::Nesting);
     return;
   }
   ConditionalFrame& f = conditionals.back();
@@ -933,7 +933,7 @@ void Parser::Impl::handle_ElseIf() {
 void Parser::Impl::handle_Else() {
   if (!expect_no_args()) return;
   if (conditionals.empty()) {
-    error_req("without IfBegin", ErrorCode::Nesting);
+    error_plain(req_name() + " without IfBegin", ErrorCode::Nesting);
     return;
   }
   ConditionalFrame& f = conditionals.back();
@@ -949,7 +949,7 @@ void Parser::Impl::handle_Else() {
 void Parser::Impl::handle_IfEnd() {
   if (!expect_no_args()) return;
   if (conditionals.empty()) {
-    error_req("without IfBegin", ErrorCode::Nesting);
+    error_plain(req_name() + " without IfBegin", ErrorCode::Nesting);
     return;
   }
   conditionals.pop_back();

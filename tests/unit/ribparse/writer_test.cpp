@@ -1,0 +1,140 @@
+// The writer's normal form, the error handler modes, and `buffy catrib` end to end.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "test_util.h"
+
+using ribtest::cat;
+
+namespace {
+
+struct Cli {
+  int code;
+  std::string out, err;
+};
+
+Cli catrib(const std::string& args) {
+  std::string d = ribtest::temp_dir("cli");
+  std::string cmd = std::string(RIBPARSE_CATRIB) + " catrib " + args + " > " + d + "/out 2> " + d +
+                    "/err";
+  int status = std::system(cmd.c_str());
+  int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return {code, ribtest::read_text(d + "/out"), ribtest::read_text(d + "/err")};
+}
+
+}  // namespace
+
+TEST(RibWriter, NormalFormIsAFixedPoint) {
+  const char* rib =
+      "##RenderMan RIB-Structure 1.1\nversion 3.03 Format 640 480 1.0 Display \"a\\tb\\\\.tif\""
+      " \"file\" \"rgba\"\nWorldBegin AttributeBegin Color 1 .5 .25 Surface \"plastic\" "
+      "\"Kd\" .5000 Translate 1e-5 1E3 -0\nSphere 1 -1 1 360 AttributeEnd WorldEnd";
+  auto first = cat(rib);
+  ASSERT_TRUE(first.ok) << first.diags;
+  EXPECT_EQ(first.out,
+            "##RenderMan RIB-Structure 1.1\nversion 3.03\nFormat 640 480 1\n"
+            "Display \"a\\tb\\\\.tif\" \"file\" \"rgba\"\nWorldBegin\n  AttributeBegin\n"
+            "    Color [1 0.5 0.25]\n    Surface \"plastic\" \"Kd\" [0.5]\n"
+            "    Translate 1e-05 1000 0\n    Sphere 1 -1 1 360\n  AttributeEnd\nWorldEnd\n");
+  EXPECT_EQ(cat(first.out).out, first.out);
+}
+
+TEST(RibWriter, StringEscapesRoundTrip) {
+  auto r = cat("Attribute \"identifier\" \"name\" \"quote\\\" nl\\n oct\\001 bs\\\\\"");
+  ASSERT_TRUE(r.ok) << r.diags;
+  EXPECT_EQ(r.out, "Attribute \"identifier\" \"name\" [\"quote\\\" nl\\n oct\\001 bs\\\\\"]\n");
+  EXPECT_EQ(cat(r.out).out, r.out);
+}
+
+TEST(RibErrors, PrintModeReportsAndContinues) {
+  auto r = cat("WorldBegin\nSphere 1 1\nDisk 0 1 360\nCone 1\nWorldEnd\n");
+  EXPECT_EQ(r.errors, 2u);
+  EXPECT_EQ(r.out, "WorldBegin\n  Disk 0 1 360\nWorldEnd\n");
+}
+
+TEST(RibErrors, IgnoreModeReportsNothingButStillFails) {
+  ribparse::ParseOptions o;
+  o.mode = ribparse::ErrorMode::Ignore;
+  auto r = cat("WorldBegin\nSphere 1 1\nDisk 0 1 360\nWorldEnd\n", o);
+  EXPECT_EQ(r.diags, "");
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.out, "WorldBegin\n  Disk 0 1 360\nWorldEnd\n");
+}
+
+TEST(RibErrors, AbortModeStopsAtTheFirstError) {
+  ribparse::ParseOptions o;
+  o.mode = ribparse::ErrorMode::Abort;
+  auto r = cat("WorldBegin\nSphere 1 1\nDisk 0 1 360\nCone 1\nWorldEnd\n", o);
+  EXPECT_EQ(r.errors, 1u);
+  EXPECT_EQ(r.out, "WorldBegin\n");
+}
+
+TEST(RibErrors, ErrorHandlerRequestSwitchesMode) {
+  auto r = cat("ErrorHandler \"ignore\"\nFoo\nErrorHandler \"print\"\nBar\n");
+  EXPECT_EQ(r.diags, "test.rib:4:1: error: unknown request 'Bar'\nBar\n^\n");
+  EXPECT_EQ(r.out, "ErrorHandler \"ignore\"\nErrorHandler \"print\"\n");
+}
+
+TEST(RibErrors, ErrorLimitStopsRunawayInput) {
+  ribparse::ParseOptions o;
+  o.max_errors = 5;
+  std::string junk;
+  for (int i = 0; i < 100; ++i) junk += "Nope\n";
+  auto r = cat(junk, o);
+  EXPECT_NE(r.diags.find("too many errors (5), stopping"), std::string::npos);
+}
+
+TEST(RibErrors, LongLinesAreCutAroundTheCaret) {
+  std::string rib = "WorldBegin\nPolygon \"P\" [";
+  for (int i = 0; i < 300; ++i) rib += "0 ";
+  rib += "x]\nWorldEnd\n";
+  auto r = cat(rib);
+  ASSERT_FALSE(r.ok);
+  auto second = r.diags.find('\n');
+  auto third = r.diags.find('\n', second + 1);
+  std::string line = r.diags.substr(second + 1, third - second - 1);
+  EXPECT_LE(line.size(), 170u);
+  EXPECT_EQ(line.substr(0, 3), "...");
+}
+
+TEST(RibStructure, CommentsAreKeptInOrder) {
+  auto r = cat("##Scene test\n# dropped\nWorldBegin\n##Include other\nWorldEnd\n");
+  EXPECT_EQ(r.out, "##Scene test\nWorldBegin\n##Include other\nWorldEnd\n");
+}
+
+TEST(RibCatrib, ExitCodesAndOutput) {
+  std::string d = ribtest::temp_dir("catrib");
+  ribtest::write_text(d + "/good.rib", "WorldBegin Sphere 1 -1 1 360 WorldEnd\n");
+  ribtest::write_text(d + "/bad.rib", "WorldBegin Sphere 1 WorldEnd\n");
+  auto good = catrib(d + "/good.rib");
+  EXPECT_EQ(good.code, 0);
+  EXPECT_EQ(good.out, "WorldBegin\n  Sphere 1 -1 1 360\nWorldEnd\n");
+  EXPECT_EQ(good.err, "");
+  auto bad = catrib(d + "/bad.rib");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(bad.err, d + "/bad.rib:1:12: error: Sphere: missing radius zmin zmax thetamax\n"
+                         "WorldBegin Sphere 1 WorldEnd\n           ^\n");
+  auto missing = catrib(d + "/none.rib");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_EQ(missing.err, d + "/none.rib: error: cannot open '" + d + "/none.rib'\n");
+}
+
+TEST(RibCatrib, BinaryExpandAndReparse) {
+  std::string d = ribtest::temp_dir("catrib2");
+  ribtest::write_text(d + "/part.rib", "Sphere 1 -1 1 360\n");
+  ribtest::write_text(d + "/main.rib", "WorldBegin\nReadArchive \"part.rib\"\nWorldEnd\n");
+  auto kept = catrib(d + "/main.rib");
+  EXPECT_EQ(kept.out, "WorldBegin\n  ReadArchive \"part.rib\"\nWorldEnd\n");
+  auto expanded = catrib("--expand " + d + "/main.rib");
+  EXPECT_EQ(expanded.out, "WorldBegin\n  Sphere 1 -1 1 360\nWorldEnd\n");
+  auto bin = catrib("--binary --expand " + d + "/main.rib");
+  EXPECT_EQ(bin.code, 0);
+  ribtest::write_text(d + "/bin.rib", bin.out);
+  auto back = catrib(d + "/bin.rib");
+  EXPECT_EQ(back.out, expanded.out);
+  // Its own output parsed again gives the same text.
+  ribtest::write_text(d + "/again.rib", expanded.out);
+  EXPECT_EQ(catrib(d + "/again.rib").out, expanded.out);
+}
