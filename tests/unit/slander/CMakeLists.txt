@@ -4,7 +4,7 @@ add_executable(slander_tests
   test_util.cpp
   loader_test.cpp
   vm_test.cpp
-  #builtins_test.cpp
+  builtins_test.cpp
   #lighting_test.cpp
   #debug_test.cpp
 )
