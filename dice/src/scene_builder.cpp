@@ -144,6 +144,18 @@ ShaderUse SceneBuilder::make_shader(const ribparse::SourceLoc& loc, std::string_
   return s;
 }
 
+int SceneBuilder::declared_components(std::string_view name) const {
+  auto it = declared_.find(name);
+  return it == declared_.end() ? 0 : it->second;
+}
+
+void SceneBuilder::declare(const ribparse::SourceLoc&, std::string_view name, std::string_view,
+                           const ribparse::Declaration& parsed) {
+  int c = ribparse::type_components(parsed.type, 3);
+  if (parsed.type == ribparse::ParamType::String) c = 0;
+  declared_[std::string(name)] = c * std::max(1, parsed.array_size);
+}
+
 // ---------------------------------------------------------------- frames and world
 
 void SceneBuilder::frame_begin(const ribparse::SourceLoc&, int frame) {

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -33,9 +34,14 @@ class SceneBuilder : public ribparse::RiTarget {
   // Options applied before the RIB's own (buffy render --crop). Crop in NDC fractions.
   void override_crop(float x0, float x1, float y0, float y1);
   int frames_emitted() const { return frames_; }
+  // Components of a name given to Declare (or an inline declaration seen in a Display), 0 if
+  // unknown: the AOV lookup for display modes naming output variables.
+  int declared_components(std::string_view name) const;
   int errors() const { return errors_; }
 
   // ---- RiTarget ----
+  void declare(const ribparse::SourceLoc& loc, std::string_view name, std::string_view declaration,
+               const ribparse::Declaration& parsed) override;
   void frame_begin(const ribparse::SourceLoc& loc, int frame) override;
   void frame_end(const ribparse::SourceLoc& loc) override;
   void world_begin(const ribparse::SourceLoc& loc) override;
@@ -228,6 +234,7 @@ class SceneBuilder : public ribparse::RiTarget {
   int frames_ = 0;
   int errors_ = 0;
   std::set<std::string> warned_;
+  std::map<std::string, int, std::less<>> declared_;
 };
 
 }  // namespace dice

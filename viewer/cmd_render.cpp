@@ -1,0 +1,171 @@
+// buffy render SCENE.rib [-o OUT] [--threads N] [--crop X0 X1 Y0 Y1] [--frames A-B]
+// Parses the RIB, renders each frame (as its WorldEnd arrives, so one frame is in memory at a
+// time) and writes the displays it asks for, relative to the current folder. A progress bar
+// goes to a terminal; a summary line per frame gives time, grids, micropolygons and peak memory.
+// Exit code 1 on any error (RIB, shader, render or display).
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "command.h"
+#include "dice/output/display.h"
+#include "dice/output/framebuffer.h"
+#include "dice/renderer.h"
+#include "dice/scene_builder.h"
+#include "ribparse/parser.h"
+
+namespace {
+
+class PrintSink : public ribparse::DiagnosticSink {
+ public:
+  void report(const ribparse::Diagnostic& d) override {
+    if (d.severity == ribparse::Severity::Error || d.severity == ribparse::Severity::Severe)
+      ++errors;
+    std::fputs(ribparse::format_diagnostic(d).c_str(), stderr);
+  }
+  int errors = 0;
+};
+
+size_t peak_rss_bytes() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return size_t(ru.ru_maxrss) * 1024;
+}
+
+struct Args {
+  std::string rib, output;
+  int threads = 0;
+  std::vector<float> crop;
+  std::string frames;
+};
+
+bool parse_frames(const std::string& text, int& a, int& b) {
+  if (text.empty()) return true;
+  size_t dash = text.find('-');
+  try {
+    if (dash == std::string::npos) {
+      a = b = std::stoi(text);
+    } else {
+      a = std::stoi(text.substr(0, dash));
+      b = std::stoi(text.substr(dash + 1));
+    }
+  } catch (...) {
+    return false;
+  }
+  return a <= b;
+}
+
+int run_render(const Args& args) {
+  PrintSink sink;
+  int first = std::numeric_limits<int>::min(), last = std::numeric_limits<int>::max();
+  if (!parse_frames(args.frames, first, last)) {
+    std::fprintf(stderr, "buffy render: bad --frames \"%s\" (expected A-B)\n", args.frames.c_str());
+    return 1;
+  }
+  std::string exe;
+  {
+    std::error_code ec;
+    exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  }
+  dice::ShaderLibrary shaders(sink, dice::ShaderLibrary::default_standard_dirs(exe));
+  bool tty = isatty(fileno(stderr));
+  int frame_index = 0;
+  bool failed = false;
+  dice::SceneBuilder* builder_ptr = nullptr;
+  auto on_frame = [&](dice::Scene& scene) {
+    ++frame_index;
+    int number = scene.options.frame != 0 ? scene.options.frame : frame_index;
+    if (number < first || number > last) return;
+    auto t0 = std::chrono::steady_clock::now();
+    // Displays: the RIB's, or one default file named after the RIB; -o renames the primary one.
+    std::vector<dice::DisplayRequest> displays = scene.options.displays;
+    if (displays.empty()) {
+      dice::DisplayRequest d;
+      d.name = std::filesystem::path(args.rib).stem().string() + ".tif";
+      d.type = "file";
+      d.mode = "rgba";
+      displays.push_back(d);
+    }
+    if (!args.output.empty()) {
+      displays[0].name = args.output;
+      if (displays[0].type == "framebuffer") displays[0].type = "file";
+    }
+    auto lookup = [&](std::string_view name) {
+      int c = builder_ptr ? builder_ptr->declared_components(name) : 0;
+      return c > 0 ? c : dice::standard_aov_components(name);
+    };
+    std::vector<dice::DisplayRequest> resolved;
+    for (auto& d : displays) {
+      std::string err;
+      if (!dice::resolve_display(d, lookup, err)) {
+        std::fprintf(stderr, "buffy render: display \"%s\": %s\n", d.name.c_str(), err.c_str());
+        failed = true;
+        continue;
+      }
+      resolved.push_back(d);
+    }
+    std::vector<dice::AovSpec> aovs = dice::aovs_for_displays(resolved);
+    dice::Framebuffer fb(scene.options.hider, aovs);
+    dice::Renderer renderer(scene, shaders, sink);
+    if (!renderer.prepare()) failed = true;
+    dice::RenderOptions ro;
+    ro.threads = args.threads;
+    if (tty) {
+      ro.progress = [&](int done, int total) {
+        int width = 40, filled = total > 0 ? done * width / total : width;
+        std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(size_t(filled), '#').c_str(),
+                     std::string(size_t(width - filled), ' ').c_str(),
+                     total > 0 ? done * 100 / total : 100);
+        std::fflush(stderr);
+      };
+    }
+    if (!renderer.render(fb, ro)) failed = true;
+    if (tty) std::fputs("\r\033[K", stderr);
+    for (const auto& d : resolved) {
+      bool ok = dice::write_display(fb, d, {}, [&](const std::string& message) {
+        std::fprintf(stderr, "buffy render: %s\n", message.c_str());
+      });
+      if (!ok) failed = true;
+    }
+    const dice::RenderStats& st = renderer.stats();
+    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::fprintf(stderr,
+                 "frame %d: %dx%d in %.2fs, %llu grids, %llu micropolygons, peak memory %.1f MB "
+                 "(grids %.1f MB)\n",
+                 number, scene.camera.xres(), scene.camera.yres(), secs,
+                 (unsigned long long)st.grids, (unsigned long long)st.micropolygons,
+                 double(peak_rss_bytes()) / (1024.0 * 1024.0),
+                 double(st.peak_grid_bytes) / (1024.0 * 1024.0));
+  };
+  dice::SceneBuilder builder(sink, on_frame);
+  builder_ptr = &builder;
+  builder.set_rib_path(args.rib);
+  if (args.crop.size() == 4) builder.override_crop(args.crop[0], args.crop[1], args.crop[2], args.crop[3]);
+  ribparse::ParseOptions po;
+  bool parsed = ribparse::parse_file(args.rib, builder, sink, po);
+  if (builder.frames_emitted() == 0 && parsed) {
+    std::fprintf(stderr, "buffy render: %s has no WorldBegin/WorldEnd block\n", args.rib.c_str());
+    failed = true;
+  }
+  return (!parsed || failed || sink.errors > 0 || builder.errors() > 0) ? 1 : 0;
+}
+
+buffy::CommandRegistration reg{
+    "render", "render a RIB scene to the image files it asks for", [](CLI::App& sub) {
+      auto args = std::make_shared<Args>();
+      sub.add_option("scene", args->rib, "the RIB file")->required()->check(CLI::ExistingFile);
+      sub.add_option("-o,--output", args->output, "file name of the primary display");
+      sub.add_option("--threads", args->threads, "render threads (0: all cores)")
+          ->check(CLI::Range(0, 1024));
+      sub.add_option("--crop", args->crop, "crop window X0 X1 Y0 Y1 (fractions of the image)")
+          ->expected(4);
+      sub.add_option("--frames", args->frames, "render only frames A-B (or one frame N)");
+      return std::function<int()>([args] { return run_render(*args); });
+    }};
+
+}  // namespace
