@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "lib/texture_access.h"
@@ -347,4 +348,45 @@ TEST_F(SlanderLibTextureTest, TextureInfo) {
   ASSERT_TRUE(tex_->textureinfo("light_shadow.tx", "projectionmatrix", M44f(), &v));
   EXPECT_FALSE(tex_->textureinfo("checker.tx", "viewingmatrix", M44f(), &v));
   EXPECT_FALSE(tex_->textureinfo("checker.tx", "favouritecolour", M44f(), &v));
+}
+
+TEST_F(SlanderLibTextureTest, ConcurrentLookupsAgreeWithSerialOnes) {
+  // Renderer threads share one TextureAccess; the first lookups race to open files and to load
+  // the depth map. Every thread must see the same values a serial lookup gives.
+  const int n = 64;
+  std::vector<float> s(n), t(n), px(n), py(n), pz(n, 10.0f);
+  for (int i = 0; i < n; ++i) {
+    s[i] = (static_cast<float>(i) + 0.5f) / n;
+    t[i] = 0.3f;
+    px[i] = -1.0f + 2.0f * s[i];
+    py[i] = 0.1f;
+  }
+  const float w = 0.01f, zero = 0.0f;
+  const float d[3] = {0.01f, 0, 0}, e[3] = {0, 0.01f, 0};
+  auto run = [&](sl::TextureAccess& access, std::vector<float>& tex, std::vector<float>& shad) {
+    tex.assign(n, -1.0f);
+    shad.assign(n, -1.0f);
+    float* outs[] = {tex.data()};
+    access.texture("checker.tx", {}, sl::FloatArg::varying(s.data()), sl::FloatArg::varying(t.data()),
+                   sl::FloatArg::uniform(&w), sl::FloatArg::uniform(&zero), sl::FloatArg::uniform(&zero),
+                   sl::FloatArg::uniform(&w), 1, outs, n);
+    access.shadow("light_shadow.tx", {}, sl::TripleArg::varying(px.data(), py.data(), pz.data()),
+                  sl::TripleArg::uniform(d), sl::TripleArg::uniform(e), M44f(), shad.data(), n);
+  };
+  std::vector<float> tex_ref, shad_ref;
+  run(*tex_, tex_ref, shad_ref);
+  sl::TextureAccess shared;
+  shared.set_search_path(dir_.string() + ":" + (dir_ / "maps").string());
+  constexpr int kThreads = 4;
+  std::vector<std::vector<float>> tex(kThreads), shad(kThreads);
+  std::vector<std::thread> threads;
+  for (int k = 0; k < kThreads; ++k)
+    threads.emplace_back([&, k] {
+      for (int rep = 0; rep < 20; ++rep) run(shared, tex[k], shad[k]);
+    });
+  for (std::thread& th : threads) th.join();
+  for (int k = 0; k < kThreads; ++k) {
+    EXPECT_EQ(tex[k], tex_ref);
+    EXPECT_EQ(shad[k], shad_ref);
+  }
 }
