@@ -534,7 +534,7 @@ Val Lowerer::convert(Val v, const Type& to, SourceLoc loc, bool explicit_cast) {
 int Lowerer::dest_for(const Type& t, bool varying, int into) {
   if (into >= 0) {
     Symbol& d = prog_.syms[static_cast<size_t>(into)];
-    if (d.type == t) {
+    if (d.type == t || (d.type.is_pointlike() && t.is_pointlike())) {
       if (d.kind == SymKind::Temp) {
         d.varying = d.varying || varying;
         return into;
@@ -1770,7 +1770,7 @@ void Lowerer::check_function_body(const FuncEntry& f) {
   if (def.ret.base != Base::Void && !fr.saw_return && missing_return_reported_.insert(&def).second)
     error(def.loc, "function '" + def.name + "' must return a " + type_name(def.ret));
   // Discard the code: the function is never called.
-  for (size_t k = locals_size; k < user_locals_.size(); ++k)
+  for (size_t k = locals_size; k < user_locals_.size() && errors_ == 0; ++k)
     if (!read_[static_cast<size_t>(user_locals_[k].sym)])
       warning(user_locals_[k].loc, "unused variable '" + user_locals_[k].name + "'");
   user_locals_.resize(locals_size);
@@ -1920,8 +1920,9 @@ void Lowerer::run_shader_pass(const TranslationUnit& tu, const FuncDef& shader) 
   // Bodies of functions no call inlined are still checked.
   for (size_t k = 0; k < defined_.size(); ++k)
     if (!inlined_.count(defined_[k].def.get()) && !fatal_) check_function_body(defined_[k]);
-  for (const auto& ul : user_locals_)
-    if (!read_[static_cast<size_t>(ul.sym)]) warning(ul.loc, "unused variable '" + ul.name + "'");
+  if (errors_ == 0)  // after errors, "unused" is mostly a consequence of them
+    for (const auto& ul : user_locals_)
+      if (!read_[static_cast<size_t>(ul.sym)]) warning(ul.loc, "unused variable '" + ul.name + "'");
 }
 
 bool Lowerer::lower(const TranslationUnit& tu, Program& out) {

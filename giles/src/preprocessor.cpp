@@ -227,11 +227,13 @@ std::vector<Token> Preprocessor::expand_tokens(std::vector<Token> toks) {
   b.toks = std::move(toks);
   b.sentinel = true;
   buffers_.push_back(std::move(b));
+  ++force_active_;
   for (;;) {
     Token t = next();
     if (t.kind == TokKind::Eof) break;
     out.push_back(std::move(t));
   }
+  --force_active_;
   // Drop anything left above and including our sentinel (after a fatal error).
   while (buffers_.size() > base) {
     Buffer& top = buffers_.back();

@@ -67,7 +67,7 @@ class Preprocessor {
 
   Raw next_raw();
   void push_back(Raw r) { lookahead_.push_back(std::move(r)); }
-  bool active() const { return conds_.empty() || conds_.back().active; }
+  bool active() const { return force_active_ > 0 || conds_.empty() || conds_.back().active; }
   std::vector<Token> directive_line();
   void directive(const Token& hash);
   void do_define(const Token& at, std::vector<Token>& line);
@@ -91,6 +91,7 @@ class Preprocessor {
   size_t expanded_tokens_ = 0;
   int arg_depth_ = 0;
   bool fatal_ = false;
+  int force_active_ = 0;  // > 0 while expanding a token list (#if, #include, arguments)
 };
 
 }  // namespace giles

@@ -1,0 +1,16 @@
+# giles unit tests: golden .slc/.err files, built-in signatures, preprocessor, classic shaders.
+add_executable(giles_tests
+  golden_test.cpp
+  preprocessor_test.cpp
+  builtins_test.cpp
+  checker_test.cpp
+  classic_test.cpp
+  api_test.cpp)
+target_link_libraries(giles_tests PRIVATE giles buffy_warnings GTest::gtest_main)
+target_include_directories(giles_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../slander/include)
+target_compile_definitions(giles_tests PRIVATE
+  GILES_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  BUFFY_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../.."
+  GILES_EXE="$<TARGET_FILE:giles_cli>")
+add_dependencies(giles_tests giles_cli)
+gtest_discover_tests(giles_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,10 @@
+surface err_builtins()
+{
+    float a = sin(1, 2);
+    float b = noise("x");
+    color c = texture(1, s, t);
+    float d = length(Cs);
+    float e = lightsource("x", a);
+    setxcomp(P, 1);
+    Ci = a + b + d + e + c;
+}

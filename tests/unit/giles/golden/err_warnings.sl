@@ -1,0 +1,7 @@
+surface err_warnings(float per = 4)
+{
+    float unused = 1;
+    float used = pnoise(s, s * per);
+    Ci = used;
+    nosuch();
+}
