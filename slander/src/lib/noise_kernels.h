@@ -76,16 +76,13 @@ inline float grad3(std::uint32_t h, float x, float y, float z) {
   return ((k & 1U) ? -u : u) + ((k & 2U) ? -v : v);
 }
 inline float grad4(std::uint32_t h, float x, float y, float z, float w) {
-  // 32 directions: one coordinate zero, the other three ±1.
+  // 32 directions: one coordinate zero (axis k >> 3), the other three ±1 (signs from bits 0-2).
+  // The three kept coordinates in order, by selects only: (y,z,w) (x,z,w) (x,y,w) (x,y,z).
   const std::uint32_t k = h & 31U;
-  const std::uint32_t zero = k >> 3;  // which axis is zero
-  float a, b, c;
-  switch (zero) {
-    case 0: a = y; b = z; c = w; break;
-    case 1: a = x; b = z; c = w; break;
-    case 2: a = x; b = y; c = w; break;
-    default: a = x; b = y; c = z; break;
-  }
+  const std::uint32_t zero = k >> 3;
+  const float a = zero == 0U ? y : x;
+  const float b = zero <= 1U ? z : y;
+  const float c = zero <= 2U ? w : z;
   return ((k & 1U) ? -a : a) + ((k & 2U) ? -b : b) + ((k & 4U) ? -c : c);
 }
 
@@ -148,37 +145,42 @@ inline float snoise3(float x, float y, float z, std::uint32_t seed, std::int32_t
   return clamp_unit(kScale3 * lerp(w, a, b));
 }
 
+// One w-slice of 4-D noise: the trilinear blend of the 8 corners that share lattice w = cw.
+inline float slice4(const std::uint32_t* hxyz, std::int32_t cw, float fx, float fy, float fz,
+                    float fw, float u, float v, float w) {
+  const float gx = fx - 1.0f, gy = fy - 1.0f, gz = fz - 1.0f;
+  const float n000 = grad4(hash_step(hxyz[0], cw), fx, fy, fz, fw);
+  const float n100 = grad4(hash_step(hxyz[1], cw), gx, fy, fz, fw);
+  const float n010 = grad4(hash_step(hxyz[2], cw), fx, gy, fz, fw);
+  const float n110 = grad4(hash_step(hxyz[3], cw), gx, gy, fz, fw);
+  const float n001 = grad4(hash_step(hxyz[4], cw), fx, fy, gz, fw);
+  const float n101 = grad4(hash_step(hxyz[5], cw), gx, fy, gz, fw);
+  const float n011 = grad4(hash_step(hxyz[6], cw), fx, gy, gz, fw);
+  const float n111 = grad4(hash_step(hxyz[7], cw), gx, gy, gz, fw);
+  const float a = lerp(v, lerp(u, n000, n100), lerp(u, n010, n110));
+  const float b = lerp(v, lerp(u, n001, n101), lerp(u, n011, n111));
+  return lerp(w, a, b);
+}
+
 inline float snoise4(float x, float y, float z, float t, std::uint32_t seed,
                      std::int32_t px = 0, std::int32_t py = 0, std::int32_t pz = 0,
                      std::int32_t pt = 0) {
-  const Lattice l[4] = {lattice(x), lattice(y), lattice(z), lattice(t)};
-  const std::int32_t per[4] = {px, py, pz, pt};
-  std::int32_t c[4][2];
-  float f[4][2];
-  for (int d = 0; d < 4; ++d) {
-    c[d][0] = wrap(l[d].i, per[d]);
-    c[d][1] = wrap(l[d].i + 1, per[d]);
-    f[d][0] = l[d].f;
-    f[d][1] = l[d].f - 1.0f;
-  }
+  const Lattice lx = lattice(x), ly = lattice(y), lz = lattice(z), lt = lattice(t);
+  const std::int32_t x0 = wrap(lx.i, px), x1 = wrap(lx.i + 1, px);
+  const std::int32_t y0 = wrap(ly.i, py), y1 = wrap(ly.i + 1, py);
+  const std::int32_t z0 = wrap(lz.i, pz), z1 = wrap(lz.i + 1, pz);
+  const std::int32_t t0 = wrap(lt.i, pt), t1 = wrap(lt.i + 1, pt);
   // Hash prefixes are shared between corners: 2 + 4 + 8 + 16 mixes instead of 64.
-  std::uint32_t hx[2], hxy[4], hxyz[8];
-  for (int bx = 0; bx < 2; ++bx) hx[bx] = hash_step(seed, c[0][bx]);
-  for (int k = 0; k < 4; ++k) hxy[k] = hash_step(hx[k & 1], c[1][k >> 1]);
-  for (int k = 0; k < 8; ++k) hxyz[k] = hash_step(hxy[k & 3], c[2][k >> 2]);
-  float n[16];
-  for (int corner = 0; corner < 16; ++corner) {
-    const int bx = corner & 1, by = (corner >> 1) & 1, bz = (corner >> 2) & 1, bt = corner >> 3;
-    const std::uint32_t h = hash_step(hxyz[corner & 7], c[3][bt]);
-    n[corner] = grad4(h, f[0][bx], f[1][by], f[2][bz], f[3][bt]);
-  }
-  const float u = fade(l[0].f), v = fade(l[1].f), w = fade(l[2].f), s = fade(l[3].f);
-  float m[8];
-  for (int k = 0; k < 8; ++k) m[k] = lerp(u, n[2 * k], n[2 * k + 1]);  // along x
-  float q[4];
-  for (int k = 0; k < 4; ++k) q[k] = lerp(v, m[2 * k], m[2 * k + 1]);  // along y
-  const float r0 = lerp(w, q[0], q[1]), r1 = lerp(w, q[2], q[3]);     // along z
-  return clamp_unit(kScale4 * lerp(s, r0, r1));
+  const std::uint32_t h0 = hash_step(seed, x0), h1 = hash_step(seed, x1);
+  const std::uint32_t h00 = hash_step(h0, y0), h10 = hash_step(h1, y0);
+  const std::uint32_t h01 = hash_step(h0, y1), h11 = hash_step(h1, y1);
+  const std::uint32_t hxyz[8] = {hash_step(h00, z0), hash_step(h10, z0), hash_step(h01, z0),
+                                 hash_step(h11, z0), hash_step(h00, z1), hash_step(h10, z1),
+                                 hash_step(h01, z1), hash_step(h11, z1)};
+  const float u = fade(lx.f), v = fade(ly.f), w = fade(lz.f), s = fade(lt.f);
+  const float a = slice4(hxyz, t0, lx.f, ly.f, lz.f, lt.f, u, v, w);
+  const float b = slice4(hxyz, t1, lx.f, ly.f, lz.f, lt.f - 1.0f, u, v, w);
+  return clamp_unit(kScale4 * lerp(s, a, b));
 }
 
 inline float unit_from_hash(std::uint32_t h) {
