@@ -6,7 +6,7 @@ add_executable(slander_tests
   vm_test.cpp
   builtins_test.cpp
   #lighting_test.cpp
-  #debug_test.cpp
+  debug_test.cpp
 )
 target_link_libraries(slander_tests PRIVATE slander buffy_warnings GTest::gtest_main Imath::Imath)
 target_include_directories(slander_tests PRIVATE ${CMAKE_SOURCE_DIR}/slander/src)
