@@ -5,7 +5,7 @@ add_executable(slander_tests
   loader_test.cpp
   vm_test.cpp
   builtins_test.cpp
-  #lighting_test.cpp
+  lighting_test.cpp
   debug_test.cpp
 )
 target_link_libraries(slander_tests PRIVATE slander buffy_warnings GTest::gtest_main Imath::Imath)

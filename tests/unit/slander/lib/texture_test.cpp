@@ -215,6 +215,12 @@ TEST_F(SlanderLibTextureTest, MissingMapsAreReportedOnceAndGiveZero) {
   EXPECT_EQ(sh, 0.0f);
   sl::TextureInfoValue info;
   EXPECT_FALSE(tex_->textureinfo("nothere.tx", "resolution", M44f(), &info));
+  // A map that appears later (rendered by an earlier pass) is found then.
+  fs::copy_file(dir_ / "rgb.tx", dir_ / "late.tx");
+  EXPECT_FALSE(tex_->textureinfo("late2.tx", "channels", M44f(), &info));
+  fs::copy_file(dir_ / "rgb.tx", dir_ / "late2.tx");
+  ASSERT_TRUE(tex_->textureinfo("late2.tx", "channels", M44f(), &info));
+  EXPECT_EQ(info.floats, (std::vector<float>{3}));
 }
 
 TEST_F(SlanderLibTextureTest, SearchPathResolvesRelativeNames) {

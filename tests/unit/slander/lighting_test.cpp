@@ -1,0 +1,147 @@
+// Lights run on the surface's grid: diffuse()/ambient() against the analytic sums, an
+// illuminance loop (with cone and category) equal to diffuse(), lightsource() message passing,
+// and a light's cached result reused across calls.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_util.h"
+
+using namespace slander;
+using slander::test::load;
+using slander::test::plane_grid;
+
+namespace {
+
+const char* kAmbient = R"(SLC 1
+light amb
+param uniform float intensity 0.1
+global varying color Cl
+.code
+.main
+mov Cl intensity
+)";
+const char* kDistant = R"(SLC 1
+light dist
+param uniform float intensity 1
+param uniform vector direction 0 0 -1
+param uniform string __category "key"
+global varying color Cl
+.code
+.main
+solar_cone direction intensity 2
+mov Cl intensity
+)";
+const char* kPoint = R"(SLC 1
+light pt
+param uniform float intensity 1
+param uniform point from 0.5 0.5 1
+param uniform string __category "fill"
+global varying vector L
+global varying color Cl
+temp varying float $d
+temp varying color $c
+.code
+.main
+illuminate from 4
+dot $d L L
+div $c intensity $d
+mov Cl $c
+)";
+
+const char* kSurface = R"(SLC 1
+surface lit
+global varying normal N
+global varying point P
+global varying vector L
+global varying color Cl
+global varying color Ci
+global varying color Os
+local varying color dif
+local varying color amb
+local varying color acc
+local varying color keyonly
+local varying float seen
+temp varying vector $ln
+temp varying float $dot
+temp varying color $t
+temp uniform float $ok
+temp uniform float $inten
+const uniform float $halfpi 1.57079633
+const uniform float $0 0
+const uniform string $key "key"
+const uniform string $iname "intensity"
+.code
+.main
+call diffuse_cn dif N
+call ambient_c amb
+mov acc $0
+illuminance_cone P N $halfpi 10
+call normalize_vv $ln L
+dot $dot $ln N
+mul $t Cl $dot
+add acc acc $t
+call lightsource_fsOa $ok $iname $inten
+add seen seen $inten
+mov keyonly $0
+illuminance_cat $key P 13
+add keyonly keyonly Cl
+mov Ci dif
+)";
+
+}  // namespace
+
+TEST(SlanderLighting, DiffuseAmbientAndIlluminanceAgree) {
+  auto amb = load(kAmbient, "amb.slc"), dist = load(kDistant, "dist.slc"), pt = load(kPoint, "pt.slc");
+  auto surf = load(kSurface, "lit.slc");
+  ASSERT_TRUE(amb && dist && pt && surf);
+  ShaderInstance la(amb), ld(dist), lp(pt), s(surf);
+  lp.set_param(ParamValue::of_float("intensity", 2.0f));
+  ShaderGroup grp;
+  grp.surface = &s;
+  grp.lights = {&la, &ld, &lp};
+  auto g = plane_grid(6, 5);
+  ShadingEngine e;
+  Execution ex(e, *g, s, &grp);
+  ASSERT_EQ(ex.run(), StopReason::Finished);
+  auto dif = *ex.values("dif"), amb_v = *ex.values("amb"), acc = *ex.values("acc"), key = *ex.values("keyonly"),
+       seen = *ex.values("seen");
+  for (int i = 0; i < g->npoints(); ++i) {
+    float u = g->comp(Global::u, 0)[i], v = g->comp(Global::v, 0)[i];
+    Imath::V3f Ls(0.5f - u, 0.5f - v, 1.0f);
+    float d2 = Ls.dot(Ls);
+    float want = 1.0f + (2.0f / d2) * (1.0f / std::sqrt(d2));  // distant + point (Cl·cos)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(dif.at(i, c), want, 1e-4f) << i;
+      EXPECT_NEAR(acc.at(i, c), want, 1e-4f) << i;
+      EXPECT_NEAR(amb_v.at(i, c), 0.1f, 1e-6f);
+      EXPECT_NEAR(key.at(i, c), 1.0f, 1e-6f);  // only the "key" light
+    }
+    EXPECT_NEAR(seen.at(i), 1.0f + 2.0f, 1e-6f);  // lightsource("intensity") of each non-ambient light
+  }
+}
+
+TEST(SlanderLighting, LightsRunThroughShadingEngine) {
+  auto dist = load(kDistant), surf = load(R"(SLC 1
+surface d
+global varying normal N
+global varying color Ci
+.code
+.main
+call diffuse_cn Ci N
+)");
+  ASSERT_TRUE(dist && surf);
+  ShaderInstance ld(dist), s(surf);
+  ld.set_param(ParamValue::of_float("intensity", 0.25f));
+  ShaderGroup grp;
+  grp.surface = &s;
+  grp.lights = {&ld};
+  auto g = plane_grid(4, 4);
+  ShadingEngine e;
+  ASSERT_TRUE(e.shade(*g, grp));
+  for (int i = 0; i < g->npoints(); ++i) EXPECT_NEAR(g->comp(Global::Ci, 1)[i], 0.25f, 1e-6f);
+  // run_light fills L (surface -> light) and Cl on the grid
+  ASSERT_TRUE(e.run_light(*g, ld));
+  EXPECT_NEAR(g->comp(Global::L, 2)[3], 1.0f, 1e-6f);
+  EXPECT_NEAR(g->comp(Global::Cl, 0)[3], 0.25f, 1e-6f);
+}
