@@ -243,6 +243,68 @@ void Lexer::lex(Token& t) {
   }
 }
 
+void Lexer::scan_floats(std::vector<float>& out, size_t limit) {
+  if (has_peek_) return;
+  while (out.size() < limit) {
+    while (p_ < end_) {
+      CharClass cc = kChars.c[*p_];
+      if (cc == kSpace) {
+        ++p_;
+      } else if (cc == kNewline) {
+        ++p_;
+        ++line_;
+        line_start_ = p_;
+        col_base_ = 0;
+      } else {
+        break;
+      }
+    }
+    if (p_ >= end_) return;
+    unsigned char c = *p_;
+    if (!((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.')) return;
+    const unsigned char* start = p_;
+    const unsigned char* q = p_;
+    while (q < end_ && !is_delimiter(*q)) ++q;
+    std::string_view text(reinterpret_cast<const char*>(start), size_t(q - start));
+    double v;
+    bool overflow;
+    if (!parse_float(text, &v, &overflow) || overflow) return;  // next() reports it
+    out.push_back(float(v));
+    p_ = q;
+  }
+}
+
+void Lexer::scan_ints(std::vector<int>& out, size_t limit) {
+  if (has_peek_) return;
+  while (out.size() < limit) {
+    while (p_ < end_) {
+      CharClass cc = kChars.c[*p_];
+      if (cc == kSpace) {
+        ++p_;
+      } else if (cc == kNewline) {
+        ++p_;
+        ++line_;
+        line_start_ = p_;
+        col_base_ = 0;
+      } else {
+        break;
+      }
+    }
+    if (p_ >= end_) return;
+    const unsigned char* q = p_;
+    bool neg = false;
+    if (*q == '-' || *q == '+') neg = *q++ == '-';
+    const unsigned char* digits = q;
+    int64_t v = 0;
+    while (q < end_ && *q >= '0' && *q <= '9' && v <= 2147483648LL) v = v * 10 + (*q++ - '0');
+    if (q == digits || (q < end_ && !is_delimiter(*q))) return;
+    if (neg) v = -v;
+    if (v < -2147483648LL || v > 2147483647LL) return;
+    out.push_back(int(v));
+    p_ = q;
+  }
+}
+
 void Lexer::lex_number(Token& t) {
   const unsigned char* start = p_;
   while (p_ < end_ && !is_delimiter(*p_)) ++p_;

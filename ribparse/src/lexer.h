@@ -59,6 +59,11 @@ class Lexer {
   Token& next();
   // The token next() would return, without consuming it.
   Token& peek();
+  // Fast paths for the bodies of numeric arrays: append consecutive plain ASCII numbers (ints
+  // widened for floats; for ints only integers in int range) until anything else, which is
+  // left for next(). Stops at `limit` values. Does nothing while a token is peeked.
+  void scan_floats(std::vector<float>& out, size_t limit);
+  void scan_ints(std::vector<int>& out, size_t limit);
   // Byte offset where the next unconsumed token starts (after peek: that token's offset).
   size_t position() const;
 

@@ -223,6 +223,7 @@ bool Parser::Impl::arg_float_array(std::vector<float>* out, const char* what) {
   }
   lex->next();
   const size_t limit = opts.max_array_values;
+  lex->scan_floats(*out, limit + 1);
   for (;;) {
     Token& x = lex->peek();
     if (x.kind == TokKind::Float) {
@@ -300,6 +301,7 @@ bool Parser::Impl::arg_int_array(std::vector<int>* out, const char* what) {
     return false;
   }
   lex->next();
+  lex->scan_ints(*out, opts.max_array_values + 1);
   for (;;) {
     Token& x = lex->peek();
     if (x.kind == TokKind::Int) {
@@ -539,30 +541,22 @@ bool Parser::Impl::read_param_value(Param& p, const Token& name_tok, bool inferr
   bool want_strings = p.type == ParamType::String;
   bool have_strings = t.kind == TokKind::String;
   if (t.kind == TokKind::ArrayBegin) {
-    // Decide by the first element.
     lex->next();
-    Token& first = lex->peek();
-    if (first.kind == TokKind::ArrayEnd) {
-      lex->next();
-      return true;  // empty array: the count check reports it
-    }
-    have_strings = first.kind == TokKind::String;
-    if (have_strings != want_strings && (first.kind == TokKind::String || first.kind == TokKind::Int ||
-                                         first.kind == TokKind::Float)) {
-      error_at(first, req_name() + ": " + what + " is declared " +
-                          std::string(storage_class_name(p.storage)) + " " +
-                          std::string(param_type_name(p.type)) + " but given " +
-                          (have_strings ? "strings" : "numbers"),
+    auto mismatch = [&](const Token& at, bool strings) {
+      error_at(at, req_name() + ": " + what + " is declared " +
+                       std::string(storage_class_name(p.storage)) + " " +
+                       std::string(param_type_name(p.type)) + " but given " +
+                       (strings ? "strings" : "numbers"),
                ErrorCode::BadToken);
       return false;
-    }
-    // Put the '[' back in spirit: the readers below expect to see it, so read the body here.
+    };
     if (want_strings) {
       for (;;) {
         Token& x = lex->next();
         if (x.kind == TokKind::ArrayEnd) return true;
         if (x.kind != TokKind::String) {
           if (x.kind == TokKind::Error) error_at(x, x.message, x.code);
+          else if (x.kind == TokKind::Int || x.kind == TokKind::Float) return mismatch(x, false);
           else error_at(x, req_name() + ": array of strings for " + what + " holds " +
                                describe_token(x));
           return false;
@@ -577,8 +571,20 @@ bool Parser::Impl::read_param_value(Param& p, const Token& name_tok, bool inferr
     bool ints = p.type == ParamType::Integer || p.type == ParamType::Bool;
     std::vector<float>& fv = p.floats;
     const size_t limit = opts.max_array_values;
+    if (ints) lex->scan_ints(p.ints, limit + 1);
+    else lex->scan_floats(fv, limit + 1);
     for (;;) {
-      Token& x = lex->next();
+      if (fv.size() + p.ints.size() > limit) {
+        error_req(what + ": array exceeds the limit of " + std::to_string(limit) + " values",
+                  ErrorCode::Limit);
+        return false;
+      }
+      Token& x = lex->peek();
+      if (x.kind == TokKind::Request || x.kind == TokKind::End) {
+        error_at(x, req_name() + ": unterminated array for " + what + " (missing ']')");
+        return false;  // the request keyword stays for the main loop
+      }
+      lex->next();
       if (x.kind == TokKind::Float) {
         if (ints) {
           if (x.fval != std::floor(x.fval) || std::fabs(x.fval) > 2147483647.0) {
@@ -602,18 +608,14 @@ bool Parser::Impl::read_param_value(Param& p, const Token& name_tok, bool inferr
         }
       } else if (x.kind == TokKind::ArrayEnd) {
         return true;
+      } else if (x.kind == TokKind::String) {
+        return mismatch(x, true);
       } else {
         if (x.kind == TokKind::Error) error_at(x, x.message, x.code);
         else if (x.kind == TokKind::Request || x.kind == TokKind::End)
           error_at(x, req_name() + ": unterminated array for " + what + " (missing ']')");
         else error_at(x, req_name() + ": array of numbers for " + what + " holds " +
                              describe_token(x));
-        return false;
-      }
-      if (fv.size() + p.ints.size() > limit) {
-        error_at(x, req_name() + ": array for " + what + " exceeds the limit of " +
-                        std::to_string(limit) + " values",
-                 ErrorCode::Limit);
         return false;
       }
     }

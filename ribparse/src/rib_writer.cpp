@@ -79,6 +79,7 @@ struct RibWriter::Impl {
 
   void number(float f) {
     space();
+    if (f == 0) f = 0;  // -0 would read back as the integer 0
     if (opt.binary) {
       uint32_t u;
       std::memcpy(&u, &f, 4);
@@ -146,6 +147,7 @@ struct RibWriter::Impl {
       byte(0310 + unsigned(l));
       be(v.size(), l + 1);
       for (float f : v) {
+        if (f == 0) f = 0;
         uint32_t u;
         std::memcpy(&u, &f, 4);
         be(u, 4);

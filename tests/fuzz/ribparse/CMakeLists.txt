@@ -1,0 +1,17 @@
+# Fuzzing the RIB parser. With clang: a libFuzzer target (fuzz_ribparse CORPUS_DIR). With any
+# compiler: a plain driver that runs the same entry point over the seed corpus plus a few
+# thousand deterministic mutations, registered as a test.
+add_library(ribparse_fuzz_entry OBJECT fuzz_parser.cpp)
+target_link_libraries(ribparse_fuzz_entry PRIVATE ribparse buffy_warnings)
+
+add_executable(ribparse_fuzz_driver fuzz_driver.cpp)
+target_link_libraries(ribparse_fuzz_driver PRIVATE ribparse_fuzz_entry ribparse buffy_warnings)
+add_test(NAME RibParse.FuzzCorpusAndMutations
+         COMMAND ribparse_fuzz_driver ${CMAKE_CURRENT_SOURCE_DIR}/corpus 3000)
+
+if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
+  add_executable(fuzz_ribparse fuzz_parser.cpp)
+  target_compile_options(fuzz_ribparse PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_ribparse PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_ribparse PRIVATE ribparse buffy_warnings)
+endif()
