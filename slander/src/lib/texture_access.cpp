@@ -72,7 +72,7 @@ struct TextureAccess::Impl {
   std::vector<std::string> search;  // directories
 
   std::mutex mutex;  // guards the maps below
-  std::map<std::string, std::string, std::less<>> resolved;  // name → file ("" if missing)
+  std::map<std::string, std::string, std::less<>> resolved;  // name → file found
   std::set<std::string, std::less<>> reported;
   std::map<std::string, std::shared_ptr<const detail::DepthMap>, std::less<>> depth_maps;
 
@@ -105,8 +105,10 @@ struct TextureAccess::Impl {
       if (it != resolved.end()) {
         file = it->second;
       } else {
+        // Misses are not cached: a map rendered by an earlier pass of the same session (a
+        // shadow map, say) must be found once it exists.
         file = find(name);
-        resolved.emplace(std::string(name), file);
+        if (!file.empty()) resolved.emplace(std::string(name), file);
       }
     }
     if (file.empty()) {

@@ -110,7 +110,9 @@ class TextureAccess {
   bool textureinfo(std::string_view name, std::string_view dataname,
                    const Imath::M44f& current_to_world, TextureInfoValue* value);
 
-  // Drop cached file handles and depth maps (after maps were rewritten on disk).
+  // Drop cached file handles, resolved names and depth maps. Call it after rewriting a map that
+  // was already looked up (e.g. a shadow map re-rendered for the next frame); a map that did not
+  // exist yet is found without it.
   void invalidate_all();
 
   struct Impl;

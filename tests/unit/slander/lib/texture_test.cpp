@@ -216,7 +216,6 @@ TEST_F(SlanderLibTextureTest, MissingMapsAreReportedOnceAndGiveZero) {
   sl::TextureInfoValue info;
   EXPECT_FALSE(tex_->textureinfo("nothere.tx", "resolution", M44f(), &info));
   // A map that appears later (rendered by an earlier pass) is found then.
-  fs::copy_file(dir_ / "rgb.tx", dir_ / "late.tx");
   EXPECT_FALSE(tex_->textureinfo("late2.tx", "channels", M44f(), &info));
   fs::copy_file(dir_ / "rgb.tx", dir_ / "late2.tx");
   ASSERT_TRUE(tex_->textureinfo("late2.tx", "channels", M44f(), &info));
