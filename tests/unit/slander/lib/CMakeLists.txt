@@ -1,7 +1,11 @@
-# Unit tests of slander's SL math library (slander/src/lib/). They build the library's sources
-# into a library of their own (slander_lib) unless someone already defined it, so they never
-# depend on the state of the rest of the VM.
-if(NOT TARGET slander_lib)
+# Unit tests of slander's SL math library (slander/src/lib/). In the full build the library's
+# sources are part of `slander`, and the tests link that; a build without the VM compiles them
+# into a library of their own (slander_lib).
+if(TARGET slander AND NOT TARGET slander_lib)
+  add_library(slander_lib INTERFACE)
+  target_include_directories(slander_lib INTERFACE ${PROJECT_SOURCE_DIR}/slander/src)
+  target_link_libraries(slander_lib INTERFACE slander Imath::Imath PkgConfig::OIIO)
+elseif(NOT TARGET slander_lib)
   include(${PROJECT_SOURCE_DIR}/slander/src/lib/sources.cmake)
   set(_slander_lib_sources ${SLANDER_LIB_SOURCES})
   list(TRANSFORM _slander_lib_sources PREPEND ${PROJECT_SOURCE_DIR}/slander/)
