@@ -1,0 +1,94 @@
+// Shaders compiled in-process by giles and run by the VM: a turbulence loop stepped with a
+// breakpoint, the value of `mag` after each iteration checked against plain C++ (golden
+// sequence), and the standard shaders of scenes/shaders loading and running.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "giles/compiler.h"
+#include "lib/noise.h"
+#include "test_util.h"
+
+using namespace slander;
+using slander::test::plane_grid;
+
+namespace {
+
+const char* kTurbulence =
+    "surface turb(float octaves = 4)\n"                        // 1
+    "{\n"                                                       // 2
+    "    float mag = 0;\n"                                      // 3
+    "    float freq = 1;\n"                                     // 4
+    "    float i;\n"                                            // 5
+    "    for (i = 0; i < octaves; i += 1) {\n"                  // 6
+    "        mag += abs(noise(P * freq) - 0.5) / freq;\n"       // 7
+    "        freq *= 2;\n"                                      // 8
+    "    }\n"                                                   // 9
+    "    Ci = mag;\n"                                           // 10
+    "}\n";
+
+std::shared_ptr<const Program> compile(const std::string& src, const std::string& name) {
+  giles::Compiler c;
+  giles::Result r = c.compile_buffer(src, name);
+  EXPECT_TRUE(r.ok) << r.diagnostics_text();
+  if (!r.ok) return nullptr;
+  CollectingSink sink;
+  auto p = load_slc_text(r.slc, name, sink);
+  EXPECT_TRUE(p) << sink.text() << r.slc;
+  return p;
+}
+
+}  // namespace
+
+TEST(SlanderCompiled, TurbulenceStepsMatchGoldenSequence) {
+  auto p = compile(kTurbulence, "turb.sl");
+  ASSERT_TRUE(p);
+  auto g = plane_grid(8, 8);
+  for (int i = 0; i < g->npoints(); ++i) g->comp(Global::P, 2)[i] = 0.3f;
+  ShadingEngine e;
+  ShaderInstance inst(p);
+  Execution ex(e, *g, inst);
+  ex.add_breakpoint("turb.sl", 8);  // after mag has been updated in this iteration
+  std::vector<std::vector<float>> mags;
+  while (ex.run() == StopReason::Breakpoint) {
+    auto v = ex.values("mag");
+    ASSERT_TRUE(v);
+    mags.push_back(v->floats);
+  }
+  ASSERT_TRUE(ex.finished()) << (ex.errors().empty() ? "" : ex.errors()[0].message);
+  ASSERT_EQ(mags.size(), 4u);
+  for (int i = 0; i < g->npoints(); ++i) {
+    Imath::V3f P(g->comp(Global::P, 0)[i], g->comp(Global::P, 1)[i], g->comp(Global::P, 2)[i]);
+    float mag = 0, freq = 1;
+    for (int k = 0; k < 4; ++k) {
+      mag += std::fabs(slander::lib::noise(P * freq) - 0.5f) / freq;
+      freq *= 2;
+      EXPECT_NEAR(mags[k][mags[k].size() == 1 ? 0 : i], mag, 1e-5f) << "iteration " << k << " point " << i;
+    }
+    EXPECT_NEAR(g->comp(Global::Ci, 0)[i], mag, 1e-5f);
+  }
+}
+
+TEST(SlanderCompiled, StandardShadersLoadAndRun) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::path(SLANDER_SCENES_DIR) / "shaders";
+  if (!fs::exists(dir)) GTEST_SKIP() << "no scenes/shaders";
+  int ran = 0;
+  for (const auto& ent : fs::directory_iterator(dir)) {
+    if (ent.path().extension() != ".sl") continue;
+    giles::Compiler c;
+    giles::Result r = c.compile(ent.path().string());
+    if (!r.ok) continue;  // the compiler's own tests cover failures
+    CollectingSink sink;
+    auto p = load_slc_text(r.slc, ent.path().filename().string(), sink);
+    ASSERT_TRUE(p) << ent.path() << "\n" << sink.text();
+    auto g = plane_grid(6, 6);
+    ShadingEngine e(nullptr, &sink);
+    ShaderInstance inst(p);
+    Execution ex(e, *g, inst);
+    EXPECT_EQ(ex.run(), StopReason::Finished) << ent.path() << (ex.errors().empty() ? "" : ex.errors()[0].message);
+    ++ran;
+  }
+  EXPECT_GE(ran, 10);
+}
