@@ -1,0 +1,6 @@
+# slander benchmark (prints figures; not a test): VM vs plain C++ loops, points shaded per second.
+if(TARGET giles)
+  add_executable(bench_slander bench_vm.cpp)
+  target_include_directories(bench_slander PRIVATE ${CMAKE_SOURCE_DIR}/slander/src)
+  target_link_libraries(bench_slander PRIVATE slander giles buffy_warnings Imath::Imath)
+endif()
