@@ -115,16 +115,14 @@ Parser::Impl::Impl(RiTarget& t, DiagnosticSink& s, ParseOptions o)
       {"display", "uniform string"}, {"endofframe", "uniform integer"},
       {"sphere", "uniform float"}, {"coordinatesystem", "uniform string"},
       {"name", "uniform string"}, {"shadinggroup", "uniform string"},
-      {"sense", "uniform string"}, {"gridsize", "uniform integer"},
-      {"bucketsize", "uniform integer[2]"}, {"texturememory", "uniform integer"},
-      {"eyesplits", "uniform integer"}, {"jitter", "uniform integer"},
-      {"quantize", "uniform float[4]"}, {"dither", "uniform float"},
+      {"sense", "uniform string"}, {"bucketsize", "uniform integer[2]"},
   };
   for (auto& [name, decl] : kStandard) {
     Declaration d;
     std::string err;
     parse_declaration(decl, &d, nullptr, &err);
     declarations[name] = d;
+    builtin_declarations.insert(name);
   }
 }
 

@@ -111,6 +111,8 @@ struct Parser::Impl {
 
   detail::BinaryTables tables;
   std::unordered_map<std::string, Declaration> declarations;
+  // Names still typed only by the built-in standard table (not by a Declare in the stream).
+  std::set<std::string, std::less<>> builtin_declarations;
   std::vector<detail::Block> blocks;
   detail::AttrState attr;
   detail::OptState opt;
@@ -186,7 +188,10 @@ struct Parser::Impl {
   bool resolve_param_type(std::string_view token, Param& p, detail::ParamContext ctx,
                           bool* inferred, const detail::Token& at);
   bool validate_counts(const detail::ClassCounts& counts);
-  bool validate_uniform_params();  // non-primitive requests: exactly one item each
+  // Non-primitive requests: exactly one item each. For shaders, a parameter typed only by the
+  // built-in table whose values do not fit falls back to an inferred type (the shader's own
+  // declaration decides, as renderers that read the compiled shader do).
+  bool validate_uniform_params(bool shader = false);
   bool require_param(std::string_view name);
   bool expect_no_args();
 

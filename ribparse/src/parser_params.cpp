@@ -707,7 +707,20 @@ bool Parser::Impl::validate_counts(const ClassCounts& counts) {
   return true;
 }
 
-bool Parser::Impl::validate_uniform_params() { return validate_counts(ClassCounts{}); }
+bool Parser::Impl::validate_uniform_params(bool shader) {
+  if (shader) {
+    for (size_t i = 0; i < params.size(); ++i) {
+      Param& p = params[i];
+      if (p.inferred_type || p.inline_declared || !builtin_declarations.count(p.name)) continue;
+      size_t per = size_t(p.components) * size_t(p.array_size);
+      if (p.value_count() == per) continue;
+      p.inferred_type = true;
+      p.components = 1;
+      p.array_size = int(std::max<size_t>(1, p.value_count()));
+    }
+  }
+  return validate_counts(ClassCounts{});
+}
 
 bool Parser::Impl::require_param(std::string_view name) {
   if (params.has(name)) return true;

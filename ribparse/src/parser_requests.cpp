@@ -46,6 +46,7 @@ void Parser::Impl::handle_Declare() {
     return;
   }
   declarations[name] = d;
+  builtin_declarations.erase(name);
   target.declare(req_loc, name, decl, d);
 }
 
@@ -457,7 +458,7 @@ void Parser::Impl::shader_request(void (RiTarget::*fn)(const SourceLoc&, std::st
                                                        const ParamList&)) {
   std::string name;
   if (!arg_string(&name, "shader name") || !read_params(ParamContext::Shader) ||
-      !validate_uniform_params())
+      !validate_uniform_params(true))
     return;
   (target.*fn)(req_loc, name, params);
 }
@@ -511,7 +512,7 @@ void Parser::Impl::handle_TextureCoordinates() {
 void Parser::Impl::handle_LightSource() {
   std::string name, handle;
   if (!arg_string(&name, "shader name") || !arg_handle(&handle, "light handle") ||
-      !read_params(ParamContext::Shader) || !validate_uniform_params())
+      !read_params(ParamContext::Shader) || !validate_uniform_params(true))
     return;
   light_handles.insert(handle);
   target.light_source(req_loc, name, handle, params);
@@ -520,7 +521,7 @@ void Parser::Impl::handle_LightSource() {
 void Parser::Impl::handle_AreaLightSource() {
   std::string name, handle;
   if (!arg_string(&name, "shader name") || !arg_handle(&handle, "light handle") ||
-      !read_params(ParamContext::Shader) || !validate_uniform_params())
+      !read_params(ParamContext::Shader) || !validate_uniform_params(true))
     return;
   light_handles.insert(handle);
   target.area_light_source(req_loc, name, handle, params);
@@ -547,7 +548,7 @@ void Parser::Impl::handle_ShaderLayer() {
   std::string type, name, layer;
   if (!arg_string(&type, "shader type") || !arg_string(&name, "shader name") ||
       !arg_string(&layer, "layer name") || !read_params(ParamContext::Shader) ||
-      !validate_uniform_params())
+      !validate_uniform_params(true))
     return;
   target.shader_layer(req_loc, type, name, layer, params);
 }

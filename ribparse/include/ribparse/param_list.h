@@ -74,6 +74,7 @@ class ParamList {
   size_t size() const { return count_; }
   bool empty() const { return count_ == 0; }
   const Param& operator[](size_t i) const { return params_[i]; }
+  Param& operator[](size_t i) { return params_[i]; }
   const Param* begin() const { return params_.data(); }
   const Param* end() const { return params_.data() + count_; }
 

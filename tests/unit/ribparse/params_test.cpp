@@ -152,3 +152,17 @@ TEST(RibParams, ColorSamplesChangesColorSize) {
   auto bad = ribtest::cat("ColorSamples [1 1 1 0.5 0.5 0.5] [1 0.5 1 0.5 1 0.5]\nColor [1 1 1]\n");
   EXPECT_NE(bad.diags.find("badcolor: expected 2 components, found 3"), std::string::npos);
 }
+
+TEST(RibParams, StandardNameWithOtherShapeOnAShaderFallsBackToInferred) {
+  // "intensity" is a float in the standard lights; a custom shader may make it a color, and a
+  // renderer that knows the shader decides.
+  auto p = surface_params("Surface \"custom\" \"intensity\" [1 0.5 0.25]");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_TRUE(p[0].inferred_type);
+  EXPECT_EQ(p[0].array_size, 3);
+  // A Declare in the stream is binding, though.
+  std::string diags;
+  surface_params("Declare \"intensity\" \"uniform float\"\nSurface \"custom\" \"intensity\" [1 0.5]",
+                 &diags);
+  EXPECT_NE(diags.find("has 2 values, expected 1"), std::string::npos);
+}
