@@ -1709,7 +1709,9 @@ void Lowerer::gen_stmt(const Stmt& s) {
       } else if (!s.expr) {
         error(s.loc, "function '" + fr.def->name + "' must return a " + type_name(fr.ret));
       } else {
-        Val v = convert(gen(*s.expr, fr.ret, fr.ret_sym), fr.ret, s.expr->loc);
+        const Type ret = fr.ret;  // copies: nested calls in the value may grow frames_
+        const int ret_sym = fr.ret_sym;
+        Val v = convert(gen(*s.expr, ret, ret_sym), ret, s.expr->loc);
         Frame& f2 = frames_.back();
         if (v.ok()) {
           loc_ = s.loc;

@@ -1,0 +1,19 @@
+# Fuzzing the SL compiler. With clang: a libFuzzer target (fuzz_giles CORPUS_DIR), with the
+# compiler's own sources instrumented. With any compiler: a plain driver that runs the same
+# entry point over the seed corpus plus deterministic mutations, registered as a test.
+add_executable(giles_fuzz_driver fuzz_driver.cpp fuzz_compiler.cpp)
+target_link_libraries(giles_fuzz_driver PRIVATE giles buffy_warnings)
+add_test(NAME GilesFuzz.CorpusAndMutations
+         COMMAND giles_fuzz_driver ${CMAKE_CURRENT_SOURCE_DIR}/corpus 10000)
+set_tests_properties(GilesFuzz.CorpusAndMutations PROPERTIES TIMEOUT 300)
+
+if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
+  get_target_property(giles_dir giles SOURCE_DIR)
+  get_target_property(giles_srcs giles SOURCES)
+  list(TRANSFORM giles_srcs PREPEND ${giles_dir}/)
+  add_executable(fuzz_giles fuzz_compiler.cpp ${giles_srcs})
+  target_include_directories(fuzz_giles PRIVATE ${giles_dir}/include ${giles_dir}/src ${giles_dir}/../slander/include)
+  target_compile_options(fuzz_giles PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(fuzz_giles PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_giles PRIVATE buffy_warnings)
+endif()

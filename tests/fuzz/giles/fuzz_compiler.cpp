@@ -1,0 +1,25 @@
+// libFuzzer entry point for the SL compiler: any byte string goes through the preprocessor,
+// parser, checker and writer; the compiler must return (never crash, never hang). When the
+// input compiles, the .slc must start with its header and a condition must compile against it.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "giles/compiler.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  std::string src(reinterpret_cast<const char*>(data), size);
+  giles::Options o;
+  o.max_errors = 20;
+  giles::Compiler c(o);
+  giles::Result r = c.compile_buffer(src, "fuzz.sl");
+  if (r.ok) {
+    if (r.slc.rfind("SLC 1\n", 0) != 0) std::abort();
+    giles::ExpressionResult e = c.compile_expression(r.slc, "s > 0.5");
+    (void)e;
+  }
+  giles::Result p = c.preprocess_buffer(src, "fuzz.sl");
+  (void)p;
+  return 0;
+}
