@@ -56,6 +56,7 @@ struct Exec {
   std::vector<int> cstep;    // per symbol: floats between components (stride, or 1 if uniform)
   std::vector<std::uint8_t> vary;
   std::vector<std::vector<std::string>> str;  // string symbols: elements * (varying ? n : 1)
+  std::vector<std::size_t> offsets;  // per symbol, into the arena
   AlignedFloats arena;
   std::size_t arena_size = 0;
 

@@ -71,9 +71,11 @@ void exec_bind_storage(Exec& x, const Program& prog, int npoints, int stride, in
   x.data.assign(ns, nullptr);
   x.cstep.assign(ns, 1);
   x.vary.assign(ns, 0);
-  x.str.assign(ns, {});
+  x.str.resize(ns);
+  for (auto& v : x.str) v.clear();
   x.faults.assign(ns, SymFaults{});
-  std::vector<std::size_t> off(ns, 0);
+  std::vector<std::size_t>& off = x.offsets;
+  off.assign(ns, 0);
   std::size_t total = 0;
   for (std::size_t s = 0; s < ns; ++s) {
     const Symbol& sy = syms[s];
