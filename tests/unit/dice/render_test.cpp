@@ -68,14 +68,17 @@ TEST(DiceRender, DiskCoversPiRSquaredPixels) {
   EXPECT_GT(f->stats.micropolygons, 100u);
 }
 
-TEST(DiceRender, ConstantShadedDiskColour) {
+TEST(DiceRender, ConstantShadedSphereColour) {
+  // A sphere seen from outside: "constant" gives Cs everywhere (the default surface would darken
+  // towards the silhouette), so the colour sums equal the covered area times Cs.
   auto f = render(std::string(kOrtho) + R"(
     WorldBegin
       Translate 0 0 5
       Color [1 0.5 0]
       Surface "constant"
-      Disk 0 0.5 360
+      Sphere 0.5 -0.5 0.5 360
     WorldEnd)");
+  EXPECT_EQ(f->sink.count(ribparse::Severity::Error), 0u) << f->sink.text();
   ASSERT_TRUE(f->fb);
   double expected = M_PI * 0.25 / ((2.0 / 64) * (2.0 / 64));
   EXPECT_NEAR(channel_sum(*f->fb, 0), expected, expected * 0.005) << f->sink.text();

@@ -1,0 +1,7 @@
+# dice_bench: render time and peak memory for a scene of many diced primitives at several sizes,
+# with 1 and 2 threads (prints a table; run it by hand, never a timed test).
+if(TARGET dice)
+  add_executable(dice_bench dice_bench.cpp)
+  target_link_libraries(dice_bench PRIVATE dice buffy_warnings fmt::fmt)
+  target_compile_definitions(dice_bench PRIVATE BUFFY_SHADER_DIR="${CMAKE_BINARY_DIR}/shaders")
+endif()
