@@ -27,11 +27,14 @@ PixelRect HiderOptions::crop_or_full() const {
 
 PixelRect crop_window_pixels(int xres, int yres, float xmin, float xmax, float ymin, float ymax) {
   if (xres <= 0 || yres <= 0) return {};
+  // RIB floats such as 0.15 are not exact (0.15f * 160 = 24.000001): a tolerance of 1e-4 pixel
+  // keeps the spec's exact-arithmetic answer (24) instead of rounding up to 25.
+  constexpr double kTolerance = 1e-4;
   auto lo = [](int res, float f) {
-    return std::clamp(int(std::ceil(double(res) * double(f))), 0, res - 1);
+    return std::clamp(int(std::ceil(double(res) * double(f) - kTolerance)), 0, res - 1);
   };
   auto hi = [](int res, float f) {
-    return std::clamp(int(std::ceil(double(res) * double(f) - 1.0)), 0, res - 1);
+    return std::clamp(int(std::ceil(double(res) * double(f) - 1.0 - kTolerance)), 0, res - 1);
   };
   PixelRect r{lo(xres, xmin), lo(yres, ymin), hi(xres, xmax) + 1, hi(yres, ymax) + 1};
   if (r.x1 < r.x0) r.x1 = r.x0;

@@ -278,6 +278,12 @@ TEST(DiceOutput, CropWindowRoundsLikeTheSpecAndSetsTheDataWindow) {
   EXPECT_EQ(r.x1, 480);  // last pixel ceil(480 - 1) = 479
   EXPECT_EQ(r.y0, 0);
   EXPECT_EQ(r.y1, 240);
+  // Inexact RIB floats: 0.15 * 160 is 24 in exact arithmetic, 24.000001 in float.
+  const dice::PixelRect inexact = dice::crop_window_pixels(160, 120, 0.15f, 0.85f, 0.2f, 0.8f);
+  EXPECT_EQ(inexact.x0, 24);
+  EXPECT_EQ(inexact.x1, 136);
+  EXPECT_EQ(inexact.y0, 24);
+  EXPECT_EQ(inexact.y1, 96);
   const dice::PixelRect tiny = dice::crop_window_pixels(10, 10, 0.33f, 0.34f, 0.0f, 1.0f);
   EXPECT_EQ(tiny.x0, 4);
   EXPECT_GE(tiny.x1, tiny.x0);
