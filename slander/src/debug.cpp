@@ -60,6 +60,7 @@ struct Execution::State : detail::DebugHook {
   Execution* owner = nullptr;
   detail::Exec x;
   detail::EngineCtx ctx;
+  mutable detail::Exec cond_exec;  // compiled breakpoint conditions run here
   std::vector<std::vector<float>> saved;  // grid globals at construction
   bool prepared = false;
   // hook state
@@ -136,7 +137,50 @@ struct Execution::State : detail::DebugHook {
     return false;
   }
 
+  // Runs a compiled condition program over the current mask, its shader symbols aliased to
+  // the running shader's storage.
+  bool compiled_condition_holds(const BreakCondition& c) const {
+    const Program& cp = *c.program;
+    int res = cp.find_symbol(c.result);
+    if (res < 0 || cp.symbols()[res].type.base != BaseType::Float) return false;
+    detail::Exec& ce = cond_exec;
+    detail::exec_bind_storage(ce, cp, x.n, x.stride, x.nu, x.nv);
+    ce.ctx = const_cast<detail::EngineCtx*>(&ctx);
+    ce.budget = 1000000;
+    const auto& syms = cp.symbols();
+    for (std::size_t s = 0; s < syms.size(); ++s) {
+      if (syms[s].kind == SymKind::Temp || syms[s].kind == SymKind::Const) continue;
+      int m = x.prog->find_symbol(syms[s].name);
+      if (m < 0 && syms[s].kind == SymKind::Global && ctx.grid) {
+        ce.data[s] = ctx.grid->comp(static_cast<Global>(syms[s].global), 0);
+        continue;
+      }
+      if (m < 0) return false;
+      const Symbol& ms = x.prog->symbols()[m];
+      if (!(ms.type == syms[s].type) || ms.varying != syms[s].varying) return false;
+      if (ms.type.base == BaseType::String) {
+        ce.str[s] = x.str[m];
+      } else {
+        ce.data[s] = x.data[m];
+        ce.cstep[s] = x.cstep[m];
+      }
+    }
+    exec_start_masked(ce, cp.main_begin(), cp.main_end(), x.mask ? x.mask : x.full_mask.data());
+    if (detail::exec_run(ce, nullptr) != detail::RunResult::Done) return false;
+    const float* p = ce.data[res];
+    int cnt = syms[res].varying ? x.n : 1;
+    bool any = false, all = true;
+    for (int i = 0; i < cnt; ++i) {
+      if (cnt > 1 && !x.active(i)) continue;
+      bool h = p[i] != 0.0f;
+      any |= h;
+      all &= h;
+    }
+    return c.all_points ? all : any;
+  }
+
   bool condition_holds(const BreakCondition& c) const {
+    if (c.program) return compiled_condition_holds(c);
     std::string name = c.symbol;
     int comp = 0;
     std::size_t br = name.find('[');

@@ -7,8 +7,11 @@
 //
 // Conditional breakpoints: a condition is "SYMBOL OP NUMBER" (OP one of < <= > >= == !=) over a
 // float symbol (a triple compares its component .x/.y/.z or [0..2] if written NAME[i]), true at
-// ANY active point or at ALL active points. (giles' in-process expression compiler is not used
-// yet: a full SL expression can be compiled into a float temporary by the caller and named here.)
+// ANY active point or at ALL active points; or a full SL boolean expression compiled by giles'
+// in-process API (giles::Compiler::compile_expression(shader_slc, "s > 0.5 && Ci[0] < 0.1")):
+// load its .slc with load_slc_text and set BreakCondition::program and ::result. Its param,
+// global and local symbols are bound to the running shader's symbols of the same name, and it
+// runs over the current mask each time the breakpoint's line is reached.
 #pragma once
 
 #include <cstdint>
@@ -63,6 +66,9 @@ struct BreakCondition {
   enum class Cmp { Lt, Le, Gt, Ge, Eq, Ne } cmp = Cmp::Gt;
   float value = 0;
   bool all_points = false;  // false: any active point
+  // A compiled condition (see above); when set, symbol/cmp/value are ignored.
+  std::shared_ptr<const Program> program;
+  std::string result;  // the float symbol of `program` holding the condition
 };
 // Parses "x > 0.5", "Ci[0] <= 1"; nullopt if malformed.
 std::optional<BreakCondition> parse_break_condition(std::string_view text);

@@ -92,3 +92,44 @@ TEST(SlanderCompiled, StandardShadersLoadAndRun) {
   }
   EXPECT_GE(ran, 10);
 }
+
+TEST(SlanderCompiled, ConditionalBreakpointWithCompiledExpression) {
+  giles::Compiler c;
+  giles::Result r = c.compile_buffer(kTurbulence, "turb.sl");
+  ASSERT_TRUE(r.ok) << r.diagnostics_text();
+  CollectingSink sink;
+  auto p = load_slc_text(r.slc, "turb.sl", sink);
+  ASSERT_TRUE(p) << sink.text();
+  giles::ExpressionResult er = c.compile_expression(r.slc, "mag > 0.15 && s > 0.5");
+  ASSERT_TRUE(er.ok) << er.diagnostics_text();
+  auto cp = load_slc_text(er.slc, "<condition>", sink);
+  ASSERT_TRUE(cp) << sink.text() << er.slc;
+  auto g = plane_grid(8, 8);
+  ShadingEngine e;
+  ShaderInstance inst(p);
+  Execution ex(e, *g, inst);
+  BreakCondition cond;
+  cond.program = cp;
+  cond.result = er.result;
+  ex.add_breakpoint("turb.sl", 8, 0, cond);
+  ASSERT_EQ(ex.run(), StopReason::Breakpoint);
+  auto mag = *ex.values("mag");
+  bool any = false;
+  for (int i = 0; i < g->npoints(); ++i) {
+    bool h = mag.at(i) > 0.15f && g->comp(Global::s, 0)[i] > 0.5f;
+    any |= h;
+  }
+  EXPECT_TRUE(any);
+  // a condition that never holds never stops
+  giles::ExpressionResult never = c.compile_expression(r.slc, "mag > 100");
+  ASSERT_TRUE(never.ok) << never.diagnostics_text();
+  auto np = load_slc_text(never.slc, "<condition>", sink);
+  ASSERT_TRUE(np) << sink.text();
+  ex.reset();
+  ex.clear_breakpoints();
+  BreakCondition nc;
+  nc.program = np;
+  nc.result = never.result;
+  ex.add_breakpoint("turb.sl", 8, 0, nc);
+  EXPECT_EQ(ex.run(), StopReason::Finished);
+}
