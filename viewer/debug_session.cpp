@@ -66,17 +66,11 @@ void DebugSession::wait_render() {
 }
 
 bool DebugSession::update_frame(RenderFrame& frame) {
-  RenderFrame latest;
-  latest.version = frame.version;
-  engine_->snapshot(latest);
-  if (latest.version == frame.version && latest.done == frame.done && frame.width != 0) return false;
-  frame = std::move(latest);
-  last_frame_.width = frame.width;
-  last_frame_.height = frame.height;
-  last_frame_.ids = frame.ids;
-  last_frame_.done = frame.done;
-  last_frame_.version = frame.version;
-  return true;
+  const std::uint64_t version = frame.version;
+  const bool done = frame.done;
+  const int width = frame.width;
+  engine_->snapshot(frame);  // copies only when something landed since frame.version
+  return frame.version != version || frame.done != done || frame.width != width;
 }
 
 bool DebugSession::pick(int x, int y) {

@@ -342,7 +342,7 @@ class SceneEngine : public SessionEngine {
     }
     if (!install_breakpoints(breakpoints, error)) return StopReason::Error;
     const std::string file = main_file();
-    std::optional<StopReason> primary;
+    bool any_breakpoint = false;
     for (DebugGridState& g : grids_) {
       slander::Execution& x = *g.exec;
       if (x.finished()) continue;
@@ -362,11 +362,12 @@ class SceneEngine : public SessionEngine {
         error = text.empty() ? "the shader stopped with a runtime error" : text;
         return StopReason::Error;
       }
-      if (!primary) primary = convert(r);
+      any_breakpoint |= r == slander::StopReason::Breakpoint;
     }
-    if (!primary) return StopReason::Finished;
-    // Where the first grid stands decides: if it finished but others have not, it is "step".
-    return all_finished() ? StopReason::Finished : *primary == StopReason::Finished ? StopReason::Step : *primary;
+    // Grids that reach the end early (a branch none of their points take) wait there, out of
+    // the stop: the session stands where the first unfinished grid stands.
+    if (all_finished()) return StopReason::Finished;
+    return any_breakpoint ? StopReason::Breakpoint : StopReason::Step;
   }
 
   SourceLocation location() override {
@@ -456,6 +457,8 @@ class SceneEngine : public SessionEngine {
         const auto mask = g.exec->mask();
         grid.active.assign(mask.begin(), mask.end());
         grid.active.resize(std::size_t(n), 0);
+      } else if (!all_finished()) {
+        grid.active.assign(std::size_t(n), 0);  // finished early: none of its points are at this stop
       }
       grid.raster = g.raster;
       out.push_back(std::move(grid));
@@ -551,17 +554,6 @@ class SceneEngine : public SessionEngine {
     }
     installed_ = breakpoints;
     return true;
-  }
-
-  static StopReason convert(slander::StopReason r) {
-    switch (r) {
-      case slander::StopReason::Step: return StopReason::Step;
-      case slander::StopReason::Breakpoint: return StopReason::Breakpoint;
-      case slander::StopReason::Predicate: return StopReason::Step;
-      case slander::StopReason::Finished: return StopReason::Finished;
-      case slander::StopReason::Error: return StopReason::Error;
-    }
-    return StopReason::Error;
   }
 
   bool all_finished() const {

@@ -87,7 +87,8 @@ class SessionEngine {
  public:
   virtual ~SessionEngine() = default;
   virtual bool open(const std::string& path, std::string& error) = 0;
-  // Renders on a worker thread; `snapshot` copies what has landed so far.
+  // Renders on a worker thread; `snapshot` copies what has landed so far into `frame` (it may
+  // skip the copy when nothing changed since frame.version and frame already holds pixels).
   virtual void start_render() = 0;
   virtual void snapshot(RenderFrame& frame) = 0;
   virtual void wait_render() = 0;
@@ -204,7 +205,6 @@ class DebugSession {
   std::vector<Inspector> inspectors_;
   int grid_count_ = 0;
   int resume_line_ = 0;  // where a recompile re-runs to
-  RenderFrame last_frame_;  // for pick
   bool rendered_ = false;
 };
 
