@@ -382,7 +382,13 @@ bool Parser::Impl::check_scope(RequestId id) {
   return false;
 }
 
-void Parser::Impl::push_block(BlockKind kind, bool attrs, bool options) {
+bool Parser::Impl::push_block(BlockKind kind, bool attrs, bool options) {
+  constexpr size_t kMaxBlockDepth = 10000;
+  if (blocks.size() >= kMaxBlockDepth) {
+    error_req("blocks nested deeper than " + std::to_string(kMaxBlockDepth) + " levels",
+              ErrorCode::Limit);
+    return false;
+  }
   Block b;
   b.kind = kind;
   b.loc = req_loc;
@@ -391,6 +397,7 @@ void Parser::Impl::push_block(BlockKind kind, bool attrs, bool options) {
   b.restores_options = options;
   if (options) b.saved_opt = opt;
   blocks.push_back(std::move(b));
+  return true;
 }
 
 void Parser::Impl::close_block_on_target(const Block& b, const SourceLoc& loc) {

@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "if_expr.h"
@@ -137,6 +138,7 @@ struct Parser::Impl {
   std::vector<float> floats[6];
   std::vector<std::string> strings[2];
   std::vector<double> scratch_numbers;
+  std::unordered_set<std::string> seen_names;  // duplicate check of long parameter lists
 
   // Current request.
   detail::RequestId req = detail::RequestId::Count;
@@ -156,7 +158,8 @@ struct Parser::Impl {
   void record_inline_archive(std::string name);
   void read_archive(const std::string& name);
   std::string resolve_archive(const std::string& name) const;
-  void push_block(detail::BlockKind kind, bool attrs, bool options);
+  // False (after reporting) when blocks nest deeper than the limit.
+  bool push_block(detail::BlockKind kind, bool attrs, bool options);
   // Pops to the innermost block of `kind` (reporting and closing inner ones); false if none.
   bool pop_block(detail::BlockKind kind, const char* begin_name);
   void close_block_on_target(const detail::Block& b, const SourceLoc& loc);

@@ -663,12 +663,22 @@ bool Parser::Impl::read_params(ParamContext ctx) {
     param_offsets.push_back(nt.offset);
     bool inferred = false;
     if (!resolve_param_type(token, p, ctx, &inferred, name_tok)) return false;
-    for (size_t i = 0; i + 1 < params.size(); ++i)
-      if (params[i].name == p.name) {
-        error_at(name_tok, req_name() + ": parameter \"" + p.name.substr(0, 80) + "\" given twice",
-                 ErrorCode::Consistency);
-        return false;
+    // Duplicates: a linear scan for the usual short lists, a hash set for long ones.
+    bool dup = false;
+    if (params.size() <= 32) {
+      for (size_t i = 0; i + 1 < params.size() && !dup; ++i) dup = params[i].name == p.name;
+    } else {
+      if (params.size() == 33) {
+        seen_names.clear();
+        for (size_t i = 0; i + 1 < params.size(); ++i) seen_names.insert(params[i].name);
       }
+      dup = !seen_names.insert(p.name).second;
+    }
+    if (dup) {
+      error_at(name_tok, req_name() + ": parameter \"" + p.name.substr(0, 80) + "\" given twice",
+               ErrorCode::Consistency);
+      return false;
+    }
     if (!read_param_value(p, name_tok, inferred, ctx)) return false;
   }
 }

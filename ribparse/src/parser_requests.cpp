@@ -80,7 +80,7 @@ void Parser::Impl::handle_ArchiveBegin() {
   std::string name;
   if (!arg_string(&name, "archive name") || !read_params(ParamContext::Option)) return;
   if (!opts.expand_archives) {
-    push_block(BlockKind::Archive, false, false);
+    if (!push_block(BlockKind::Archive, false, false)) return;
     target.archive_begin(req_loc, name, params);
     return;
   }
@@ -98,7 +98,7 @@ void Parser::Impl::handle_ArchiveEnd() {
 void Parser::Impl::handle_FrameBegin() {
   int n;
   if (!arg_int(&n, "frame number") || !expect_no_args()) return;
-  push_block(BlockKind::Frame, true, true);
+  if (!push_block(BlockKind::Frame, true, true)) return;
   frame_number = n;
   target.frame_begin(req_loc, n);
 }
@@ -110,7 +110,7 @@ void Parser::Impl::handle_FrameEnd() {
 
 void Parser::Impl::handle_WorldBegin() {
   if (!expect_no_args()) return;
-  push_block(BlockKind::World, true, false);
+  if (!push_block(BlockKind::World, true, false)) return;
   target.world_begin(req_loc);
 }
 
@@ -121,7 +121,7 @@ void Parser::Impl::handle_WorldEnd() {
 
 void Parser::Impl::handle_AttributeBegin() {
   if (!expect_no_args()) return;
-  push_block(BlockKind::Attribute, true, false);
+  if (!push_block(BlockKind::Attribute, true, false)) return;
   target.attribute_begin(req_loc);
 }
 
@@ -132,7 +132,7 @@ void Parser::Impl::handle_AttributeEnd() {
 
 void Parser::Impl::handle_TransformBegin() {
   if (!expect_no_args()) return;
-  push_block(BlockKind::Transform, false, false);
+  if (!push_block(BlockKind::Transform, false, false)) return;
   target.transform_begin(req_loc);
 }
 
@@ -150,7 +150,7 @@ void Parser::Impl::handle_SolidBegin() {
               ErrorCode::BadToken);
     return;
   }
-  push_block(BlockKind::Solid, true, false);
+  if (!push_block(BlockKind::Solid, true, false)) return;
   target.solid_begin(req_loc, op);
 }
 
@@ -162,7 +162,7 @@ void Parser::Impl::handle_SolidEnd() {
 void Parser::Impl::handle_ObjectBegin() {
   std::string handle;
   if (!arg_handle(&handle, "object handle") || !expect_no_args()) return;
-  push_block(BlockKind::Object, true, false);
+  if (!push_block(BlockKind::Object, true, false)) return;
   object_handles.insert(handle);
   target.object_begin(req_loc, handle);
 }
@@ -194,7 +194,7 @@ void Parser::Impl::handle_MotionBegin() {
       error_req("times must increase", ErrorCode::BadMotion);
       return;
     }
-  push_block(BlockKind::Motion, false, false);
+  if (!push_block(BlockKind::Motion, false, false)) return;
   motion.active = true;
   motion.times = times;
   motion.count = 0;
@@ -216,7 +216,7 @@ void Parser::Impl::handle_MotionEnd() {
 
 void Parser::Impl::handle_ResourceBegin() {
   if (!expect_no_args()) return;
-  push_block(BlockKind::Resource, true, false);
+  if (!push_block(BlockKind::Resource, true, false)) return;
   target.resource_begin(req_loc);
 }
 

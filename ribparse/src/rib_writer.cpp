@@ -7,6 +7,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <unordered_map>
 
@@ -56,7 +57,7 @@ struct RibWriter::Impl {
       first_item = true;
       return;
     }
-    line.append(size_t(depth * opt.indent), ' ');
+    line.append(size_t(std::min(depth, 32) * opt.indent), ' ');  // deep nesting: capped
     line += name;
     first_item = false;
   }

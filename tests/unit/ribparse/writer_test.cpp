@@ -138,3 +138,24 @@ TEST(RibCatrib, BinaryExpandAndReparse) {
   ribtest::write_text(d + "/again.rib", expanded.out);
   EXPECT_EQ(catrib(d + "/again.rib").out, expanded.out);
 }
+
+TEST(RibErrors, DeepNestingIsALimitNotACrash) {
+  std::string rib;
+  for (int i = 0; i < 10005; ++i) rib += "TransformBegin\n";
+  auto r = cat(rib);
+  EXPECT_NE(r.diags.find("blocks nested deeper than 10000 levels"), std::string::npos);
+  // The writer caps its indentation, so the output stays linear in the input.
+  size_t longest = 0, start = 0;
+  for (size_t i = 0; i < r.out.size(); ++i)
+    if (r.out[i] == '\n') longest = std::max(longest, i - start), start = i + 1;
+  EXPECT_LE(longest, 32u * 2 + 16);
+}
+
+TEST(RibErrors, DuplicateInALongParameterList) {
+  std::string rib = "Option \"user\"";
+  for (int i = 0; i < 100; ++i) rib += " \"p" + std::to_string(i) + "\" 1";
+  auto ok = cat(rib);
+  EXPECT_TRUE(ok.ok) << ok.diags;
+  auto dup = cat(rib + " \"p7\" 2");
+  EXPECT_NE(dup.diags.find("parameter \"p7\" given twice"), std::string::npos);
+}
