@@ -8,7 +8,7 @@ surface
 toon(
     float Ka = 0.5, Kd = 1, Ks = 1;
     float bands = 3;
-    float shininess = 0.92;
+    float shininess = 0.97;
     float outline = 0.25;
     color outlinecolor = color(0.05, 0.05, 0.08);)
 {
