@@ -304,3 +304,52 @@ call spline_ffffffR sp s $0 $1 $2 $3
     EXPECT_NEAR(sp.at(i), 1.0f + i / 15.0f, 1e-5f);
   }
 }
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <filesystem>
+
+TEST(SlanderBuiltins, TextureLookupThroughRendererTextures) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / "slander_tex_test";
+  fs::create_directories(dir);
+  std::string file = (dir / "half.tx").string();
+  {
+    // left half (s < 0.5) red, right half blue
+    OIIO::ImageBuf img(OIIO::ImageSpec(64, 64, 3, OIIO::TypeDesc::FLOAT));
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        float px[3] = {x < 32 ? 1.0f : 0.0f, 0.0f, x < 32 ? 0.0f : 1.0f};
+        img.setpixel(x, y, px);
+      }
+    OIIO::ImageSpec config;
+    ASSERT_TRUE(OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, img, file, config));
+  }
+  struct Services : RendererServices {
+    Textures tex;
+    Textures* textures() override { return &tex; }
+  } services;
+  std::string text = std::string("SLC 1\nsurface tx\nglobal varying float s\nglobal varying float t\nglobal varying color Ci\n") +
+                     "const uniform string $name \"" + file + "\"\n.code\n.main\ncall texture_csffV Ci $name s t\n";
+  auto q = load(text);
+  ASSERT_TRUE(q);
+  auto g = plane_grid(16, 16);
+  ShadingEngine e(&services);
+  ShaderInstance inst(q);
+  ShaderGroup grp;
+  grp.surface = &inst;
+  ASSERT_TRUE(e.run_surface(*g, grp));
+  for (int i = 0; i < g->npoints(); ++i) {
+    float s = g->comp(Global::s, 0)[i], t = g->comp(Global::t, 0)[i];
+    if (t < 0.15f || t > 0.85f || s < 0.15f || s > 0.85f) continue;  // footprint reaches the black border
+    if (s < 0.4f) {
+      EXPECT_NEAR(g->comp(Global::Ci, 0)[i], 1.0f, 0.05f) << s;
+      EXPECT_NEAR(g->comp(Global::Ci, 2)[i], 0.0f, 0.05f) << s;
+    } else if (s > 0.6f) {
+      EXPECT_NEAR(g->comp(Global::Ci, 0)[i], 0.0f, 0.05f) << s;
+      EXPECT_NEAR(g->comp(Global::Ci, 2)[i], 1.0f, 0.05f) << s;
+    }
+  }
+  fs::remove_all(dir);
+}
