@@ -167,6 +167,25 @@ void store_uniform(Exec& x, int s, const std::vector<float>& f, const std::vecto
   }
 }
 
+// Does any instruction of prog write symbol s (a w/m operand, or a call's destination/output)?
+bool writes_symbol(const Program& prog, int s) {
+  for (const auto& in : prog.code()) {
+    std::string_view sig = op_signature(in.op);
+    std::size_t ai = 0;
+    for (char c : sig) {
+      if (c == ' ' || c == 's' || c == 'b') continue;
+      if (c == '*') {
+        for (; ai < in.args.size(); ++ai)
+          if (in.args[ai] == s) return true;  // a call argument may be an output
+        break;
+      }
+      if ((c == 'w' || c == 'm') && ai < in.args.size() && in.args[ai] == s) return true;
+      ++ai;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 bool prepare_exec(Exec& x, EngineCtx& ctx, ShadingGrid& grid, const ShaderInstance& inst,
@@ -193,6 +212,15 @@ bool prepare_exec(Exec& x, EngineCtx& ctx, ShadingGrid& grid, const ShaderInstan
       }
     }
     x.data[s] = grid.comp(g, 0);
+    if (ctx.light_out && writes_symbol(prog, static_cast<int>(s))) {
+      // a light that writes N, s, t ... gets its own copy: the surface's grid stays intact
+      int comps = TypeSpec{global_type(g), 0}.ncomp();
+      int cnt = global_varying(g) ? grid.stride() : 1;
+      float* priv = x.scratch(64 + static_cast<int>(s), comps * cnt);
+      for (int c = 0; c < comps; ++c)
+        std::memcpy(priv + c * cnt, grid.comp(g, c), sizeof(float) * (global_varying(g) ? grid.npoints() : 1));
+      x.data[s] = priv;
+    }
   }
   // parameters in declaration order
   for (int s : prog.parameters()) {
