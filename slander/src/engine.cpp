@@ -379,6 +379,7 @@ bool ShadingEngine::run_surface(ShadingGrid& grid, const ShaderGroup& group) {
   reset_lights(*impl_, group);
   int st = static_cast<int>(ShaderType::Surface), vt = static_cast<int>(ShaderType::Volume);
   impl_->finished_grid[st] = impl_->finished_grid[vt] = nullptr;
+  if (!group.displacement) impl_->finished_grid[static_cast<int>(ShaderType::Displacement)] = nullptr;
   grid.fill(Global::Ci, 0.0f, 0.0f, 0.0f);
   grid.fill(Global::Oi, 1.0f, 1.0f, 1.0f);
   return run_stage(*this, *impl_, grid, group.surface, &group, faults_, budget_);

@@ -145,3 +145,94 @@ call diffuse_cn Ci N
   EXPECT_NEAR(g->comp(Global::L, 2)[3], 1.0f, 1e-6f);
   EXPECT_NEAR(g->comp(Global::Cl, 0)[3], 0.25f, 1e-6f);
 }
+
+TEST(SlanderLighting, MessagePassingBetweenStagesAndVolumes) {
+  auto disp = load(R"(SLC 1
+displacement d
+param uniform float Km 0.25
+param output varying float height 0
+global varying float s
+global varying point P
+.code
+.main
+mul height s Km
+)", "d.slc");
+  auto surf = load(R"(SLC 1
+surface m
+global varying color Ci
+local varying float h
+local uniform float km
+local varying float ok1
+local uniform float ok2
+local uniform float ok3
+local uniform string name
+const uniform string $h "height"
+const uniform string $k "Km"
+const uniform string $none "nothere"
+const uniform string $r "renderer"
+.code
+.main
+call displacement_fsOa ok1 $h h
+call displacement_fsOa ok2 $k km
+call displacement_fsOa ok3 $none km
+call rendererinfo_fsOa ok3 $r name
+triple Ci h km ok1
+)", "m.slc");
+  auto atmo = load(R"(SLC 1
+volume fogish
+param uniform float density 0.5
+global varying color Ci
+.code
+.main
+mul Ci Ci density
+)", "a.slc");
+  ASSERT_TRUE(disp && surf && atmo);
+  ShaderInstance di(disp), si(surf), ai(atmo);
+  ShaderGroup grp;
+  grp.displacement = &di;
+  grp.surface = &si;
+  grp.atmosphere = &ai;
+  auto g = plane_grid(5, 2);
+  ShadingEngine e;
+  ASSERT_TRUE(e.shade(*g, grp));
+  for (int i = 0; i < g->npoints(); ++i) {
+    float s = g->comp(Global::s, 0)[i];
+    EXPECT_NEAR(g->comp(Global::Ci, 0)[i], 0.5f * s * 0.25f, 1e-6f);  // surface read height, atmosphere halved
+    EXPECT_NEAR(g->comp(Global::Ci, 1)[i], 0.5f * 0.25f, 1e-6f);
+    EXPECT_NEAR(g->comp(Global::Ci, 2)[i], 0.5f * 1.0f, 1e-6f);
+  }
+  // the same surface alone: no displacement bound -> the message fails, outputs untouched
+  ShaderGroup alone;
+  alone.surface = &si;
+  ASSERT_TRUE(e.run_surface(*g, alone));
+  EXPECT_EQ(g->comp(Global::Ci, 2)[0], 0.0f);
+}
+
+TEST(SlanderLighting, ImagerRunsOverPixels) {
+  auto im = load(R"(SLC 1
+imager bg
+param uniform color background 0.2 0.4 0.6
+global varying color Ci
+global varying color Oi
+global uniform float alpha
+temp varying color $t
+temp varying color $one
+const uniform float $1 1
+.code
+.main
+sub $one $1 Oi
+mul $t background $one
+add Ci Ci $t
+)", "bg.slc");
+  ASSERT_TRUE(im);
+  ShaderInstance ii(im);
+  ShadingGrid g(4, 4);
+  g.fill(Global::Ci, 0, 0, 0);
+  g.fill(Global::Oi, 0, 0, 0);
+  g.set(Global::Oi, 5, 1, 1, 1);
+  g.set(Global::Ci, 5, 1, 1, 1);
+  ShadingEngine e;
+  ASSERT_TRUE(e.run_imager(g, ii));
+  EXPECT_NEAR(g.comp(Global::Ci, 1)[0], 0.4f, 1e-6f);
+  EXPECT_NEAR(g.comp(Global::Ci, 1)[5], 1.0f, 1e-6f);
+}
