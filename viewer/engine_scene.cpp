@@ -288,7 +288,9 @@ class SceneEngine : public SessionEngine {
         return false;
       }
       source_text_ = source;
+      slc_text_ = result.slc;
     } else {
+      slc_text_.clear();
       source_text_ = source_path_.empty() ? std::string() : read_file(source_path_);
     }
     shading_ = std::make_unique<slander::ShadingEngine>(nullptr, &vm_sink_);
@@ -347,6 +349,11 @@ class SceneEngine : public SessionEngine {
       slander::Execution& x = *g.exec;
       if (x.finished()) continue;
       slander::StopReason r = slander::StopReason::Finished;
+      if (kind == Step::Continue && x.executed() == 0 && unconditional_breakpoint_at(breakpoints, x.location().line)) {
+        // Not started yet and a breakpoint sits on the first line: that is the stop.
+        any_breakpoint = true;
+        continue;
+      }
       switch (kind) {
         case Step::Instruction: r = x.step_instruction(); break;
         case Step::Line: r = x.step_line(); break;
@@ -412,8 +419,9 @@ class SceneEngine : public SessionEngine {
       error = fmt::format("cannot inspect '{}': give a variable, name[i] or name.x", name);
       return false;
     }
+    const std::string symbol = resolve_symbol(ref->symbol);
     for (DebugGridState& g : grids_) {
-      const auto values = g.exec->values(ref->symbol);
+      const auto values = g.exec->values(symbol);
       if (!values) {
         error = fmt::format("no variable '{}' in shader {}", ref->symbol, shader_name_);
         return false;
@@ -538,10 +546,9 @@ class SceneEngine : public SessionEngine {
         if (text.rfind("all ", 0) == 0) all = true, text = text.substr(4);
         else if (text.rfind("any ", 0) == 0) text = text.substr(4);
         condition = slander::parse_break_condition(text);
+        if (!condition) condition = compile_condition(text, error);
         if (!condition) {
-          error = fmt::format("breakpoint at line {}: cannot use the condition '{}' (write [any|all] "
-                              "VARIABLE OP NUMBER, OP one of < <= > >= == !=)",
-                              b.line, b.condition);
+          error = fmt::format("breakpoint at line {}: cannot use the condition '{}': {}", b.line, b.condition, error);
           return false;
         }
         condition->all_points = all;
@@ -554,6 +561,59 @@ class SceneEngine : public SessionEngine {
     }
     installed_ = breakpoints;
     return true;
+  }
+
+  // A name as written in the source: inlined functions' locals are "name@function" in the .slc;
+  // the innermost frame's function wins, then any.
+  std::string resolve_symbol(const std::string& name) const {
+    if (!program_ || program_->find_symbol(name) >= 0) return name;
+    std::vector<std::string> functions;
+    if (const slander::Execution* x = current())
+      for (const slander::StackFrame& f : x->call_stack())
+        if (!f.function.empty()) functions.push_back(f.function);
+    std::string fallback;
+    for (const slander::Symbol& sym : program_->symbols()) {
+      const std::size_t at = sym.name.find('@');
+      if (at == std::string::npos || sym.name.compare(0, at, name) != 0 || at != name.size()) continue;
+      const std::string owner = sym.name.substr(at + 1);
+      for (const std::string& f : functions)
+        if (owner == f || owner.rfind(f, 0) == 0) return sym.name;
+      if (fallback.empty()) fallback = sym.name;
+    }
+    return fallback.empty() ? name : fallback;
+  }
+
+  // A full SL expression: compiled by giles against the shader's symbols, loaded by slander.
+  std::optional<slander::BreakCondition> compile_condition(const std::string& text, std::string& error) {
+    if (slc_text_.empty() && !source_path_.empty()) {
+      const giles::Result r = giles::Compiler().compile(source_path_);
+      if (r.ok) slc_text_ = r.slc;
+    }
+    if (slc_text_.empty()) {
+      error = "the shader's compiled form is not available";
+      return std::nullopt;
+    }
+    const giles::ExpressionResult r = giles::Compiler().compile_expression(slc_text_, text);
+    if (!r.ok) {
+      error = r.diagnostics_text();
+      while (!error.empty() && error.back() == '\n') error.pop_back();
+      return std::nullopt;
+    }
+    SlanderSink load_sink;
+    auto program = slander::load_slc_text(r.slc, "<condition>", load_sink);
+    if (!program) {
+      error = fmt::format("{}", fmt::join(load_sink.messages, "\n"));
+      return std::nullopt;
+    }
+    slander::BreakCondition condition;
+    condition.program = std::move(program);
+    condition.result = r.result;
+    return condition;
+  }
+
+  static bool unconditional_breakpoint_at(const std::vector<Breakpoint>& breakpoints, int line) {
+    return std::any_of(breakpoints.begin(), breakpoints.end(),
+                       [&](const Breakpoint& b) { return b.line == line && b.condition.empty(); });
   }
 
   bool all_finished() const {
@@ -591,6 +651,7 @@ class SceneEngine : public SessionEngine {
   const slander::Program* program_ = nullptr;
   std::vector<Breakpoint> installed_;
   std::string shader_name_, source_path_, source_text_;
+  std::string slc_text_;  // of the shader being debugged (for compiling conditions); lazily made
 };
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include "script_runner.h"
 
 #include <fmt/format.h>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -107,7 +108,12 @@ bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
       return fail(cmd, "no inspector for " + cmd.name + " (inspect it first)");
     }
     case ScriptOp::Edit: {
-      std::ifstream in(cmd.path, std::ios::binary);
+      // Inputs are found relative to the current folder, else to the script's folder.
+      std::string path = cmd.path;
+      std::error_code ec;
+      if (!std::filesystem::exists(path, ec) && std::filesystem::path(path).is_relative())
+        path = (std::filesystem::path(path_).parent_path() / path).string();
+      std::ifstream in(path, std::ios::binary);
       if (!in) return fail(cmd, "cannot read " + cmd.path);
       std::stringstream text;
       text << in.rdbuf();

@@ -19,6 +19,7 @@ scene_test(step_into into.png)
 scene_test(step_out out.png)
 scene_test(edit_recompile broken.png fixed.png)
 scene_test(edit_broken)
+scene_test(conditional_break)
 gui_test(NAME scene_pick_background
   COMMAND $<TARGET_FILE:buffy> view ${RIB} --script ${S}/pick_background.script
   FAIL "pick_background.script:2:1: error: 'pick 2 2' failed: pick: no object at pixel")

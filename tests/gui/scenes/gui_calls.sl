@@ -12,7 +12,8 @@ color shade(color base; normal Nf)
 
 surface gui_calls(float count = 6)
 {
-    float b = bands(s, count);
+    float n = count;
+    float b = bands(s, n);
     color base = color(b, 0.4, 1 - b);
     normal Nf = faceforward(normalize(N), I);
     Oi = Os;

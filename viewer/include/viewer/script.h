@@ -14,7 +14,8 @@
 //   reset                     back to the first instruction
 //   inspect VAR [LO HI]       add an inspector (fixed range when LO HI are given)
 //   overlay VAR               splat an inspected variable into the rendered image
-//   edit PATH                 replace the shader source with PATH's text, recompile, re-run to the
+//   edit PATH                 replace the shader source with PATH's text (relative to the current
+//                             folder, else to the script's), recompile, re-run to the
 //                             line (compile errors are shown and kept in the state, not fatal)
 //   screenshot PATH           PNG of the whole window
 //   save VAR PATH             save an inspector's flat image
