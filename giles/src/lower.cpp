@@ -448,6 +448,43 @@ bool Lowerer::const_eval(const Expr& e, const Type& expected, ConstVal& out, int
       }
       return true;
     }
+    case ExprKind::Call: {
+      // Pure float math on constants folds (so `float a = radians(30)` is a constant default).
+      if (!lookup_funcs(e.name).empty() || e.args.empty() || e.args.size() > 3) return false;
+      std::vector<double> x;
+      for (const auto& a : e.args) {
+        ConstVal c;
+        if (!const_eval(*a, Type{Base::Float, -1}, c, depth + 1) || !c.type.scalar(Base::Float)) return false;
+        x.push_back(c.nums[0]);
+      }
+      const std::string& n = e.name;
+      size_t k = x.size();
+      double r;
+      if (k == 1 && n == "radians") r = x[0] * 3.14159265358979323846 / 180;
+      else if (k == 1 && n == "degrees") r = x[0] * 180 / 3.14159265358979323846;
+      else if (k == 1 && n == "sin") r = std::sin(x[0]);
+      else if (k == 1 && n == "cos") r = std::cos(x[0]);
+      else if (k == 1 && n == "tan") r = std::tan(x[0]);
+      else if (k == 1 && n == "asin") r = std::asin(x[0]);
+      else if (k == 1 && n == "acos") r = std::acos(x[0]);
+      else if (k == 1 && n == "atan") r = std::atan(x[0]);
+      else if (k == 2 && n == "atan") r = std::atan2(x[0], x[1]);
+      else if (k == 1 && n == "sqrt") r = std::sqrt(x[0]);
+      else if (k == 1 && n == "exp") r = std::exp(x[0]);
+      else if (k == 1 && n == "log") r = std::log(x[0]);
+      else if (k == 2 && n == "pow") r = std::pow(x[0], x[1]);
+      else if (k == 1 && n == "abs") r = std::fabs(x[0]);
+      else if (k == 1 && n == "floor") r = std::floor(x[0]);
+      else if (k == 1 && n == "ceil") r = std::ceil(x[0]);
+      else if (k == 2 && n == "min") r = std::min(x[0], x[1]);
+      else if (k == 2 && n == "max") r = std::max(x[0], x[1]);
+      else if (k == 3 && n == "clamp") r = std::min(std::max(x[0], x[1]), x[2]);
+      else return false;
+      if (!std::isfinite(r)) return false;
+      out.type = Type{Base::Float, -1};
+      out.nums = {r};
+      return true;
+    }
     case ExprKind::ArrayLit: {
       Type el = expected.element();
       out.type = Type{Base::Error, static_cast<int>(e.args.size())};
@@ -1226,6 +1263,11 @@ Val Lowerer::gen_builtin(const Expr& e, const std::vector<const BuiltinSig*>& ca
                name == "rendererinfo" || name == "textureinfo" || name == "rayinfo";
     if (!msg) note_write(lv.var, vy || lv.index_varying, e.args[i]->loc);
     else note_write(lv.var, lv.index_varying, e.args[i]->loc);
+  }
+  // texture() without coordinates reads (s, t): list them in the symbol table for the VM.
+  if (name == "texture" && s.args.size() == 1) {
+    lookup_var("s", e.loc, false);
+    lookup_var("t", e.loc, false);
   }
   std::vector<Operand> ops;
   ops.push_back(Bi(s.id));
