@@ -115,3 +115,18 @@ TEST(GilesCli, WritesSlcInTheCurrentFolderAndReturnsStatus) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(GilesApi, ConditionSeesInlinedLocalsByTheirWrittenName) {
+  giles::Compiler c;
+  giles::Result sh = c.compile_buffer(
+      "float f(float x) { float y = x * 2; return y; }\nsurface t() { Ci = f(s); }", "t.sl");
+  ASSERT_TRUE(sh.ok) << sh.diagnostics_text();
+  ASSERT_TRUE(giles_test::has_line(sh.slc, "local varying float y@f")) << sh.slc;
+  giles::ExpressionResult e = c.compile_expression(sh.slc, "y > 1");
+  ASSERT_TRUE(e.ok) << e.diagnostics_text();
+  EXPECT_NE(e.slc.find("gt $t0 y@f $c0"), std::string::npos) << e.slc;
+}
+
+}  // namespace
