@@ -10,8 +10,13 @@ add_test(NAME RibParse.FuzzCorpusAndMutations
          COMMAND ribparse_fuzz_driver ${CMAKE_CURRENT_SOURCE_DIR}/corpus 3000)
 
 if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
-  add_executable(fuzz_ribparse fuzz_parser.cpp)
+  # The parser's own sources are compiled into the target so that libFuzzer sees their coverage.
+  get_target_property(RIB_SOURCES ribparse SOURCES)
+  get_target_property(RIB_DIR ribparse SOURCE_DIR)
+  list(TRANSFORM RIB_SOURCES PREPEND ${RIB_DIR}/)
+  add_executable(fuzz_ribparse fuzz_parser.cpp ${RIB_SOURCES})
+  target_include_directories(fuzz_ribparse PRIVATE ${RIB_DIR}/include ${RIB_DIR}/src)
   target_compile_options(fuzz_ribparse PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(fuzz_ribparse PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(fuzz_ribparse PRIVATE ribparse buffy_warnings)
+  target_link_libraries(fuzz_ribparse PRIVATE buffy_warnings ZLIB::ZLIB)
 endif()

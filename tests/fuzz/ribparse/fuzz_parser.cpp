@@ -1,6 +1,8 @@
 // The parser's fuzz entry point: any bytes go through the whole parser (ASCII, binary, gzip)
-// into a RibWriter; the written text must parse cleanly and come back unchanged (the normal
-// form is a fixed point). A crash, hang, sanitizer report or abort() here is a bug.
+// into a RibWriter, and the written text through it again. The normal form must be a fixed
+// point: a clean input's output reads back to the same text, and any output does after one
+// more pass (an input that stops at its error limit leaves its blocks open, as an abort does,
+// so only its second pass is final). A crash, hang, sanitizer report or abort() is a bug.
 #include <cstdint>
 #include <cstdlib>
 #include <sstream>
@@ -40,11 +42,11 @@ std::string write(std::string_view data, bool* ok) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  bool ok1 = false, ok2 = false;
+  bool ok1 = false, ok2 = false, ok3 = false;
   std::string first = write(std::string_view(reinterpret_cast<const char*>(data), size), &ok1);
   std::string second = write(first, &ok2);
-  // What the writer emits is valid RIB in normal form, except where the input was cut off
-  // inside an unfinished block (the writer then closes it), so only check the fixed point.
-  if (second != first) std::abort();
+  if (ok1 && second != first) std::abort();
+  std::string third = write(second, &ok3);
+  if (third != second) std::abort();
   return 0;
 }
