@@ -5,6 +5,10 @@ add_library(giles STATIC
   src/diagnostic.cpp
   src/lexer.cpp
   src/lower.cpp
+  src/lower_call.cpp
+  src/lower_expr.cpp
+  src/lower_stmt.cpp
+  src/lower_symbols.cpp
   src/parser.cpp
   src/preprocessor.cpp
   src/slc_writer.cpp
