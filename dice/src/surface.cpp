@@ -78,8 +78,8 @@ Box3 SurfacePiece::bound() const {
 float SurfacePiece::edge_length(const DiceSettings& s, bool in_u, float fixed, float a,
                                 float b) const {
   constexpr int kSamples = 5;
-  Grid g;
-  g.P.resize(kSamples), g.dPdu.resize(kSamples), g.dPdv.resize(kSamples);
+  thread_local Grid g;  // scratch: no allocation per call
+  if (g.P.size() != kSamples) g.P.resize(kSamples), g.dPdu.resize(kSamples), g.dPdv.resize(kSamples);
   float ps[kSamples];
   for (int i = 0; i < kSamples; ++i) ps[i] = lerp_param(a, b, i, kSamples - 1);
   if (in_u) {
