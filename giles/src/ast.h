@@ -93,6 +93,7 @@ struct Stmt {
   std::vector<StmtPtr> body;   // Block statements
   ExprPtr expr;                // ExprStmt, If/While/For condition, Return value
   ExprPtr init, step;          // For (either may be null)
+  StmtPtr init_decl;           // For: a declaration as the initialisation (liberal form)
   std::vector<ExprPtr> args;   // Illuminance/Illuminate/Solar/Gather arguments
   StmtPtr then_s, else_s;      // If; loop / lighting bodies use then_s; Gather's else in else_s
   int level = 1;               // break/continue N

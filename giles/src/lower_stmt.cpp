@@ -329,6 +329,7 @@ void Lowerer::gen_stmt(const Stmt& s) {
     case StmtKind::For: {
       scopes_.push_back(std::make_shared<Scope>());
       if (s.init) gen(*s.init, Type{});
+      if (s.init_decl) gen_stmt(*s.init_decl);
       loc_ = s.loc;
       size_t at = emit("loop", {S(-1), Lb(0), Lb(0), Lb(0)});
       Val c;

@@ -123,7 +123,17 @@ class Parser {
     if (accept(s)) return;
     std::string m = std::string("expected '") + s + "'";
     if (context) m += std::string(" ") + context;
-    error_here(m + ", found " + describe(cur()));
+    m += ", found " + describe(cur());
+    // A missing ';' or ')' at the end of a line is reported just after the previous token.
+    if (p_ > 0 && (cur().loc.file != t_[p_ - 1].loc.file || cur().loc.line != t_[p_ - 1].loc.line)) {
+      const Token& prev = t_[p_ - 1];
+      SourceLoc at = prev.loc;
+      at.col += static_cast<uint32_t>(spell(prev).size());
+      diags_.error(at, m);
+      resume_here_ = true;  // the next line probably starts the next statement
+      throw SyntaxError{};
+    }
+    error_here(m);
   }
   std::string expect_ident(const char* what) {
     if (cur().kind != TokKind::Ident || is_type_keyword(cur().text))
@@ -329,10 +339,13 @@ class Parser {
     s->loc = cur().loc;
     expect("{");
     while (!is_punct("}") && !at_eof() && !diags_.too_many_errors()) {
+      size_t start = p_;
+      resume_here_ = false;
       try {
         s->body.push_back(statement());
       } catch (SyntaxError&) {
-        synchronize();
+        if (!resume_here_ || p_ == start) synchronize();
+        resume_here_ = false;
       }
     }
     s->end_loc = cur().loc;
@@ -387,7 +400,14 @@ class Parser {
         advance();
         s->kind = StmtKind::For;
         expect("(", "after 'for'");
-        if (!is_punct(";")) s->init = expr();
+        if (starts_declaration()) {  // liberal: `for (float i = 0; ...)`
+          s->init_decl = std::make_unique<Stmt>();
+          s->init_decl->kind = StmtKind::Decl;
+          s->init_decl->loc = cur().loc;
+          declaration(s->init_decl->decl);
+        } else if (!is_punct(";")) {
+          s->init = expr();
+        }
         expect(";", "after the loop initialisation");
         if (!is_punct(";")) s->expr = expr();
         expect(";", "after the loop condition");
@@ -666,6 +686,7 @@ class Parser {
   DiagEngine& diags_;
   int depth_ = 0;
   bool too_deep_reported_ = false;
+  bool resume_here_ = false;
 };
 
 }  // namespace
