@@ -173,6 +173,7 @@ struct Renderer::Impl {
   struct Worker {
     std::unique_ptr<SampleBuffer> samples;
     std::unique_ptr<slander::ShadingEngine> engine;
+    int engine_stride = 0;  // the largest grid stride this engine has run
     PixelBlock scratch;
     Grid grid;
   };
@@ -191,6 +192,13 @@ struct Renderer::Impl {
     const detail::ShaderSet& set = set_for(obj);
     const Attributes& a = *obj.attributes;
     slander::ShadingGrid sg(g.nu, g.nv);
+    if (sg.stride() > w.engine_stride) {
+      // Workaround: slander's engine sizes its mask buffers by the first grid it runs and reuses
+      // them (overflowing on a larger grid), so a larger grid gets a fresh engine.
+      w.engine = std::make_unique<slander::ShadingEngine>(services.get(), &shared_sink);
+      w.engine->set_instruction_budget(uint64_t(1) << 34);
+      w.engine_stride = sg.stride();
+    }
     uint32_t id = p.object + 1;
     detail::fill_shading_grid(g, obj, scene.camera.perspective(), id, p.key, sg);
     size_t n = g.size();
