@@ -501,15 +501,19 @@ class SceneEngine : public SessionEngine {
         shader.shader_name);
   }
 
+  // The .sl of a shader: beside its .slc, else the file its compiled code says it came from.
   std::string source_for(const std::string& name, const std::vector<std::string>& dirs) const {
     if (name.empty()) return {};
     const std::string found = library_->find(name, dirs);
     if (found.empty()) return {};
     fs::path p(found);
     if (p.extension() == ".sl") return found;
-    p.replace_extension(".sl");
     std::error_code ec;
+    p.replace_extension(".sl");
     if (fs::exists(p, ec)) return p.string();
+    if (auto program = library_->load(name, dirs, ribparse::SourceLoc{}))
+      for (const std::string& file : program->files())
+        if (fs::path(file).extension() == ".sl" && fs::exists(file, ec)) return file;
     return {};
   }
 
