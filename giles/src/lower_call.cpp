@@ -233,6 +233,14 @@ Val Lowerer::gen_builtin(const Expr& e, const std::vector<const BuiltinSig*>& ca
     }
     if (name == "pnoise" && fa && i >= (s.args.size() + 1) / 2 && v.varying)
       warning(e.args[i]->loc, "the period of pnoise() should be uniform; its varying value is used per point");
+    // Table 15.1/15.2: these texture options are uniform; a varying value is reduced to one.
+    if (!fa && s.token_values && (s.flags & BF_TEXTURE) && (i - s.args.size()) % 2 == 1 && v.varying) {
+      const Symbol& nm = prog_.syms[static_cast<size_t>(vals[i - 1].sym)];
+      std::string key = nm.kind == SymKind::Const && !nm.values.empty() ? nm.values[0] : "";
+      if (key == "\"width\"" || key == "\"swidth\"" || key == "\"twidth\"" || key == "\"samples\"" ||
+          key == "\"filter\"" || key == "\"fill\"")
+        warning(e.args[i]->loc, "the texture option " + key + " is uniform; this varying value is lost to a uniform context");
+    }
   }
   if (channel >= 0) {
     args.push_back(konst_string("channel"));
