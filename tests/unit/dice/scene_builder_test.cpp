@@ -221,3 +221,25 @@ TEST(DiceSceneBuilder, ReverseOrientationFlipsNormals) {
   EXPECT_LT(g[2].Ng.get(mid) ^ g[2].P.get(mid), 0.0f);  // reversed and mirrored: rh = rh
   EXPECT_GT(g[3].Ng.get(mid) ^ g[3].P.get(mid), 0.0f);  // mirrored, orientation lh again
 }
+
+TEST(DiceSceneBuilder, RotateFollowsRISpecSense) {
+  // Rotate 90 about z maps +x to +y; the later Translate applies first (CTM = M·CTM).
+  auto b = build(R"(
+    WorldBegin
+      Rotate 90 0 0 1
+      Translate 1 0 0
+      Sphere 1 -1 1 360
+      Skew 45 0 1 0 1 0 0
+      Sphere 1 -1 1 360
+    WorldEnd)");
+  ASSERT_EQ(b->scenes.size(), 1u);
+  V3 o = origin_in_camera(b->scenes[0].objects[0]);
+  EXPECT_NEAR(o.x, 0.0f, 1e-6f);
+  EXPECT_NEAR(o.y, 1.0f, 1e-6f);
+  // Skew 45 turning y towards x: the point (0,1,0) of the skewed space moves to (1,1,0).
+  V3 p;
+  M44 m = b->scenes[0].objects[1].object_to_camera * b->scenes[0].objects[0].object_to_camera.inverse();
+  m.multVecMatrix(V3(0, 1, 0), p);
+  EXPECT_NEAR(p.x, 1.0f, 1e-5f);
+  EXPECT_NEAR(p.y, 1.0f, 1e-5f);
+}
