@@ -126,7 +126,9 @@ void draw_viewer(AppState& app) {
       }
       draw->AddText(ImVec2(text_x, p.y + 1), ImGui::GetColorU32(ImGuiCol_Text), text.c_str());
       if (error) {
-        const std::string first = error->message.substr(0, error->message.find('\n'));
+        // The first line of the diagnostic without its "file:line:col: " (the row says where).
+        std::string first = error->message.substr(0, error->message.find('\n'));
+        if (const std::size_t at = first.find(": error: "); at != std::string::npos) first = first.substr(at + 2);
         const float tx = text_x + ImGui::CalcTextSize(text.c_str()).x + 16;
         draw->AddText(ImVec2(tx, p.y + 1), IM_COL32(255, 140, 130, 255), first.c_str());
       }
