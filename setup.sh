@@ -14,7 +14,7 @@ packages=(
   libfmt-dev libcli11-dev nlohmann-json3-dev
   libglfw3-dev libimgui-dev libgl-dev
   libgtest-dev googletest libbenchmark-dev
-  xvfb xauth clang libclang-rt-14-dev
+  xvfb xauth fonts-dejavu-core clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
