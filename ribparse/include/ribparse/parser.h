@@ -39,7 +39,6 @@ struct ParseOptions {
   size_t max_array_values = size_t(1) << 28;  // values in one [ ] array
   size_t max_string_bytes = size_t(1) << 24;
   size_t max_errors = 1000;           // stop after this many errors (reported as one more)
-  bool warn_unknown_options = false;  // unknown Option/Attribute names are accepted silently
 };
 
 class Parser {
