@@ -135,7 +135,7 @@ std::string Parser::Impl::req_name() const {
 }
 
 void Parser::Impl::report(Severity sev, ErrorCode code, const SourceLoc& loc, size_t offset,
-                          std::string message) {
+                          std::string message, std::string_view buf) {
   if (aborted) return;
   bool is_error = sev == Severity::Error || sev == Severity::Severe;
   if (is_error) ++errors;
@@ -158,12 +158,15 @@ void Parser::Impl::report(Severity sev, ErrorCode code, const SourceLoc& loc, si
   d.severity = sev;
   d.code = code;
   d.message = std::move(message);
-  if (lex && loc.line > 0 && input && loc.file == input->file) {
-    std::string_view buf = lex->buffer();
+  if (buf.empty() && lex && loc.line > 0 && input && loc.file == input->file) buf = lex->buffer();
+  if (!buf.empty() && loc.line > 0) {
     if (offset > buf.size()) offset = buf.size();
     size_t b = offset;
     while (b > 0 && buf[b - 1] != '\n') --b;
-    std::string_view line = lex->line_text(offset);
+    size_t e = offset;
+    while (e < buf.size() && buf[e] != '\n') ++e;
+    if (e > b && buf[e - 1] == '\r') --e;
+    std::string_view line = buf.substr(b, e - b);
     size_t caret = offset - b;
     size_t from = 0;
     if (line.size() > 160 && caret > 80) from = caret - 80;
@@ -396,6 +399,10 @@ bool Parser::Impl::push_block(BlockKind kind, bool attrs, bool options) {
   if (attrs) b.saved_attr = attr;
   b.restores_options = options;
   if (options) b.saved_opt = opt;
+  if (input && lex) {
+    b.data = input->data;
+    b.offset = size_t(lex->buffer().data() - input->data->data()) + req_offset;
+  }
   blocks.push_back(std::move(b));
   return true;
 }
@@ -620,9 +627,10 @@ bool Parser::finish() {
     while (!p.blocks.empty()) {
       Block b = std::move(p.blocks.back());
       p.blocks.pop_back();
-      p.report(Severity::Error, ErrorCode::Nesting, b.loc, 0,
+      p.report(Severity::Error, ErrorCode::Nesting, b.loc, b.offset,
                std::string(block_begin_name(b.kind)) + " without " +
-                   std::string(block_end_name(b.kind)) + " at end of input");
+                   std::string(block_end_name(b.kind)) + " at end of input",
+               b.data ? std::string_view(*b.data) : std::string_view());
       p.close_block_on_target(b, b.loc);
     }
   }

@@ -56,6 +56,8 @@ struct OptState {
 struct Block {
   BlockKind kind;
   SourceLoc loc;
+  std::shared_ptr<const std::string> data;  // the input holding the Begin, for diagnostics
+  size_t offset = 0;                        // of the Begin keyword in *data
   bool restores_attributes = false;
   AttrState saved_attr;
   bool restores_options = false;
@@ -166,8 +168,9 @@ struct Parser::Impl {
 
   // ---- diagnostics ----
   SourceLoc loc_of(const detail::Token& t) const;
+  // `buf` is the text `offset` refers to; empty means the current lexer's buffer.
   void report(Severity sev, ErrorCode code, const SourceLoc& loc, size_t offset,
-              std::string message);
+              std::string message, std::string_view buf = {});
   void error_at(const detail::Token& t, std::string message, ErrorCode code = ErrorCode::Syntax);
   void error_req(std::string message, ErrorCode code);  // at the request keyword
   void error_plain(std::string message, ErrorCode code);  // at the request, no "Name: " prefix
