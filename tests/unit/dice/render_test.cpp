@@ -195,3 +195,16 @@ TEST(DiceRender, GridsOfObjectAreDeterministic) {
   EXPECT_EQ(first.size(), f->stats.grids);
   EXPECT_FALSE(f->renderer->grids_of_object(99, [](DebugGrid&) { return true; }));
 }
+
+TEST(DiceRender, SidesOneCullsBackFacingSurfaces) {
+  // The disk's normal is +z, away from the camera: visible two-sided, culled with Sides 1,
+  // visible again when its orientation is reversed.
+  auto two = render(std::string(kOrtho) + "WorldBegin Translate 0 0 5 Disk 0 0.5 360 WorldEnd");
+  auto one = render(std::string(kOrtho) + "WorldBegin Sides 1 Translate 0 0 5 Disk 0 0.5 360 WorldEnd");
+  auto rev = render(std::string(kOrtho) +
+                    "WorldBegin Sides 1 ReverseOrientation Translate 0 0 5 Disk 0 0.5 360 WorldEnd");
+  ASSERT_TRUE(two->fb && one->fb && rev->fb);
+  EXPECT_GT(channel_sum(*two->fb, 3), 700.0);
+  EXPECT_EQ(channel_sum(*one->fb, 3), 0.0);
+  EXPECT_NEAR(channel_sum(*rev->fb, 3), channel_sum(*two->fb, 3), 1e-3);
+}
