@@ -64,6 +64,10 @@ void exec_bind_storage(Exec& x, const Program& prog, int npoints, int stride, in
   x.prog = &prog;
   x.n = npoints;
   x.stride = stride;
+  if (stride != x.mask_buffer_stride) {  // a larger grid must not reuse smaller mask buffers
+    x.mask_buffers.clear();
+    x.mask_buffer_stride = stride;
+  }
   x.nu = nu;
   x.nv = nv;
   const auto& syms = prog.symbols();
@@ -367,6 +371,7 @@ void end_block(Exec& x) {
     }
     case FrameKind::LoopStep: {
       const Instruction& in = code[f.op_pc];
+      ++x.executed;  // the back edge counts, so even an empty loop meets the budget
       if (count(x, f.run) == 0) {
         pop(x, in.args[3]);
         return;
@@ -418,6 +423,10 @@ RunResult exec_run(Exec& x, DebugHook* hook) {
   while (!x.done) {
     if (x.pc >= x.frames.back().end) {
       end_block(x);
+      if (x.budget && x.executed > x.budget) {
+        x.error("instruction budget of " + std::to_string(x.budget) + " exceeded (runaway loop?)");
+        return RunResult::Error;
+      }
       continue;
     }
     if (hook && hook->before(x)) return RunResult::Paused;

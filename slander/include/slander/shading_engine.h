@@ -138,7 +138,8 @@ class ShadingEngine {
   // Imager: the grid is the pixels (P raster position, Ci, Oi, alpha).
   bool run_imager(ShadingGrid& grid, const ShaderInstance& imager);
 
-  // Limit on executed instructions per run (0 = none): a runaway loop becomes an error.
+  // Limit on executed instructions (loop back edges included) per run, 0 = none: a runaway
+  // loop becomes an error. The default (500 million) only stops shaders that would never end.
   void set_instruction_budget(std::uint64_t n) { budget_ = n; }
   std::uint64_t instruction_budget() const { return budget_; }
   // Faults of the last run_* call, one entry per symbol with any.
@@ -154,7 +155,7 @@ class ShadingEngine {
   friend class Execution;
   RendererServices* services_;
   DiagnosticSink* sink_;
-  std::uint64_t budget_ = 0;
+  std::uint64_t budget_ = 500'000'000;
   std::vector<FaultCount> faults_;
   std::unique_ptr<Impl> impl_;
 };

@@ -353,3 +353,24 @@ TEST(SlanderBuiltins, TextureLookupThroughRendererTextures) {
   }
   fs::remove_all(dir);
 }
+
+TEST(SlanderBuiltins, MoreRowsAgainstScalarReference) {
+  // periodic noise repeats with its period; cellnoise is constant per cell
+  check("pnoise_fff", 'f', {{'f', va}, {'f', [](int, int) { return 3.0f; }}},
+        [](int i) { return fl(slander::lib::pnoise(va(i, 0) + 3.0f, 3.0f)); });
+  check("cellnoise_fp", 'f', {{'p', va}}, [](int i) {
+    V3 p = tri(va, i);
+    return fl(slander::lib::cellnoise(V3(std::floor(p.x) + 0.5f, std::floor(p.y) + 0.5f, std::floor(p.z) + 0.5f)));
+  });
+  check("refract_vvvf", 'v', {{'v', [](int, int c) { return c == 2 ? -1.0f : 0.0f; }}, {'v', [](int, int c) { return c == 2 ? 1.0f : 0.0f; }},
+                              {'f', [](int i, int) { return 0.5f + 0.05f * i; }}},
+        [](int) { return V3(0, 0, -1); });  // straight through at normal incidence
+  check("rotate_ppfpp", 'p', {{'p', [](int, int c) { return c == 0 ? 1.0f : 0.0f; }}, {'f', [](int i, int) { return 0.1f * i; }},
+                              {'p', [](int, int) { return 0.0f; }}, {'p', [](int, int c) { return c == 2 ? 1.0f : 0.0f; }}},
+        [](int i) { return V3(std::cos(0.1f * i), std::sin(0.1f * i), 0.0f); }, 1e-4f);
+  check("spline_pfppppR", 'p', {{'f', [](int i, int) { return i / 15.0f; }}, {'p', [](int, int c) { return -1.0f + c; }},
+                                {'p', [](int, int c) { return 0.0f + c; }}, {'p', [](int, int c) { return 1.0f + c; }},
+                                {'p', [](int, int c) { return 2.0f + c; }}},
+        [](int i) { float t = i / 15.0f; return V3(t, 1 + t, 2 + t); });
+  check("Du_cc", 'c', {{'c', va}}, [](int) { return V3(0.3f * 15.0f); }, 1e-3f);  // d(0.3 i)/du with du = 1/15
+}

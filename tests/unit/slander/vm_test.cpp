@@ -365,3 +365,23 @@ mov Ci $q
   EXPECT_EQ(ci(*g, 0, 1), 20.0f);
   EXPECT_EQ(ci(*g, 0, 2), 32.0f);  // point translated, vector not
 }
+
+TEST(SlanderVM, EmptyInfiniteLoopMeetsTheBudget) {
+  auto p = load(R"(SLC 1
+surface spin
+const uniform float $1 1
+.code
+.main
+loop $1 1 1 1
+)");
+  ASSERT_TRUE(p);
+  auto g = plane_grid(2, 2);
+  CollectingSink sink;
+  ShadingEngine e(nullptr, &sink);
+  e.set_instruction_budget(5000);
+  ShaderInstance inst(p);
+  ShaderGroup grp;
+  grp.surface = &inst;
+  EXPECT_FALSE(e.run_surface(*g, grp));
+  EXPECT_NE(sink.text().find("instruction budget of 5000 exceeded"), std::string::npos) << sink.text();
+}
