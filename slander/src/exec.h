@@ -65,6 +65,7 @@ struct Exec {
   bool all_on = true;
   std::vector<Frame> frames;
   std::vector<std::unique_ptr<std::uint8_t[]>> mask_buffers;  // 3 per frame depth
+  int mask_buffer_stride = 0;  // the stride mask_buffers were allocated for
   std::vector<std::uint8_t> full_mask;
 
   int pc = 0;

@@ -114,6 +114,10 @@ void exec_bind_storage(Exec& x, const Program& prog, int npoints, int stride, in
       for (int i = 0; i < cnt; ++i) q[i] = val;
     }
   }
+  if (x.mask_buffer_stride != stride) {  // a bigger grid than the buffers were made for
+    x.mask_buffers.clear();
+    x.mask_buffer_stride = stride;
+  }
   x.full_mask.assign(stride, 0);
   std::fill(x.full_mask.begin(), x.full_mask.begin() + npoints, 1);
   x.lit.assign(stride, 0);

@@ -385,3 +385,17 @@ loop $1 1 1 1
   EXPECT_FALSE(e.run_surface(*g, grp));
   EXPECT_NE(sink.text().find("instruction budget of 5000 exceeded"), std::string::npos) << sink.text();
 }
+
+TEST(SlanderVM, OneEngineShadesGridsOfGrowingSize) {
+  auto p = load(doc_example());
+  ASSERT_TRUE(p);
+  ShadingEngine e;
+  ShaderInstance inst(p);
+  ShaderGroup grp;
+  grp.surface = &inst;
+  for (int side : {2, 9, 33, 4, 64}) {
+    auto g = plane_grid(side, side);
+    ASSERT_TRUE(e.run_surface(*g, grp)) << side;
+    EXPECT_TRUE(std::isfinite(ci(*g, g->npoints() - 1)));
+  }
+}
