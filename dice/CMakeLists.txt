@@ -20,30 +20,18 @@ set(DICE_RENDER_SOURCES
   src/renderer.cpp
 )
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/output/sources.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/src/output/sources.cmake)
-endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/src/output/sources.cmake)  # defines dice_output
 
 add_library(dice_scene STATIC ${DICE_SCENE_SOURCES})
 target_include_directories(dice_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dice_scene PUBLIC ribparse Imath::Imath PRIVATE buffy_warnings fmt::fmt)
-if(TARGET dice_output)
-  # Scene options carry the hider options and display requests.
-  target_link_libraries(dice_scene PUBLIC dice_output)
-endif()
+# Scene options carry the hider options and display requests.
+target_link_libraries(dice_scene PUBLIC dice_output)
 
-if(TARGET slander AND TARGET dice_output)
-  add_library(dice ${DICE_RENDER_SOURCES})
-  target_include_directories(dice PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(dice PUBLIC dice_scene dice_output slander
-                        PRIVATE buffy_warnings fmt::fmt TBB::tbb)
-  foreach(giles_lib giles giles_compiler)
-    if(TARGET ${giles_lib})
-      target_link_libraries(dice PRIVATE ${giles_lib})
-      target_compile_definitions(dice PRIVATE DICE_HAVE_GILES=1)
-      break()
-    endif()
-  endforeach()
-endif()
+add_library(dice ${DICE_RENDER_SOURCES})
+target_include_directories(dice PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# giles: shaders found as .sl are compiled in-process.
+target_link_libraries(dice PUBLIC dice_scene dice_output slander
+                      PRIVATE buffy_warnings fmt::fmt TBB::tbb giles)

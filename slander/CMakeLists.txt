@@ -3,10 +3,7 @@
 add_library(slander_tables INTERFACE)
 target_include_directories(slander_tables INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
-set(SLANDER_LIB_SOURCES)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/lib/sources.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/src/lib/sources.cmake)
-endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/src/lib/sources.cmake)  # the SL math library (src/lib/)
 
 add_library(slander
   src/diagnostics.cpp
@@ -30,7 +27,3 @@ add_library(slander
 target_include_directories(slander PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(slander PUBLIC Imath::Imath PRIVATE buffy_warnings fmt::fmt PkgConfig::OIIO Threads::Threads)
-list(FIND SLANDER_LIB_SOURCES src/lib/texture_access.cpp _slander_tex)
-if(NOT _slander_tex EQUAL -1)
-  target_compile_definitions(slander PRIVATE SLANDER_HAVE_TEXTURE_ACCESS=1)
-endif()

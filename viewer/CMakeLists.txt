@@ -12,26 +12,9 @@ target_include_directories(buffy_viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(buffy_viewer_core PUBLIC buffy_warnings fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::OIIO)
 
-# The engine that drives the real renderer and VM, once those modules exist (dice's renderer
-# source is checked too: the dice target exists before its Renderer is implemented).
-set(BUFFY_GILES_LIB "")
-foreach(t giles_lib giles_compiler giles)
-  if(NOT BUFFY_GILES_LIB AND TARGET ${t})
-    get_target_property(type ${t} TYPE)
-    if(NOT type STREQUAL "EXECUTABLE")
-      set(BUFFY_GILES_LIB ${t})
-    endif()
-  endif()
-endforeach()
-if(TARGET dice AND TARGET slander AND TARGET ribparse AND BUFFY_GILES_LIB
-   AND EXISTS ${CMAKE_SOURCE_DIR}/dice/src/renderer.cpp)
-  target_sources(buffy_viewer_core PRIVATE engine_scene.cpp)
-  target_link_libraries(buffy_viewer_core PRIVATE dice slander ribparse ${BUFFY_GILES_LIB})
-  target_compile_definitions(buffy_viewer_core PUBLIC BUFFY_VIEWER_HAS_ENGINE=1)
-else()
-  message(STATUS "viewer: renderer modules not complete, `buffy view` is built without its engine")
-  target_sources(buffy_viewer_core PRIVATE engine_none.cpp)
-endif()
+# The engine that drives the real renderer and VM for the session.
+target_sources(buffy_viewer_core PRIVATE engine_scene.cpp)
+target_link_libraries(buffy_viewer_core PRIVATE dice slander ribparse giles)
 
 if(BUFFY_BUILD_VIEWER)
   add_library(buffy_viewer STATIC
@@ -52,16 +35,13 @@ if(BUFFY_BUILD_VIEWER)
     PRIVATE buffy_warnings PkgConfig::IMGUI glfw OpenGL::GL PkgConfig::OIIO fmt::fmt)
 endif()
 
-set(BUFFY_COMMAND_SOURCES)
-foreach(cmd catrib disasm shade render compare view)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${cmd}.cpp)
-    list(APPEND BUFFY_COMMAND_SOURCES cmd_${cmd}.cpp)
-  endif()
-endforeach()
+set(BUFFY_COMMAND_SOURCES cmd_catrib.cpp cmd_disasm.cpp cmd_shade.cpp cmd_render.cpp cmd_compare.cpp)
+if(BUFFY_BUILD_VIEWER)
+  list(APPEND BUFFY_COMMAND_SOURCES cmd_view.cpp)
+endif()
 add_executable(buffy main.cpp ${BUFFY_COMMAND_SOURCES})
-target_link_libraries(buffy PRIVATE buffy_warnings CLI11::CLI11 fmt::fmt)
-foreach(lib ribparse giles slander dice buffy_viewer)
-  if(TARGET ${lib})
-    target_link_libraries(buffy PRIVATE ${lib})
-  endif()
-endforeach()
+target_link_libraries(buffy PRIVATE buffy_warnings CLI11::CLI11 fmt::fmt
+  ribparse giles slander dice buffy_viewer_core)
+if(BUFFY_BUILD_VIEWER)
+  target_link_libraries(buffy PRIVATE buffy_viewer)
+endif()

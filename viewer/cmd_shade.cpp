@@ -18,10 +18,7 @@
 #include "slander/debug.h"
 #include "slander/program.h"
 #include "slander/shading_engine.h"
-#if __has_include("giles/compiler.h")
 #include "giles/compiler.h"
-#define BUFFY_SHADE_HAVE_GILES 1
-#endif
 
 namespace {
 
@@ -189,7 +186,6 @@ int run_shade(const Options& o) {
   }
   bool is_sl = o.shader.size() > 3 && o.shader.compare(o.shader.size() - 3, 3, ".sl") == 0;
   if (is_sl) {
-#ifdef BUFFY_SHADE_HAVE_GILES
     giles::Options gopt;
     gopt.include_paths = o.includes;
     giles::Compiler comp(gopt);
@@ -199,10 +195,6 @@ int run_shade(const Options& o) {
       return 1;
     }
     text = r.slc;
-#else
-    std::fprintf(stderr, "buffy shade: this build has no SL compiler; give a .slc file\n");
-    return 1;
-#endif
   }
   auto prog = slander::load_slc_text(text, o.shader, sink);
   if (!prog) return 1;

@@ -8,9 +8,7 @@
 
 #include "dice/shader_library.h"
 #include "slander/program.h"
-#ifdef DICE_HAVE_GILES
 #include "giles/compiler.h"
-#endif
 
 namespace dice {
 
@@ -117,16 +115,11 @@ std::shared_ptr<const slander::Program> ShaderLibrary::load(const std::string& n
   ForwardSink fwd(sink_);
   std::shared_ptr<const slander::Program> program;
   if (fs::path(path).extension() == ".sl") {
-#ifdef DICE_HAVE_GILES
     giles::Compiler compiler;
     giles::Result r = compiler.compile(path);
     if (!r.ok) return fail(fmt::format("shader \"{}\" ({}) does not compile:\n{}", name, path,
                                        r.diagnostics_text()));
     program = slander::load_slc_text(r.slc, path, fwd);
-#else
-    return fail(fmt::format("shader \"{}\": found {} but no compiled .slc (compile it with giles)",
-                            name, path));
-#endif
   } else {
     program = slander::load_slc_file(path, fwd);
   }

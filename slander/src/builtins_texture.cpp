@@ -9,15 +9,12 @@
 #include <sstream>
 
 #include "builtins_common.h"
-#ifdef SLANDER_HAVE_TEXTURE_ACCESS
 #include "lib/texture_access.h"
-#endif
 
 namespace slander::detail {
 
 namespace {
 
-#ifdef SLANDER_HAVE_TEXTURE_ACCESS
 lib::TextureAccess* textures(Exec& x) {
   RendererServices* sv = x.ctx->services;
   Textures* t = sv ? sv->textures() : nullptr;
@@ -213,14 +210,6 @@ void k_textureinfo(Exec& x, const Instruction& in) {
   }
   for_points(x, d.vs != 0, [&](int i) { d.fr(i) = ok ? 1.0f : 0.0f; });
 }
-#else
-void k_no_texture(Exec& x, const Instruction& in) {
-  report_once(x, "texture access is not built into this slander (lib/texture_access.cpp missing): results are 0");
-  View d = view(x, in.args[0]);
-  int nc = x.sym(in.args[0]).type.ncomp();
-  for_points(x, d.vs != 0, [&](int i) { for (int c = 0; c < nc; ++c) d.fr(i, c) = 0.0f; });
-}
-#endif
 
 // ---- rays ----
 RayBatch rays(Exec& x, int org, int dir, int d) {
@@ -491,7 +480,6 @@ void k_texture3d(Exec& x, const Instruction& in) {
 }  // namespace
 
 void register_texture_builtins() {
-#ifdef SLANDER_HAVE_TEXTURE_ACCESS
   register_builtin("texture_fsV", &k_texture<0>);
   register_builtin("texture_fsffV", &k_texture<1>);
   register_builtin("texture_fsffffffffV", &k_texture<2>);
@@ -505,12 +493,6 @@ void register_texture_builtins() {
   register_builtin("shadow_fspV", &k_shadow<false>);
   register_builtin("shadow_fsppppV", &k_shadow<true>);
   register_builtin("textureinfo_fssOa", &k_textureinfo);
-#else
-  for (const char* id : {"texture_fsV", "texture_fsffV", "texture_fsffffffffV", "texture_csV", "texture_csffV",
-                         "texture_csffffffffV", "environment_fspV", "environment_fsppppV", "environment_cspV",
-                         "environment_csppppV", "shadow_fspV", "shadow_fsppppV", "textureinfo_fssOa"})
-    register_builtin(id, &k_no_texture);
-#endif
   register_builtin("trace_cpp", &k_trace);
   register_builtin("transmission_cppV", &k_transmission);
   register_builtin("visibility_fpp", &k_visibility);

@@ -7,9 +7,7 @@
 #include <cstring>
 
 #include "lib/color_spaces.h"
-#ifdef SLANDER_HAVE_TEXTURE_ACCESS
 #include "lib/texture_access.h"
-#endif
 
 namespace slander {
 
@@ -65,7 +63,6 @@ void RendererServices::occlusion(const RayBatch& r, float, float* out) {
 }
 
 Textures::Textures(DiagnosticSink* sink) {
-#ifdef SLANDER_HAVE_TEXTURE_ACCESS
   access_ = std::make_unique<lib::TextureAccess>([sink](std::string_view m) {
     if (!sink) return;
     Diagnostic d;
@@ -73,17 +70,10 @@ Textures::Textures(DiagnosticSink* sink) {
     d.message = std::string(m);
     sink->report(d);
   });
-#else
-  (void)sink;
-#endif
 }
 Textures::~Textures() = default;
 void Textures::set_search_path(std::string_view path) {
-#ifdef SLANDER_HAVE_TEXTURE_ACCESS
   access_->set_search_path(path);
-#else
-  (void)path;
-#endif
 }
 lib::TextureAccess& Textures::access() { return *access_; }
 

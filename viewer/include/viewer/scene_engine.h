@@ -9,7 +9,6 @@
 
 namespace buffy::viewer {
 
-// Null when this build has no renderer (the dice, slander, giles or ribparse library is missing).
 std::unique_ptr<SessionEngine> make_scene_engine(MessageSink sink);
 
 }  // namespace buffy::viewer
