@@ -24,8 +24,10 @@ option(BUFFY_BUILD_BENCH "Build the benchmarks" ON)
 
 # Warnings for our own targets only (foreign headers are included as SYSTEM).
 add_library(buffy_warnings INTERFACE)
+# -Wno-restrict: GCC 12 reports a false -Wrestrict inside std::string's operator+ at -O2
+# (GCC bug 105329), so it cannot be an error.
 target_compile_options(buffy_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter
-  $<$<BOOL:${BUFFY_WERROR}>:-Werror>)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${BUFFY_WERROR}>:-Werror>)
 if(BUFFY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
