@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sets Buffy up on Debian bookworm: installs every dependency with apt-get, configures and builds
-# (build/, Release), then renders the default scene to default.png.
+# (build/, RelWithDebInfo: optimised, with symbols for gdb), then renders the default scene to default.png.
 #   ./setup.sh             everything
 #   ./setup.sh --no-render install and build only
 set -euo pipefail
@@ -27,7 +27,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build.log 2>&1 || { cat build.log; exit 1; }
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo > build.log 2>&1 || { cat build.log; exit 1; }
 if ! cmake --build build -j2 >> build.log 2>&1; then
   grep -E "error|Error" build.log | head -40
   echo "setup: the build failed; see build.log"

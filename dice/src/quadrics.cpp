@@ -119,7 +119,7 @@ class Quadric : public Surface {
       }
       return;
     }
-    float r, z, dr, dz;
+    float r = 0, z = 0, dr = 0, dz = 0;
     profile(v, r, z, dr, dz);
     for (int i = 0; i < n; ++i) {
       float th = us[i] * theta_, c = std::cos(th), s = std::sin(th);
@@ -175,7 +175,7 @@ class Quadric : public Surface {
         break;
       }
       default: {
-        float r0, z0, r1, z1, d0, d1;
+        float r0 = 0, z0 = 0, r1 = 0, z1 = 0, d0 = 0, d1 = 0;
         profile(v0, r0, z0, d0, d1);
         profile(v1, r1, z1, d0, d1);
         rmin = std::min(r0, r1), rmax = std::max(r0, r1);
