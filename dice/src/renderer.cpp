@@ -1,6 +1,7 @@
 // The bucket renderer (see renderer.h for the flow). Pieces are culled, eye-split, split or
 // diced here; grids are shaded through slander, projected, and inserted into each overlapped
-// bucket's SampleBuffer. Buckets run in anti-diagonal waves with their inputs sorted by piece key.
+// bucket's SampleBuffer. Buckets run in anti-diagonal waves with their inputs sorted by piece key;
+// a finished bucket is resolved and the Imager shader (if any) runs over its pixels.
 #include "dice/renderer.h"
 
 #include <fmt/format.h>
@@ -69,6 +70,7 @@ struct Renderer::Impl {
   std::unique_ptr<slander::Textures> textures;
   std::unique_ptr<detail::Services> services;
   std::vector<std::unique_ptr<slander::ShaderInstance>> lights;
+  std::unique_ptr<slander::ShaderInstance> imager;  // Options' Imager; null: none
   std::map<const Attributes*, std::unique_ptr<detail::ShaderSet>> sets;
   std::vector<float> displacement_pad;  // per object, camera-space units
   std::vector<std::string> shader_dirs;
@@ -172,8 +174,7 @@ struct Renderer::Impl {
   // ---- per-thread state ----
   struct Worker {
     std::unique_ptr<SampleBuffer> samples;
-    std::unique_ptr<slander::ShadingEngine> engine;
-    int engine_stride = 0;  // the largest grid stride this engine has run
+    std::unique_ptr<slander::ShadingEngine> engine;  // surfaces, lights, volumes and the imager
     PixelBlock scratch;
     Grid grid;
   };
@@ -192,13 +193,6 @@ struct Renderer::Impl {
     const detail::ShaderSet& set = set_for(obj);
     const Attributes& a = *obj.attributes;
     slander::ShadingGrid sg(g.nu, g.nv);
-    if (sg.stride() > w.engine_stride) {
-      // Workaround: slander's engine sizes its mask buffers by the first grid it runs and reuses
-      // them (overflowing on a larger grid), so a larger grid gets a fresh engine.
-      w.engine = std::make_unique<slander::ShadingEngine>(services.get(), &shared_sink);
-      w.engine->set_instruction_budget(uint64_t(1) << 34);
-      w.engine_stride = sg.stride();
-    }
     uint32_t id = p.object + 1;
     detail::fill_shading_grid(g, obj, scene.camera.perspective(), id, p.key, sg);
     size_t n = g.size();
@@ -366,7 +360,10 @@ struct Renderer::Impl {
           target.grids.push_back(shared);
         }
     }
-    finish_bucket(*w.samples, ImagerHook{}, fb, w.scratch);
+    ImagerHook hook;
+    if (imager)
+      hook = [this, &w](PixelBlock& block) { detail::run_imager(*w.engine, *imager, block); };
+    finish_bucket(*w.samples, hook, fb, w.scratch);
   }
 };
 
@@ -428,6 +425,7 @@ bool Renderer::prepare() {
     }
     return detail::make_instance(std::move(program), use);
   };
+  m.imager = load(o.imager, slander::ShaderType::Imager);
   m.lights.clear();
   for (const Light& l : scene_.lights) m.lights.push_back(load(l.shader, slander::ShaderType::Light));
   m.sets.clear();

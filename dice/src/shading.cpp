@@ -2,6 +2,8 @@
 // renderer services (coordinate systems, clipping) and the default surface.
 #include "shading.h"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 
@@ -212,6 +214,60 @@ void default_surface(slander::ShadingGrid& sg) {
       sg.comp(Global::Ci, c)[i] = os * sg.comp(Global::Cs, c)[i] * k;
       sg.comp(Global::Oi, c)[i] = os;
     }
+  }
+}
+
+void run_imager(slander::ShadingEngine& engine, const slander::ShaderInstance& imager,
+                PixelBlock& block) {
+  using slander::Global;
+  const int w = block.width(), h = block.height();
+  if (w <= 0 || h <= 0) return;
+  const size_t total = size_t(w) * size_t(h);
+  // Pixels ordered by alpha's bit pattern (a total order, NaN included), then by raster index.
+  std::vector<std::pair<uint32_t, uint32_t>> order(total);
+  for (size_t i = 0; i < total; ++i) order[i] = {std::bit_cast<uint32_t>(block.a[i]), uint32_t(i)};
+  std::sort(order.begin(), order.end());
+  uint64_t group = 0;
+  for (size_t begin = 0; begin < total; ++group) {
+    size_t end = begin + 1;
+    while (end < total && order[end].first == order[begin].first) ++end;
+    const size_t n = end - begin;
+    const bool whole = n == total;  // the block's own shape: true neighbours for derivatives
+    slander::ShadingGrid sg(whole ? w : int(n), whole ? h : 1);
+    const float a_in = block.a[order[begin].second];
+    float *px = sg.comp(Global::P, 0), *py = sg.comp(Global::P, 1), *pz = sg.comp(Global::P, 2);
+    float *cr = sg.comp(Global::Ci, 0), *cg = sg.comp(Global::Ci, 1), *cb = sg.comp(Global::Ci, 2);
+    for (size_t k = 0; k < n; ++k) {
+      const size_t i = order[begin + k].second;
+      px[k] = float(block.rect.x0 + int(i % size_t(w))) + 0.5f;
+      py[k] = float(block.rect.y0 + int(i / size_t(w))) + 0.5f;
+      pz[k] = 0.0f;
+      cr[k] = block.r[i], cg[k] = block.g[i], cb[k] = block.b[i];
+      for (int c = 0; c < 3; ++c) sg.comp(Global::Oi, c)[k] = a_in;
+    }
+    sg.fill(Global::alpha, a_in);
+    sg.fill(Global::ncomps, 3);
+    sg.fill(Global::time, 0);
+    sg.fill(Global::dtime, 0);
+    // A stable random() seed per bucket and group.
+    uint64_t seed = 1469598103934665603ull;
+    for (uint64_t x : {uint64_t(uint32_t(block.rect.x0)), uint64_t(uint32_t(block.rect.y0)), group}) {
+      seed ^= x;
+      seed *= 1099511628211ull;
+    }
+    sg.id = seed;
+    if (engine.run_imager(sg, imager)) {
+      const float a_out = sg.comp(Global::alpha, 0)[0];
+      const bool alpha_changed = std::bit_cast<uint32_t>(a_out) != std::bit_cast<uint32_t>(a_in);
+      const float *o0 = sg.comp(Global::Oi, 0), *o1 = sg.comp(Global::Oi, 1), *o2 = sg.comp(Global::Oi, 2);
+      for (size_t k = 0; k < n; ++k) {
+        const size_t i = order[begin + k].second;
+        block.r[i] = cr[k], block.g[i] = cg[k], block.b[i] = cb[k];
+        if (alpha_changed) block.a[i] = a_out;
+        else if (o0[k] != a_in || o1[k] != a_in || o2[k] != a_in) block.a[i] = (o0[k] + o1[k] + o2[k]) / 3.0f;
+      }
+    }
+    begin = end;
   }
 }
 

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <vector>
 
+#include "dice/output/pixel_block.h"
 #include "dice/renderer.h"
 #include "dice/scene.h"
 #include "slander/grid.h"
@@ -60,5 +61,16 @@ void fill_shading_grid(const Grid& g, const Object& obj, bool perspective, uint3
 
 // Ci = Os·Cs·(0.2 + 0.8·|N̂·Î|), Oi = Os: the surface used when none is given or found.
 void default_surface(slander::ShadingGrid& sg);
+
+// Runs an Imager shader over a bucket's pixels (after exposure). Per pixel: P = raster position
+// of the pixel centre (x + 0.5, y + 0.5, 0), Ci = (r, g, b) (premultiplied, as resolved),
+// Oi = (a, a, a), alpha = a, ncomps = 3, time = dtime = 0. SL's alpha is a uniform global, so
+// pixels are shaded in groups sharing one alpha value: the whole block as one width × height
+// grid when every pixel agrees, otherwise one n × 1 grid per distinct value (pixels in raster
+// order; derivatives then run along that row). Written back: r, g, b = Ci; a = alpha if the
+// shader changed alpha, else the mean of Oi if it changed Oi, else unchanged. z, ids and AOVs
+// are left alone. A group whose run fails (reported to the engine's sink) keeps its pixels.
+void run_imager(slander::ShadingEngine& engine, const slander::ShaderInstance& imager,
+                PixelBlock& block);
 
 }  // namespace dice::detail

@@ -1,10 +1,13 @@
 // Whole-frame renders with known answers: coverage of a disk is π r² pixels, a 50% grey plane
 // averages 0.5, output is identical for 1 and 2 threads, picking ids, crop windows, matte, and
-// the debugger's re-dicing of one object.
+// the debugger's re-dicing of one object, and Imager shaders over the finished pixels.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numeric>
+#include <unistd.h>
 
 #include "dice/renderer.h"
 #include "dice/scene_builder.h"
@@ -207,4 +210,80 @@ TEST(DiceRender, SidesOneCullsBackFacingSurfaces) {
   EXPECT_GT(channel_sum(*two->fb, 3), 700.0);
   EXPECT_EQ(channel_sum(*one->fb, 3), 0.0);
   EXPECT_NEAR(channel_sum(*rev->fb, 3), channel_sum(*two->fb, 3), 1e-3);
+}
+
+TEST(DiceRender, BackgroundImagerFillsUncoveredPixels) {
+  // The same disk with and without the standard "background" imager: every pixel becomes
+  // C + (1 - alpha) * background with alpha 1, so fully uncovered pixels show the colour exactly,
+  // covered ones keep the surface, and edge pixels (many distinct alphas) mix the two.
+  std::string scene = std::string(kOrtho) + R"(
+    Option "limits" "bucketsize" [16 16]
+    WorldBegin
+      Translate 0 0 5
+      Color [1 0 0]
+      Surface "constant"
+      Disk 0 0.5 360
+    WorldEnd)";
+  auto plain = render(scene);
+  auto bg = render("Imager \"background\" \"background\" [0.25 0.5 0.75]\n" + scene);
+  ASSERT_TRUE(plain->fb && bg->fb);
+  const float* corner = bg->fb->rgba_at(0, 0);
+  EXPECT_FLOAT_EQ(corner[0], 0.25f);
+  EXPECT_FLOAT_EQ(corner[1], 0.5f);
+  EXPECT_FLOAT_EQ(corner[2], 0.75f);
+  EXPECT_FLOAT_EQ(corner[3], 1.0f);
+  const float* centre = bg->fb->rgba_at(32, 32);
+  EXPECT_FLOAT_EQ(centre[0], 1.0f);
+  EXPECT_FLOAT_EQ(centre[1], 0.0f);
+  EXPECT_FLOAT_EQ(centre[2], 0.0f);
+  int partial = 0;
+  const float bgc[3] = {0.25f, 0.5f, 0.75f};
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const float* p = plain->fb->rgba_at(x, y);
+      const float* q = bg->fb->rgba_at(x, y);
+      if (p[3] > 0.01f && p[3] < 0.99f) ++partial;
+      for (int c = 0; c < 3; ++c)
+        ASSERT_NEAR(q[c], p[c] + (1 - p[3]) * bgc[c], 1e-5f) << x << "," << y << " channel " << c;
+      ASSERT_FLOAT_EQ(q[3], 1.0f) << x << "," << y;
+    }
+  EXPECT_GT(partial, 20);  // the edge really had fractional coverage
+}
+
+TEST(DiceRender, ImagerSeesPixelCentresAndWritesOpacity) {
+  // A custom imager colours each pixel by its raster position P and sets Oi (not alpha), which
+  // becomes the pixel's alpha. The disk makes the block's alphas differ, so pixels are shaded in
+  // several groups; P must still be each pixel's own centre.
+  auto dir = std::filesystem::temp_directory_path() /
+             ("dice_imager_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream out(dir / "rasterpos.sl");
+    out << "imager rasterpos(float scale = 64) {\n"
+           "  Ci = color(xcomp(P) / scale, ycomp(P) / scale, alpha);\n"
+           "  Oi = 0.5;\n"
+           "}\n";
+  }
+  auto f = render("Option \"searchpath\" \"shader\" [\"" + dir.string() + ":&\"]\n" +
+                  "Imager \"rasterpos\"\n" + kOrtho + R"(
+    Option "limits" "bucketsize" [16 16]
+    WorldBegin
+      Translate 0 0 5
+      Disk 0 0.5 360
+    WorldEnd)");
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(f->fb);
+  EXPECT_EQ(f->sink.count(ribparse::Severity::Error), 0u) << f->sink.text();
+  bool saw_covered = false, saw_empty = false;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const float* p = f->fb->rgba_at(x, y);
+      ASSERT_FLOAT_EQ(p[0], (float(x) + 0.5f) / 64) << x << "," << y;
+      ASSERT_FLOAT_EQ(p[1], (float(y) + 0.5f) / 64) << x << "," << y;
+      ASSERT_FLOAT_EQ(p[3], 0.5f) << x << "," << y;
+      saw_covered |= p[2] == 1.0f;  // blue = the alpha the imager read
+      saw_empty |= p[2] == 0.0f;
+    }
+  EXPECT_TRUE(saw_covered);
+  EXPECT_TRUE(saw_empty);
 }
