@@ -13,19 +13,7 @@ using slander::test::load_errors;
 
 namespace {
 
-// The complete example of docs/bytecode.md (the second fenced block after its heading).
-std::string doc_example() {
-  std::ifstream f(SLANDER_DOCS_DIR "/bytecode.md");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::string doc = ss.str();
-  std::size_t h = doc.find("## Complete example");
-  std::size_t b = doc.find("```\nSLC 1", h);
-  if (h == std::string::npos || b == std::string::npos) return "";
-  b += 4;
-  std::size_t e = doc.find("```", b);
-  return doc.substr(b, e - b);
-}
+std::string doc_example() { return slander::test::bytecode_doc_example(); }
 
 const char* kSmall = R"(SLC 1
 surface small

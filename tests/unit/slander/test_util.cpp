@@ -1,5 +1,8 @@
 #include "test_util.h"
 
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 namespace slander::test {
@@ -40,6 +43,19 @@ std::unique_ptr<ShadingGrid> plane_grid(int nu, int nv) {
     }
   g->fill(Global::E, 0, 0, -1);
   return g;
+}
+
+std::string bytecode_doc_example() {
+  std::ifstream f(SLANDER_DOCS_DIR "/bytecode.md");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  std::string doc = ss.str();
+  std::size_t h = doc.find("## Complete example");
+  std::size_t b = doc.find("```\nSLC 1", h);
+  if (h == std::string::npos || b == std::string::npos) return "";
+  b += 4;
+  std::size_t e = doc.find("```", b);
+  return doc.substr(b, e - b);
 }
 
 }  // namespace slander::test

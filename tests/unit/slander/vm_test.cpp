@@ -16,14 +16,7 @@ using slander::test::plane_grid;
 
 namespace {
 
-std::string doc_example() {
-  std::ifstream f(SLANDER_DOCS_DIR "/bytecode.md");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::string doc = ss.str();
-  std::size_t b = doc.find("```\nSLC 1", doc.find("## Complete example")) + 4;
-  return doc.substr(b, doc.find("```", b) - b);
-}
+std::string doc_example() { return slander::test::bytecode_doc_example(); }
 
 bool run_surface(const std::shared_ptr<const Program>& p, ShadingGrid& g, ShaderInstance* inst_in = nullptr,
                  ShadingEngine* eng = nullptr, CollectingSink* sink_out = nullptr) {
