@@ -1,7 +1,14 @@
 # Tests: tests/unit/<module>/ (GoogleTest), tests/suite/ (scene regression against reference
 # images), tests/gui/ (the viewer under Xvfb), tests/fuzz/ (libFuzzer targets, clang only).
 include(GoogleTest)
-foreach(dir unit/ribparse unit/giles unit/slander unit/dice unit/viewer unit/shaders suite gui fuzz bench)
+set(test_dirs unit/ribparse unit/giles unit/slander fuzz)
+if(BUFFY_BUILD_RENDERER)
+  list(APPEND test_dirs unit/dice unit/viewer unit/shaders suite gui)
+endif()
+if(BUFFY_BUILD_BENCH AND BUFFY_BUILD_RENDERER)
+  list(APPEND test_dirs bench)
+endif()
+foreach(dir ${test_dirs})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
