@@ -109,27 +109,41 @@ static bool check_indices(Parser::Impl& im, std::span<const int> verts, size_t n
   return true;
 }
 
+// Sums `counts`, each at least `min_each` (else "every ITEM needs ..."), and checks the sum
+// against the length of the array the counts index into. Reports and returns false on failure.
+static bool check_count_sum(Parser::Impl& im, const std::vector<int>& counts, int min_each,
+                            const char* item, const char* counts_name, size_t expected,
+                            const char* indexed_name, const char* indexed_unit) {
+  size_t total = 0;
+  for (int v : counts) {
+    if (v < min_each) {
+      im.error_req(min_each == 1 ? std::string("every ") + item + " needs at least one loop"
+                                 : std::string("every ") + item + " needs at least " +
+                                       std::to_string(min_each) + " vertices, found " +
+                                       std::to_string(v),
+                   ErrorCode::Consistency);
+      return false;
+    }
+    total += size_t(v);
+  }
+  if (total != expected) {
+    im.error_req(std::string(counts_name) + " adds up to " + std::to_string(total) + " but " +
+                     indexed_name + " holds " + std::to_string(expected) + " " + indexed_unit,
+                 ErrorCode::Consistency);
+    return false;
+  }
+  return true;
+}
+
 void Parser::Impl::handle_PointsPolygons() {
   std::vector<int>& nverts = ints[0];
   std::vector<int>& verts = ints[1];
   if (!arg_int_array(&nverts, "nvertices") || !arg_int_array(&verts, "vertices") ||
       !read_params(ParamContext::Primitive))
     return;
-  size_t total = 0;
-  for (int v : nverts) {
-    if (v < 3) {
-      error_req("every polygon needs at least 3 vertices, found " + std::to_string(v),
-                ErrorCode::Consistency);
-      return;
-    }
-    total += size_t(v);
-  }
-  if (total != verts.size()) {
-    error_req("nvertices adds up to " + std::to_string(total) + " but vertices holds " +
-                  std::to_string(verts.size()) + " indices",
-              ErrorCode::Consistency);
+  if (!check_count_sum(*this, nverts, 3, "polygon", "nvertices", verts.size(), "vertices",
+                       "indices"))
     return;
-  }
   size_t n;
   if (!find_positions(*this, false, &n) || !check_indices(*this, verts, n, "vertex")) return;
   ClassCounts c;
@@ -147,35 +161,11 @@ void Parser::Impl::handle_PointsGeneralPolygons() {
   if (!arg_int_array(&nloops, "nloops") || !arg_int_array(&nverts, "nvertices") ||
       !arg_int_array(&verts, "vertices") || !read_params(ParamContext::Primitive))
     return;
-  size_t loops = 0;
-  for (int l : nloops) {
-    if (l < 1) {
-      error_req("every polygon needs at least one loop", ErrorCode::Consistency);
-      return;
-    }
-    loops += size_t(l);
-  }
-  if (loops != nverts.size()) {
-    error_req("nloops adds up to " + std::to_string(loops) + " but nvertices holds " +
-                  std::to_string(nverts.size()) + " loops",
-              ErrorCode::Consistency);
+  if (!check_count_sum(*this, nloops, 1, "polygon", "nloops", nverts.size(), "nvertices",
+                       "loops") ||
+      !check_count_sum(*this, nverts, 3, "loop", "nvertices", verts.size(), "vertices",
+                       "indices"))
     return;
-  }
-  size_t total = 0;
-  for (int v : nverts) {
-    if (v < 3) {
-      error_req("every loop needs at least 3 vertices, found " + std::to_string(v),
-                ErrorCode::Consistency);
-      return;
-    }
-    total += size_t(v);
-  }
-  if (total != verts.size()) {
-    error_req("nvertices adds up to " + std::to_string(total) + " but vertices holds " +
-                  std::to_string(verts.size()) + " indices",
-              ErrorCode::Consistency);
-    return;
-  }
   size_t n;
   if (!find_positions(*this, false, &n) || !check_indices(*this, verts, n, "vertex")) return;
   ClassCounts c;
