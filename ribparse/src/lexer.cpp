@@ -243,22 +243,27 @@ void Lexer::lex(Token& t) {
   }
 }
 
+// Skips spaces and newlines (keeping the line bookkeeping) before a number of an array.
+void Lexer::skip_blanks() {
+  while (p_ < end_) {
+    CharClass cc = kChars.c[*p_];
+    if (cc == kSpace) {
+      ++p_;
+    } else if (cc == kNewline) {
+      ++p_;
+      ++line_;
+      line_start_ = p_;
+      col_base_ = 0;
+    } else {
+      break;
+    }
+  }
+}
+
 void Lexer::scan_floats(std::vector<float>& out, size_t limit) {
   if (has_peek_) return;
   while (out.size() < limit) {
-    while (p_ < end_) {
-      CharClass cc = kChars.c[*p_];
-      if (cc == kSpace) {
-        ++p_;
-      } else if (cc == kNewline) {
-        ++p_;
-        ++line_;
-        line_start_ = p_;
-        col_base_ = 0;
-      } else {
-        break;
-      }
-    }
+    skip_blanks();
     if (p_ >= end_) return;
     unsigned char c = *p_;
     if (!((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.')) return;
@@ -277,19 +282,7 @@ void Lexer::scan_floats(std::vector<float>& out, size_t limit) {
 void Lexer::scan_ints(std::vector<int>& out, size_t limit) {
   if (has_peek_) return;
   while (out.size() < limit) {
-    while (p_ < end_) {
-      CharClass cc = kChars.c[*p_];
-      if (cc == kSpace) {
-        ++p_;
-      } else if (cc == kNewline) {
-        ++p_;
-        ++line_;
-        line_start_ = p_;
-        col_base_ = 0;
-      } else {
-        break;
-      }
-    }
+    skip_blanks();
     if (p_ >= end_) return;
     const unsigned char* q = p_;
     bool neg = false;

@@ -74,6 +74,7 @@ class Lexer {
   std::vector<StructureComment> structure_comments;
 
  private:
+  void skip_blanks();
   void lex(Token& t);
   void lex_number(Token& t);
   void lex_string(Token& t);
