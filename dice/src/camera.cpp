@@ -36,10 +36,20 @@ void Camera::resolve(const CameraOptions& o) {
   if (o.crop[1] <= o.crop[0]) crop_px_[1] = x0;  // empty crop
   if (o.crop[3] <= o.crop[2]) crop_px_[3] = y0;
 
+  // The picture: the frame aspect ratio's rectangle fitted into the raster, top-left aligned.
+  float raster_aspect = float(opt_.xres) * opt_.pixel_aspect / float(opt_.yres);
+  picture_px_[0] = opt_.xres, picture_px_[1] = opt_.yres;
+  if (opt_.frame_aspect > 0 && std::fabs(opt_.frame_aspect - raster_aspect) > 1e-4f * raster_aspect) {
+    if (opt_.frame_aspect > raster_aspect)
+      picture_px_[1] = std::max(1, int(std::lround(opt_.xres * opt_.pixel_aspect / opt_.frame_aspect)));
+    else
+      picture_px_[0] = std::max(1, int(std::lround(opt_.yres * opt_.frame_aspect / opt_.pixel_aspect)));
+  }
+
   float fov = std::clamp(opt_.fov, 1e-3f, 179.99f);
   persp_scale_ = 1.0f / std::tan(fov * float(M_PI) / 360.0f);
-  raster_sx_ = float(opt_.xres) / (screen_[1] - screen_[0]);
-  raster_sy_ = float(opt_.yres) / (screen_[3] - screen_[2]);
+  raster_sx_ = float(picture_px_[0]) / (screen_[1] - screen_[0]);
+  raster_sy_ = float(picture_px_[1]) / (screen_[3] - screen_[2]);
 
   camera_to_world_ = opt_.world_to_camera.inverse();
   camera_to_screen_ = M44();
@@ -58,8 +68,8 @@ void Camera::resolve(const CameraOptions& o) {
                        0, -1 / (t - bt), 0, 0,  //
                        0, 0, 1, 0,              //
                        -l / (r - l), t / (t - bt), 0, 1);
-  ndc_to_raster_ = M44(float(opt_.xres), 0, 0, 0,  //
-                       0, float(opt_.yres), 0, 0,  //
+  ndc_to_raster_ = M44(float(picture_px_[0]), 0, 0, 0,  //
+                       0, float(picture_px_[1]), 0, 0,  //
                        0, 0, 1, 0,                 //
                        0, 0, 0, 1);
 }

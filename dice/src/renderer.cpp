@@ -25,6 +25,16 @@ namespace dice {
 namespace {
 constexpr int kMaxSplitDepth = 40;
 constexpr int kMaxEyeSplitDepth = 24;
+
+// An AOV named after a shader's output variable: the surface's, else the atmosphere's, else the
+// displacement's (the order in which a later stage overrides an earlier one's meaning).
+bool read_output_variable(const slander::ShadingEngine& e, const slander::ShadingGrid& sg,
+                          const std::string& name, int components, float* out) {
+  using slander::ShaderType;
+  for (ShaderType st : {ShaderType::Surface, ShaderType::Volume, ShaderType::Displacement})
+    if (e.read_parameter(st, name, sg, components, out)) return true;
+  return false;
+}
 }  // namespace
 
 // A shaded grid in raster space, kept until every bucket it overlaps has sampled it.
@@ -254,6 +264,8 @@ struct Renderer::Impl {
         for (int c = 0; c < spec.components && c < nc; ++c)
           std::memcpy(data.data() + size_t(c) * n, sg.comp(*gl, c), n * sizeof(float));
         found = true;
+      } else if (read_output_variable(*w.engine, sg, spec.name, spec.components, data.data())) {
+        found = true;
       } else if (const slander::PrimVar* pv = sg.find_primvar(spec.name)) {
         int nc = std::max(1, pv->type.ncomp());
         for (int c = 0; c < spec.components && c < nc; ++c)
@@ -470,6 +482,9 @@ bool Renderer::render(Framebuffer& fb, const RenderOptions& ro) {
   const Options& o = scene_.options;
   m.aovs = fb.aovs();
   m.crop = o.hider.crop_or_full();
+  // Only the picture is rendered (a FrameAspectRatio picture may be smaller than the raster).
+  m.crop.x1 = std::min(m.crop.x1, scene_.camera.picture_width());
+  m.crop.y1 = std::min(m.crop.y1, scene_.camera.picture_height());
   m.bw = std::max(1, o.bucket_size[0]), m.bh = std::max(1, o.bucket_size[1]);
   m.nbx = std::max(1, (m.crop.width() + m.bw - 1) / m.bw);
   m.nby = std::max(1, (m.crop.height() + m.bh - 1) / m.bh);

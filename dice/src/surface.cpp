@@ -312,6 +312,10 @@ void SurfacePiece::interpolate_vars(Grid& g, const std::vector<float>& us,
       V3 v = g.N.get(k);
       float l = v.length();
       g.N.set(k, l > 0 ? v / l : g.Ng.get(k));
+      // Given normals decide which side is the front: Ng is turned to agree with N, as Aqsis,
+      // Pixie and PRMan do (a clockwise polygon with normals towards the eye faces the eye), so
+      // faceforward(N, I) keeps the given normal.
+      if (g.N.get(k).dot(g.Ng.get(k)) < 0) g.Ng.set(k, -g.Ng.get(k));
     }
     g.has_N = true;
   }

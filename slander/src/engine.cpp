@@ -392,6 +392,28 @@ bool ShadingEngine::shade(ShadingGrid& grid, const ShaderGroup& group) {
   return ok;
 }
 
+bool ShadingEngine::read_parameter(ShaderType stage, std::string_view name, const ShadingGrid& grid,
+                                   int components, float* out) const {
+  int t = static_cast<int>(stage);
+  const detail::Exec* x = impl_->finished[t];
+  if (!x || impl_->finished_grid[t] != &grid || !x->prog) return false;
+  int idx = x->prog->find_symbol(name);
+  if (idx < 0) return false;
+  const Symbol& sy = x->prog->symbols()[idx];
+  if (sy.kind != SymKind::Param || sy.type.base == BaseType::String) return false;
+  int n = grid.npoints(), nc = sy.type.ncomp();
+  const float* d = x->data[idx];
+  int cs = x->cstep[idx];
+  bool varying = x->vary[idx] != 0;
+  for (int c = 0; c < components; ++c) {
+    float* row = out + static_cast<std::size_t>(c) * n;
+    if (c >= nc) std::fill(row, row + n, 0.0f);
+    else if (varying) std::copy(d + static_cast<std::size_t>(c) * cs, d + static_cast<std::size_t>(c) * cs + n, row);
+    else std::fill(row, row + n, d[c]);
+  }
+  return true;
+}
+
 bool ShadingEngine::run_imager(ShadingGrid& grid, const ShaderInstance& imager) {
   faults_.clear();
   return run_stage(*this, *impl_, grid, &imager, nullptr, faults_, budget_);

@@ -179,16 +179,18 @@ void k_ambient(Exec& x, const Instruction& in) {
 void k_diffuse(Exec& x, const Instruction& in) {
   View N = view(x, in.args[1]);
   sum_lights(x, in, [&](int i, const V3& Ln, const V3& Cl) {
-    V3 n = N.t(i);
-    float nd = Ln.dot(norm(n));
-    return nd > 0.0f ? Cl * Ln.dot(n) : V3(0.0f);
+    float nd = Ln.dot(norm(N.t(i)));
+    return nd > 0.0f ? Cl * nd : V3(0.0f);
   });
 }
 
+// The specular lobe: (N.H)^(1/(roughness/8)). RISpec's illustration writes 1/roughness, but PRMan,
+// BMRT, Aqsis and Pixie all divide roughness by 8 first (the conformance pack's quadrics and
+// surfaces scenes show it), so shaders written for them look the same here. N, L and V are unit.
 float brdf(const V3& Ln, const V3& N, const V3& V, float rough) {
-  V3 H = norm(Ln + V);
-  float nh = std::max(0.0f, N.dot(H));
-  return rough > 0.0f ? std::pow(nh, 1.0f / rough) : (nh >= 1.0f ? 1.0f : 0.0f);
+  V3 H = norm(Ln + norm(V));
+  float nh = std::max(0.0f, norm(N).dot(H));
+  return rough > 0.0f ? std::pow(nh, 8.0f / rough) : (nh >= 1.0f ? 1.0f : 0.0f);
 }
 
 void k_specular(Exec& x, const Instruction& in) {
@@ -202,7 +204,7 @@ void k_specular(Exec& x, const Instruction& in) {
 
 void k_specularbrdf(Exec& x, const Instruction& in) {
   View d = view(x, in.args[0]), L = view(x, in.args[1]), N = view(x, in.args[2]), V = view(x, in.args[3]), R = view(x, in.args[4]);
-  for_points(x, d.vs != 0, [&](int i) { d.set_t(i, V3(brdf(L.t(i), N.t(i), V.t(i), R.f(i)))); });
+  for_points(x, d.vs != 0, [&](int i) { d.set_t(i, V3(brdf(norm(L.t(i)), N.t(i), V.t(i), R.f(i)))); });
 }
 
 void k_phong(Exec& x, const Instruction& in) {

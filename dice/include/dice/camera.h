@@ -67,6 +67,11 @@ class Camera {
   int crop_x1() const { return crop_px_[1]; }
   int crop_y0() const { return crop_px_[2]; }
   int crop_y1() const { return crop_px_[3]; }
+  // The picture's pixels, [0, picture_width) × [0, picture_height): the whole raster unless a
+  // FrameAspectRatio that differs from the Format's shape fits a smaller picture into its upper
+  // left corner (RISpec §4.1.1: "the image will be fitted into the display"); the rest stays empty.
+  int picture_width() const { return picture_px_[0]; }
+  int picture_height() const { return picture_px_[1]; }
 
   // Transforms between spaces (row-vector matrices).
   const M44& world_to_camera() const { return opt_.world_to_camera; }
@@ -101,6 +106,7 @@ class Camera {
   CameraOptions opt_;
   float screen_[4] = {-1, 1, -1, 1};
   int crop_px_[4] = {0, 640, 0, 480};
+  int picture_px_[2] = {640, 480};
   float persp_scale_ = 1.0f;            // 1 / tan(fov/2)
   float raster_sx_ = 1, raster_sy_ = 1; // screen → raster scale
   M44 camera_to_world_, camera_to_screen_, screen_to_ndc_, ndc_to_raster_;

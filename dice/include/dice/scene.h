@@ -60,7 +60,9 @@ struct Attributes {
   ShaderUse surface, displacement, atmosphere, interior, exterior;
   std::vector<uint32_t> lights;  // indices into Scene::lights that are on
   float shading_rate = 1;
-  bool smooth_shading = false;   // ShadingInterpolation "smooth"
+  // ShadingInterpolation "smooth" (the default): RISpec says "constant", but Aqsis and Pixie
+  // interpolate by default and the conformance pack matches them best that way (docs/output.md).
+  bool smooth_shading = true;
   bool matte = false;
   int sides = 2;
   // The current orientation, absolute (RISpec §4.2.11): true = right-handed. "outside" sets it to

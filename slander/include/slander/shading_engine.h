@@ -144,6 +144,11 @@ class ShadingEngine {
   std::uint64_t instruction_budget() const { return budget_; }
   // Faults of the last run_* call, one entry per symbol with any.
   const std::vector<FaultCount>& faults() const { return faults_; }
+  // The values of parameter `name` (an output variable, typically) of the shader that ran last at
+  // `stage` on `grid`: `components` rows of grid.npoints() floats (a uniform value repeated, missing
+  // components 0). False if that stage did not run on this grid, or has no such non-string parameter.
+  bool read_parameter(ShaderType stage, std::string_view name, const ShadingGrid& grid,
+                      int components, float* out) const;
 
   RendererServices* services() const { return services_; }
   DiagnosticSink& sink() const { return *sink_; }

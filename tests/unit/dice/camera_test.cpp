@@ -19,6 +19,30 @@ TEST(DiceCamera, DefaultScreenWindowFollowsFrameAspect) {
   EXPECT_FLOAT_EQ(t.screen_top(), 2.0f);
 }
 
+// RISpec §4.1.1: a frame aspect ratio unlike the Format's fits the picture into the display's
+// upper left corner (as Pixie does; the conformance pack's camera/perspective scene).
+TEST(DiceCamera, FrameAspectRatioFitsThePictureTopLeft) {
+  CameraOptions o;
+  o.xres = 320, o.yres = 240;
+  o.frame_aspect = 2.0f;
+  Camera wide(o);
+  EXPECT_EQ(wide.picture_width(), 320);
+  EXPECT_EQ(wide.picture_height(), 160);
+  EXPECT_FLOAT_EQ(wide.screen_left(), -2.0f);
+  EXPECT_FLOAT_EQ(wide.screen_top(), 1.0f);
+  V3 corner = wide.to_raster(V3(2, -1, 1));  // bottom right of the screen window
+  EXPECT_NEAR(corner.x, 320.0f, 1e-3f);
+  EXPECT_NEAR(corner.y, 160.0f, 1e-3f);
+  o.frame_aspect = 1.0f;
+  Camera tall(o);
+  EXPECT_EQ(tall.picture_width(), 240);
+  EXPECT_EQ(tall.picture_height(), 240);
+  o.frame_aspect = 320.0f / 240.0f;
+  Camera same(o);
+  EXPECT_EQ(same.picture_width(), 320);
+  EXPECT_EQ(same.picture_height(), 240);
+}
+
 TEST(DiceCamera, PerspectiveMapsFovEdgeToImageEdge) {
   CameraOptions o;
   o.xres = o.yres = 100;

@@ -1,0 +1,150 @@
+#!/usr/bin/env python3
+"""The conformance pack (../shared/conformance) as part of the test suite.
+
+Two steps, so that ctest has one test per scene image:
+
+  pack_test.py render  --pack P --bin B --work W scene.rib
+      copies the scene's folder to W/<folder>/<scene>/, compiles its .sl files with giles,
+      renders the scene with `buffy render` there (a render test, a ctest fixture);
+  pack_test.py compare --pack P --work W --expect E scene.rib image
+      converts W/.../<image>.<ext> to PNG exactly as the pack's references were converted (the
+      pack's own tools/make_refs.py does it) and applies the pack's rule: pass when the image is
+      at least 30 dB against a reference that counts. Which references count comes from
+      expectations.txt (E): by default both, when they agree (>= 30 dB with each other);
+      `aqsis` or `pixie` where the pack's README says the other one is wrong; `pending REASON`
+      for a feature not built yet (the test is skipped with that reason when it fails, and says
+      so loudly when it already passes); `review REASON` where no reference is right.
+
+Exit status: 0 pass, 1 fail; a skipped test prints "CONFORMANCE-SKIP:" (ctest's skip pattern).
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+THRESH = 30.0
+
+
+def load_pack_tools(pack):
+    sys.path.insert(0, os.path.join(pack, "tools"))
+    import make_refs  # the pack's Display parsing, PNG conversion and oiiotool diff
+    return make_refs
+
+
+def work_dir(work, scene):
+    folder, rib = os.path.split(scene)
+    return os.path.join(work, folder, rib[:-4])
+
+
+def render(a):
+    w = work_dir(a.work, a.scene)
+    folder = os.path.dirname(a.scene)
+    shutil.rmtree(w, ignore_errors=True)
+    shutil.copytree(os.path.join(a.pack, folder), w,
+                    ignore=lambda d, n: [x for x in n if x.endswith((".png", ".log"))])
+    giles = os.path.join(a.bin, "giles")
+    for n in sorted(os.listdir(w)):
+        if n.endswith(".sl"):
+            p = subprocess.run([giles, n], cwd=w, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
+            if p.returncode != 0:
+                print(p.stdout.decode("utf-8", "replace"))
+                print("giles failed on %s" % n)
+                return 1
+    cmd = [os.path.join(a.bin, "buffy"), "render", os.path.basename(a.scene)]
+    p = subprocess.run(cmd, cwd=w, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, timeout=300)
+    print(p.stdout.decode("utf-8", "replace"))
+    # A scene may rightly report errors (the lenient/ scenes); the images decide.
+    return 0
+
+
+def expectation(path, scene, image):
+    """(kind, reason) for the image: kind in agree, aqsis, pixie, pending, review."""
+    with open(path) as f:
+        for line in f:
+            line = line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            words = line.split(None, 3)
+            if len(words) < 3:
+                raise SystemExit("%s: cannot read line: %s" % (path, line))
+            if words[0] == scene and words[1] in (image, "*"):
+                return words[2], (words[3] if len(words) > 3 else "")
+    return "agree", ""
+
+
+def refs_agreement(pack, scene, image):
+    """The pack's own Aqsis-vs-Pixie PSNR for the image (results.json), in dB, or None."""
+    with open(os.path.join(pack, "results.json")) as f:
+        return json.load(f).get(scene, {}).get("compare", {}).get(image, {}).get("psnr")
+
+
+def compare(a):
+    mr = load_pack_tools(a.pack)
+    kind, reason = expectation(a.expect, a.scene, a.image)
+    w = work_dir(a.work, a.scene)
+    folder = os.path.dirname(a.scene)
+    with open(os.path.join(a.pack, a.scene)) as f:
+        displays = [d for d in mr.displays(f.read()) if os.path.splitext(d[0])[0] == a.image]
+    if not displays:
+        print("%s writes no image %s" % (a.scene, a.image))
+        return 1
+    fname, _, mode, rest = displays[0]
+    src, png = os.path.join(w, fname), os.path.join(w, a.image + ".test.png")
+    psnr = {}
+    if os.path.exists(src) and mr.to_png(src, png, mode, rest)[0]:
+        for r in mr.RENDERERS:
+            ref = os.path.join(a.pack, folder, "%s.%s.png" % (a.image, r))
+            if os.path.exists(ref):
+                psnr[r] = mr.diff(png, ref).get("psnr")
+    else:
+        print("no image: %s" % src)
+    refs = [r for r in mr.RENDERERS if os.path.exists(os.path.join(a.pack, folder, "%s.%s.png" % (a.image, r)))]
+    only = kind.split(":", 1)[1] if ":" in kind else kind
+    kind = kind.split(":", 1)[0]
+    if only in ("aqsis", "pixie"):
+        counted = [only]
+    elif kind == "agree" and len(refs) == 2:
+        agree = refs_agreement(a.pack, a.scene, a.image)
+        if agree is None or agree < THRESH:
+            print("CONFORMANCE-SKIP: the references disagree (%s dB) and expectations.txt names "
+                  "no right one for %s %s" % (agree, a.scene, a.image))
+            return 0
+        counted = refs
+    else:
+        counted = refs
+    best = max([psnr.get(r) or -1.0 for r in counted] or [-1.0])
+    line = "%s %s: %s (need >= %g dB against %s)" % (
+        a.scene, a.image, ", ".join("%s %s dB" % (r, psnr.get(r)) for r in refs) or "no image",
+        THRESH, " or ".join(counted))
+    print(line)
+    ok = best >= THRESH
+    if kind == "pending":
+        if ok:
+            print("NOTE: passes although expectations.txt lists it pending (%s): make it a real test" % reason)
+            return 0
+        print("CONFORMANCE-SKIP: pending: %s" % reason)
+        return 0
+    if kind == "review":
+        print("CONFORMANCE-SKIP: review: %s" % reason)
+        return 0
+    print("pass" if ok else "FAIL")
+    return 0 if ok else 1
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("step", choices=["render", "compare"])
+    ap.add_argument("--pack", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--bin")
+    ap.add_argument("--expect")
+    ap.add_argument("scene")
+    ap.add_argument("image", nargs="?")
+    a = ap.parse_args()
+    return render(a) if a.step == "render" else compare(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
