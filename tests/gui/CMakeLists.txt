@@ -3,7 +3,7 @@
 #  - synthetic/: the window over a synthetic engine (tests the GUI layer on its own);
 #  - scenes/:    `buffy view` on real scenes through the renderer and VM (when they are built).
 find_program(XVFB_RUN xvfb-run)
-if(NOT XVFB_RUN OR NOT TARGET buffy_viewer)
+if(NOT XVFB_RUN OR NOT TARGET buffy_gui)
   message(STATUS "tests/gui: xvfb-run or the viewer is missing, GUI tests skipped")
   return()
 endif()
@@ -12,7 +12,7 @@ add_executable(gui_check gui_check.cpp)
 target_link_libraries(gui_check PRIVATE buffy_warnings PkgConfig::OIIO fmt::fmt nlohmann_json::nlohmann_json)
 
 add_executable(viewer_gui_selftest selftest_main.cpp synthetic_engine.cpp)
-target_link_libraries(viewer_gui_selftest PRIVATE buffy_viewer buffy_warnings fmt::fmt)
+target_link_libraries(viewer_gui_selftest PRIVATE buffy_gui buffy_warnings fmt::fmt)
 
 set(GUI_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 # gui_test(NAME name COMMAND exe args... [EXPECT file] [SHOTS png...] [FAIL regex])

@@ -1,6 +1,6 @@
 # ribparse unit tests: tokenizer, every request, class counts, binary, gzip, archives, errors
 # (golden files in golden/), the writer's normal form, and `buffy catrib` itself (built here
-# from viewer/main.cpp + viewer/cmd_catrib.cpp against ribparse alone).
+# from viewer/commands/main.cpp + cmd_catrib.cpp against ribparse alone).
 add_executable(ribparse_tests
   lexer_test.cpp
   params_test.cpp
@@ -20,8 +20,8 @@ gtest_discover_tests(ribparse_tests DISCOVERY_TIMEOUT 60)
 
 # A catrib binary that depends on nothing but ribparse, so its tests run whatever state the
 # other modules are in.
-add_executable(ribparse_catrib ${CMAKE_CURRENT_SOURCE_DIR}/../../../viewer/main.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/../../../viewer/cmd_catrib.cpp)
-target_include_directories(ribparse_catrib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../viewer)
+add_executable(ribparse_catrib ${CMAKE_CURRENT_SOURCE_DIR}/../../../viewer/commands/main.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../../../viewer/commands/cmd_catrib.cpp)
+target_include_directories(ribparse_catrib PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../viewer/commands)
 target_link_libraries(ribparse_catrib PRIVATE ribparse buffy_warnings CLI11::CLI11)
 add_dependencies(ribparse_tests ribparse_catrib)

@@ -1,5 +1,5 @@
 // The buffy command line is a set of subcommands (render, view, shade, catrib, disasm, compare, ...).
-// Each lives in its own viewer/cmd_<name>.cpp and registers itself here with a static
+// Each lives in its own viewer/commands/cmd_<name>.cpp and registers itself here with a static
 // CommandRegistration; main.cpp builds the CLI11 app from the registry and runs the chosen one.
 #pragma once
 

@@ -1,0 +1,17 @@
+# buffy_gui: the GLFW + Dear ImGui application on top of the session (`buffy view`).
+add_library(buffy_gui STATIC
+  app.cpp
+  app_state.cpp
+  theme.cpp
+  texture.cpp
+  image_panel.cpp
+  source_panel.cpp
+  inspector_panel.cpp
+  object_panel.cpp
+  script_runner.cpp)
+target_include_directories(buffy_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The GLFW and OpenGL3 backends ship inside libimgui.a; their headers live apart.
+target_include_directories(buffy_gui SYSTEM PRIVATE /usr/include/imgui/backends)
+target_link_libraries(buffy_gui PUBLIC buffy_session
+  PRIVATE buffy_warnings PkgConfig::IMGUI glfw OpenGL::GL PkgConfig::OIIO fmt::fmt)

@@ -1,0 +1,10 @@
+# buffy_session: the headless debug session (no GUI code). See viewer/CMakeLists.txt.
+add_library(buffy_session STATIC
+  debug_session.cpp
+  engine_scene.cpp
+  grid_stats.cpp
+  inspector_image.cpp
+  script.cpp)
+target_include_directories(buffy_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(buffy_session PUBLIC buffy_warnings fmt::fmt nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::OIIO dice slander ribparse giles)
