@@ -12,7 +12,8 @@ add_library(giles STATIC
   src/parser.cpp
   src/preprocessor.cpp
   src/slc_writer.cpp
-  src/source.cpp)
+  src/source.cpp
+  src/storage.cpp)
 target_include_directories(giles PUBLIC include PRIVATE src ${CMAKE_CURRENT_SOURCE_DIR}/../slander/include)
 target_link_libraries(giles PRIVATE buffy_warnings)
 

@@ -34,6 +34,10 @@ struct Instr {
   std::string op;
   std::vector<Operand> ops;
   SourceLoc loc;
+  // `call` only, one entry per operand: 0 read, 1 written with a value computed from the read
+  // operands, 2 written with a value that does not depend on them (message passing, rayinfo).
+  std::vector<unsigned char> writes;
+  bool varying_result = false;  // `call` only: the built-in's results are varying (random(), ...)
 };
 
 struct Section {

@@ -9,7 +9,7 @@ namespace lowering {
 // ============================================================================================
 // passes
 
-void Lowerer::reset_pass() {
+void Lowerer::reset() {
   prog_ = Program{};
   scopes_.clear();
   top_funcs_.clear();
@@ -29,13 +29,14 @@ void Lowerer::reset_pass() {
   temp_counter_ = 0;
   varying_depth_ = loop_depth_ = light_block_ = 0;
   fatal_ = false;
-  needs_varying_now_.clear();
+  storage_ = StorageInfo{};
+  deferred_.clear();
   for (const auto& g : global_vars()) used_names_.insert(g.name);
   used_names_.insert("PI");
 }
 
-void Lowerer::run_shader_pass(const TranslationUnit& tu, const FuncDef& shader) {
-  reset_pass();
+void Lowerer::run_shader(const TranslationUnit& tu, const FuncDef& shader) {
+  reset();
   kind_ = shader.shader_kind;
   prog_.shader_kind = kind_;
   prog_.shader_name = shader.name;
@@ -163,23 +164,17 @@ bool Lowerer::lower(const TranslationUnit& tu, Program& out) {
     else diags_.file_error("<input>", "no shader definition in this file");
     return false;
   }
-  for (int pass = 0; pass < kMaxPasses; ++pass) {
-    run_shader_pass(tu, *shader);
-    bool changed = false;
-    for (const auto& n : needs_varying_now_)
-      if (varying_needed_.insert(n).second) changed = true;
-    if (!changed) break;
-  }
+  run_shader(tu, *shader);
+  if (!fatal_) apply_storage();
   for (const auto& p : pending_) diags_.report(p.sev, p.loc, p.msg);
   if (errors_ > 0) return false;
-  // Temps whose storage was raised after their first use keep the final (varying) flag.
   out = std::move(prog_);
   return true;
 }
 
 bool Lowerer::condition(const Expr& e, const std::string& kind,
                         const std::vector<ExternalSymbol>& ext, Program& out, std::string& result) {
-  reset_pass();
+  reset();
   kind_ = kind;
   prog_.shader_kind = kind;
   prog_.shader_name = "__condition";
@@ -212,6 +207,29 @@ bool Lowerer::condition(const Expr& e, const std::string& kind,
   result = "$cond";
   out = std::move(prog_);
   return true;
+}
+
+// The storage pass over the lowered code (storage.h), then the rules that depend on its result.
+void Lowerer::apply_storage() {
+  std::vector<StorageFinding> found = infer_storage(prog_, storage_);
+  std::set<std::pair<int, std::string>> warned;
+  for (const StorageFinding& f : found) {
+    const Symbol& s = prog_.syms[static_cast<size_t>(f.sym)];
+    std::string name = s.name.substr(0, s.name.find_first_of("@."));
+    std::string what = s.kind == SymKind::Param ? "uniform parameter" : "uniform variable";
+    SourceLoc loc = prog_.code[f.pc].loc;
+    if (f.varying_value) {
+      error(loc, "cannot assign a varying value to " + what + " '" + name + "'");
+    } else if (warned.insert({f.sym, std::to_string(loc.file) + ":" + std::to_string(loc.line) + ":" + std::to_string(loc.col)}).second) {
+      warning(loc, what + " '" + name + "' is assigned under a varying condition: it takes the value " +
+                       "when any point runs the assignment, and every point sees it");
+    }
+  }
+  for (auto it = deferred_.rbegin(); it != deferred_.rend(); ++it)
+    if (prog_.syms[static_cast<size_t>(it->sym)].varying) {
+      if (it->p.sev == Severity::Error) ++errors_;
+      pending_.insert(pending_.begin() + static_cast<std::ptrdiff_t>(std::min(it->at, pending_.size())), it->p);
+    }
 }
 
 }  // namespace lowering

@@ -231,15 +231,15 @@ Val Lowerer::gen_builtin(const Expr& e, const std::vector<const BuiltinSig*>& ca
       if (lvals[i]->index >= 0) copy_back.push_back({i, v.sym});
       else args.back() = lvals[i]->var.sym;
     }
-    if (name == "pnoise" && fa && i >= (s.args.size() + 1) / 2 && v.varying)
-      warning(e.args[i]->loc, "the period of pnoise() should be uniform; its varying value is used per point");
+    if (name == "pnoise" && fa && i >= (s.args.size() + 1) / 2)
+      if_varying(v.sym, Severity::Warning, e.args[i]->loc, "the period of pnoise() should be uniform; its varying value is used per point");
     // Table 15.1/15.2: these texture options are uniform; a varying value is reduced to one.
-    if (!fa && s.token_values && (s.flags & BF_TEXTURE) && (i - s.args.size()) % 2 == 1 && v.varying) {
+    if (!fa && s.token_values && (s.flags & BF_TEXTURE) && (i - s.args.size()) % 2 == 1) {
       const Symbol& nm = prog_.syms[static_cast<size_t>(vals[i - 1].sym)];
       std::string key = nm.kind == SymKind::Const && !nm.values.empty() ? nm.values[0] : "";
       if (key == "\"width\"" || key == "\"swidth\"" || key == "\"twidth\"" || key == "\"samples\"" ||
           key == "\"filter\"" || key == "\"fill\"")
-        warning(e.args[i]->loc, "the texture option " + key + " is uniform; this varying value is lost to a uniform context");
+        if_varying(v.sym, Severity::Warning, e.args[i]->loc, "the texture option " + key + " is uniform; this varying value is lost to a uniform context");
     }
   }
   if (channel >= 0) {
@@ -247,7 +247,11 @@ Val Lowerer::gen_builtin(const Expr& e, const std::vector<const BuiltinSig*>& ca
     args.push_back(channel);
   }
   loc_ = e.loc;
-  // Outputs are written with a varying value whenever any input is varying.
+  // Outputs are written with a varying value whenever any input is varying (the storage pass);
+  // message passing and queries write what they find, whatever the inputs.
+  bool msg = (s.flags & BF_MESSAGE) || name == "attribute" || name == "option" ||
+             name == "rendererinfo" || name == "textureinfo" || name == "rayinfo";
+  std::vector<unsigned char> wr(args.size(), 0);
   for (size_t i = 0; i < vals.size(); ++i) {
     const BuiltinArg* fa = i < s.args.size() ? &s.args[i] : nullptr;
     bool out = (fa && fa->output);
@@ -259,10 +263,7 @@ Val Lowerer::gen_builtin(const Expr& e, const std::vector<const BuiltinSig*>& ca
       store(lv, vals[i], e.args[i]->loc);  // reports the read-only error
       return Val{};
     }
-    bool msg = (s.flags & BF_MESSAGE) || name == "attribute" || name == "option" ||
-               name == "rendererinfo" || name == "textureinfo" || name == "rayinfo";
-    if (!msg) note_write(lv.var, vy || lv.index_varying, e.args[i]->loc);
-    else note_write(lv.var, lv.index_varying, e.args[i]->loc);
+    wr[i] = msg ? 2 : 1;
   }
   // texture() without coordinates reads (s, t): list them in the symbol table for the VM.
   if (name == "texture" && s.args.size() == 1) {
@@ -271,14 +272,21 @@ Val Lowerer::gen_builtin(const Expr& e, const std::vector<const BuiltinSig*>& ca
   }
   std::vector<Operand> ops;
   ops.push_back(Bi(s.id));
+  std::vector<unsigned char> writes{0};
   int d = -1;
   if (s.ret.base != Base::Void) {
     d = dest_for(s.ret, vy, into);
     if (std::find(args.begin(), args.end(), d) != args.end()) d = new_temp(s.ret, vy);
     ops.push_back(S(d));
+    writes.push_back(1);
   }
   for (int a : args) ops.push_back(S(a));
-  emit("call", std::move(ops));
+  writes.insert(writes.end(), wr.begin(), wr.end());
+  size_t at = emit("call", std::move(ops));
+  if (at < prog_.code.size()) {
+    prog_.code[at].writes = std::move(writes);
+    prog_.code[at].varying_result = (s.flags & BF_VARYING_RESULT) != 0;
+  }
   for (const auto& [i, tmp] : copy_back) store(*lvals[i], sym_val(tmp), e.args[i]->loc);
   if (d < 0) return Val{konst_float(0), Type{Base::Void, -1}, false};
   return Val{d, s.ret, vy};
@@ -328,13 +336,13 @@ Val Lowerer::gen_user_call(const Expr& e, const FuncEntry& f, std::vector<Val>& 
         bound.declared = Storage::Varying;
         copy_out.push_back({&lv, tmp});
       }
-      if (fm.storage == Storage::Uniform && prog_.syms[static_cast<size_t>(bound.sym)].varying)
-        error(e.args[i]->loc, "varying argument passed to uniform output parameter '" + fm.name + "' of '" + def.name + "'");
+      if (fm.storage == Storage::Uniform)
+        if_varying(bound.sym, Severity::Error, e.args[i]->loc, "varying argument passed to uniform output parameter '" + fm.name + "' of '" + def.name + "'");
     } else {
       Val c = convert(v, fm.type, e.args[i]->loc);
       if (!c.ok()) return Val{};
-      if (fm.storage == Storage::Uniform && c.varying)
-        error(e.args[i]->loc, "varying argument passed to uniform parameter '" + fm.name + "' of '" + def.name + "'");
+      if (fm.storage == Storage::Uniform)
+        if_varying(c.sym, Severity::Error, e.args[i]->loc, "varying argument passed to uniform parameter '" + fm.name + "' of '" + def.name + "'");
       mark_read(c.sym);
       bound.sym = c.sym;
       bound.type = fm.type.is_array() ? c.type : fm.type;
@@ -351,7 +359,10 @@ Val Lowerer::gen_user_call(const Expr& e, const FuncEntry& f, std::vector<Val>& 
   fr.def = &def;
   fr.ret = def.ret;
   fr.entry_varying_depth = varying_depth_;
-  if (def.ret.base != Base::Void) fr.ret_sym = new_temp(def.ret, false, "$r");
+  if (def.ret.base != Base::Void) {
+    fr.ret_sym = new_temp(def.ret, false, "$r");
+    storage_.control[static_cast<size_t>(fr.ret_sym)] = 1;  // written under the function's masks
+  }
 
   auto saved_scopes = std::move(scopes_);
   scopes_.clear();

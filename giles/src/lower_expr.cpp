@@ -74,7 +74,6 @@ void Lowerer::store(const LVal& lv, Val v, SourceLoc loc) {
   if (!v.ok()) return;
   SourceLoc save = loc_;
   loc_ = loc;
-  note_write(lv.var, v.varying || lv.index_varying, loc);
   mark_read(v.sym);
   if (lv.index >= 0) {
     emit("arrset", {S(lv.var.sym), S(lv.index), S(v.sym)});

@@ -48,17 +48,18 @@ void Lowerer::gen_decl(const Stmt& s) {
       base += "@" + frames_.back().def->name + (inst > 1 ? "." + std::to_string(inst) : "");
     }
     std::string uname = unique_name(base);
-    bool varying = d.storage == Storage::Varying ||
-                   (d.storage == Storage::Default && varying_needed_.count(uname));
-    // A `uniform` local of a function inlined under a varying condition runs with a partial
-    // mask: it becomes varying in that instance (same values, legal for the VM).
+    // Storage: declared, or inferred by the storage pass (uniform until a varying value or a
+    // partial mask reaches it). A `uniform` local keeps one value per grid even under a partial
+    // mask (a function inlined under a varying condition): the SIMD meaning.
+    bool varying = d.storage == Storage::Varying;
     Storage declared = d.storage;
-    if (d.storage == Storage::Uniform && !frames_.empty() && frames_.back().entry_varying_depth > 0) {
-      varying = true;
-      declared = Storage::Varying;
-    }
     if (d.output) warning(v.loc, "'output' has no effect on a local variable");
     int sym = add_sym(SymKind::Local, uname, v.type, varying);
+    storage_.decl_pc[static_cast<size_t>(sym)] = static_cast<int>(pc());
+    if (d.storage == Storage::Default) {
+      storage_.inferred[static_cast<size_t>(sym)] = 1;
+      storage_.control[static_cast<size_t>(sym)] = 1;
+    }
     user_locals_.push_back({sym, v.loc, v.name});
     Var var;
     var.sym = sym;
@@ -221,6 +222,7 @@ void Lowerer::gen_gather(const Stmt& s) {
     return;
   }
   std::vector<Operand> ops{Bi(sig.id)};
+  std::vector<unsigned char> writes{0, 1};  // per operand (storage pass): the hit flag, then outputs
   int hit = new_temp(Type{Base::Float, -1}, true);
   ops.push_back(S(hit));
   for (size_t k = 0; k < vals.size(); ++k) {
@@ -231,6 +233,7 @@ void Lowerer::gen_gather(const Stmt& s) {
       return;
     }
     bool out = k >= sig.args.size() && (k - sig.args.size()) % 2 == 1;
+    bool written = false;
     if (out) {
       const Symbol& nm = prog_.syms[static_cast<size_t>(vals[k - 1].sym)];
       std::string key = nm.kind == SymKind::Const && !nm.values.empty() ? nm.values[0] : "";
@@ -238,8 +241,8 @@ void Lowerer::gen_gather(const Stmt& s) {
         if (!lvals[k] || lvals[k]->index >= 0 || lvals[k]->var.readonly) {
           error(s.args[k - 1]->loc, "the value of output " + key + " must be a writable variable");
         } else {
-          note_write(lvals[k]->var, true, s.loc);
           v.sym = lvals[k]->var.sym;
+          written = true;
         }
       } else {
         mark_read(v.sym);
@@ -248,9 +251,14 @@ void Lowerer::gen_gather(const Stmt& s) {
       mark_read(v.sym);
     }
     ops.push_back(S(v.sym));
+    writes.push_back(written ? 1 : 0);
   }
   scopes_.pop_back();
-  emit("call", std::move(ops));
+  size_t callpc = emit("call", std::move(ops));
+  if (callpc < prog_.code.size()) {
+    prog_.code[callpc].writes = std::move(writes);
+    prog_.code[callpc].varying_result = true;
+  }
   int cond = new_temp(Type{Base::Float, -1}, true);
   emit("ne", {S(cond), S(hit), S(konst_float(0))});
   size_t ifat = emit("if", {S(cond), Lb(0), Lb(0)});
@@ -447,6 +455,9 @@ void Lowerer::check_function_body(const FuncEntry& f) {
   prog_.code.resize(code_size);
   prog_.syms.resize(sym_size);
   read_.resize(sym_size);
+  storage_.inferred.resize(sym_size);
+  storage_.control.resize(sym_size);
+  storage_.decl_pc.resize(sym_size);
   for (auto it = const_syms_.begin(); it != const_syms_.end();)
     it = static_cast<size_t>(it->second) >= sym_size ? const_syms_.erase(it) : std::next(it);
   for (auto it = global_syms_.begin(); it != global_syms_.end();)

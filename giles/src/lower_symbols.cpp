@@ -14,6 +14,9 @@ int Lowerer::add_sym(SymKind k, std::string name, Type t, bool varying) {
   s.varying = varying;
   prog_.syms.push_back(std::move(s));
   read_.push_back(false);
+  storage_.inferred.push_back(k == SymKind::Temp);
+  storage_.control.push_back(0);
+  storage_.decl_pc.push_back(-1);
   return static_cast<int>(prog_.syms.size() - 1);
 }
 
@@ -65,7 +68,11 @@ size_t Lowerer::emit(std::string op, std::vector<Operand> ops) {
     fatal_ = true;
     return prog_.code.size() ? prog_.code.size() - 1 : 0;
   }
-  prog_.code.push_back(Instr{std::move(op), std::move(ops), loc_});
+  Instr in;
+  in.op = std::move(op);
+  in.ops = std::move(ops);
+  in.loc = loc_;
+  prog_.code.push_back(std::move(in));
   return prog_.code.size() - 1;
 }
 
@@ -359,26 +366,11 @@ int Lowerer::dest_for(const Type& t, bool varying, int into) {
         d.varying = d.varying || varying;
         return into;
       }
-      if (d.varying || !varying) return into;
+      // An inferred local becomes varying by the storage pass when the value is.
+      if (d.varying || !varying || storage_.inferred[static_cast<size_t>(into)]) return into;
     }
   }
   return new_temp(t, varying);
-}
-
-void Lowerer::note_write(const Var& var, bool value_varying, SourceLoc loc) {
-  bool need = value_varying || varying_depth_ > 0;
-  if (!need) return;
-  const Symbol& s = prog_.syms[static_cast<size_t>(var.sym)];
-  if (s.varying || s.kind == SymKind::Temp) return;
-  if (var.declared == Storage::Default && s.kind == SymKind::Local) {
-    needs_varying_now_.insert(s.name);
-    return;
-  }
-  std::string what = s.kind == SymKind::Param ? "uniform parameter" : "uniform variable";
-  if (value_varying)
-    error(loc, "cannot assign a varying value to " + what + " '" + var.name + "'");
-  else
-    error(loc, "cannot assign to " + what + " '" + var.name + "' under a varying condition");
 }
 
 }  // namespace giles::lowering

@@ -17,6 +17,7 @@
 
 #include "builtins.h"
 #include "lower.h"
+#include "storage.h"
 
 namespace giles::lowering {
 
@@ -24,7 +25,6 @@ namespace giles::lowering {
 inline constexpr int kInf = 1 << 28;
 inline constexpr size_t kMaxInstructions = 2'000'000;
 inline constexpr size_t kMaxInlineDepth = 64;
-inline constexpr int kMaxPasses = 64;
 
 inline std::string fmt_num(double v) {
   if (v == 0) v = 0;  // no "-0"
@@ -133,8 +133,8 @@ class Lowerer {
 
  private:
   // ---- pass state ----
-  void reset_pass();
-  void run_shader_pass(const TranslationUnit& tu, const FuncDef& shader);
+  void reset();
+  void run_shader(const TranslationUnit& tu, const FuncDef& shader);
 
   // ---- diagnostics (held until the final pass) ----
   void error(SourceLoc loc, std::string m) { pending_.push_back({Severity::Error, loc, std::move(m)}); ++errors_; }
@@ -185,7 +185,11 @@ class Lowerer {
   void store(const LVal& lv, Val v, SourceLoc loc);
   Val convert(Val v, const Type& to, SourceLoc loc, bool explicit_cast = false);
   int dest_for(const Type& t, bool varying, int into);
-  void note_write(const Var& var, bool value_varying, SourceLoc loc);
+  // A diagnostic that applies once the storage pass has found `sym` varying.
+  void if_varying(int sym, Severity sev, SourceLoc loc, std::string m) {
+    deferred_.push_back({sym, pending_.size(), {sev, loc, std::move(m)}});
+  }
+  void apply_storage();
   void mark_read(int sym) { if (sym >= 0 && static_cast<size_t>(sym) < read_.size()) read_[static_cast<size_t>(sym)] = true; }
 
   // ---- statements ----
@@ -220,8 +224,13 @@ class Lowerer {
   int light_block_ = 0;  // inside illuminance/illuminate/solar
   bool fatal_ = false;
   SourceLoc loc_;
-  std::set<std::string> varying_needed_;      // inferred (persists across passes)
-  std::set<std::string> needs_varying_now_;   // found during this pass
+  StorageInfo storage_;                               // per symbol, for the storage pass
+  struct Deferred {
+    int sym;
+    size_t at;  // its place among the pending diagnostics
+    Pending p;
+  };
+  std::vector<Deferred> deferred_;  // see if_varying()
   std::unordered_map<std::string, int> local_count_by_name_;
 };
 

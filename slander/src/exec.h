@@ -63,6 +63,7 @@ struct Exec {
   // running mask
   const std::uint8_t* mask = nullptr;
   bool all_on = true;
+  bool any_on = true;  // the running mask has an active point (else the block is skipped)
   std::vector<Frame> frames;
   std::vector<std::unique_ptr<std::uint8_t[]>> mask_buffers;  // 3 per frame depth
   int mask_buffer_stride = 0;  // the stride mask_buffers were allocated for

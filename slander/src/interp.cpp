@@ -147,7 +147,9 @@ int count(const Exec& x, const std::uint8_t* m) {
 void set_current(Exec& x) {
   const Frame& f = x.frames.back();
   x.mask = f.mask;
-  x.all_on = count(x, f.mask) == x.n;
+  int c = count(x, f.mask);
+  x.all_on = c == x.n;
+  x.any_on = c > 0;
 }
 
 Frame& push(Exec& x, FrameKind kind, int op_pc, int end) {
@@ -190,9 +192,12 @@ void jump(Exec& x, JumpKind kind, int levels) {
     bool target = false;
     if (kind == JumpKind::Return) {
       target = f.kind == FrameKind::Func;
+      if (is_loop(f.kind)) clear_points(x, f.run, gone);  // no further iterations either
     } else if (is_loop(f.kind)) {
       target = --levels == 0;
-      if (target && kind == JumpKind::Break) clear_points(x, f.run, gone);
+      // A loop the jump leaves (break, or any loop inside the target) loses the points for
+      // its next iterations too; continue keeps them in its own loop.
+      if (!(target && kind == JumpKind::Continue)) clear_points(x, f.run, gone);
     }
     if (!target && f.kind == FrameKind::IfThen) clear_points(x, f.alt, gone);
     if (target) break;
@@ -431,6 +436,12 @@ RunResult exec_run(Exec& x, DebugHook* hook) {
         x.error("instruction budget of " + std::to_string(x.budget) + " exceeded (runaway loop?)");
         return RunResult::Error;
       }
+      continue;
+    }
+    // A block whose points all left (break/continue/return) runs no further instruction: even a
+    // uniform one, which would otherwise run once for no point.
+    if (!x.any_on) {
+      x.pc = x.frames.back().end;
       continue;
     }
     if (hook && hook->before(x)) return RunResult::Paused;

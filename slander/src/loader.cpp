@@ -544,8 +544,9 @@ struct Loader {
     bool loop, fn, varying;
   };
 
-  // Labels in range and properly nested; break/continue levels; return inside a function;
-  // uniform writes under varying control.
+  // Labels in range and properly nested; break/continue levels; return inside a function.
+  // (A uniform destination under varying control is legal: it is written when any point is
+  // active, docs/bytecode.md "Storage".)
   void validate_section(int b, int e, const std::vector<std::vector<int>>& cols) {
     std::vector<Block> st;
     st.push_back({e, false, false, false});
@@ -553,12 +554,8 @@ struct Loader {
       while (st.size() > 1 && pc >= st.back().end) st.pop_back();
       Instruction& in = prog.code_[pc];
       auto label_col = [&](int idx) { return idx < static_cast<int>(cols[pc].size()) ? cols[pc][idx] : 1; };
-      bool varying_ctx = false;
       int loops = 0;
       bool in_fn = false;
-      for (auto& bl : st) {
-        varying_ctx |= bl.varying;
-      }
       for (int k = static_cast<int>(st.size()) - 1; k >= 0; --k) {
         if (st[k].fn) {
           in_fn = true;
@@ -598,20 +595,6 @@ struct Loader {
           break;
         }
         prev = L;
-      }
-      // writes of uniform named variables under varying control
-      if (varying_ctx && !(op_flags(in.op) & (OPF_CONTROL | OPF_JUMP))) {
-        int ai = 0;
-        for (char c : sig) {
-          if (c == ' ' || c == 's' || c == 'b') continue;
-          if (c == '*') break;
-          if ((c == 'w' || c == 'm') && in.args[ai] >= 0) {
-            const Symbol& sy = prog.symbols_[in.args[ai]];
-            if (!sy.varying && sy.kind != SymKind::Temp)
-              error(in.slc_line, label_col(ai), "uniform variable '" + sy.name + "' is written under a varying condition");
-          }
-          ++ai;
-        }
       }
       auto var = [&](int ai) { return in.args[ai] >= 0 && prog.symbols_[in.args[ai]].varying; };
       switch (in.op) {

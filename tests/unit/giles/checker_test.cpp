@@ -38,10 +38,20 @@ TEST(GilesChecker, ExplicitUniformRejectsVaryingValues) {
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.diagnostics_text().find("cannot assign a varying value to uniform variable 'k'"),
             std::string::npos);
-  r = compile("surface t(float Kd = 1) { if (s > 0) Kd = 2; }");
+  r = compile("surface t(float Kd = 1) { Kd = s * 2; }");
   EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.diagnostics_text().find("uniform parameter 'Kd' under a varying condition"),
+  EXPECT_NE(r.diagnostics_text().find("cannot assign a varying value to uniform parameter 'Kd'"),
             std::string::npos);
+}
+
+// Issue 10: a declared uniform assigned under a varying condition has the SIMD meaning (PRMan,
+// BMRT, aqsl, sdrc): legal, with a warning where points can disagree.
+TEST(GilesChecker, ExplicitUniformUnderVaryingConditionWarns) {
+  giles::Result r = compile("surface t(float Kd = 1) { if (s > 0) Kd = 2; Ci = Kd; }");
+  ASSERT_TRUE(r.ok) << r.diagnostics_text();
+  EXPECT_NE(r.diagnostics_text().find("warning: uniform parameter 'Kd' is assigned under a varying condition"),
+            std::string::npos) << r.diagnostics_text();
+  EXPECT_TRUE(has_line(r.slc, "param uniform float Kd 1")) << r.slc;
 }
 
 TEST(GilesChecker, ErrorsHaveTheStandardFormat) {

@@ -112,6 +112,7 @@ mov $u s
   EXPECT_NE(load_errors(t).find("uniform destination '$u' with a varying operand"), std::string::npos);
 }
 
+// Legal (docs/bytecode.md "Storage"): the uniform is written when any point runs the write.
 TEST(SlanderLoader, UniformLocalWrittenUnderVaryingIf) {
   std::string t = R"(SLC 1
 surface s
@@ -125,7 +126,7 @@ gt $c s $one
 if $c 3 3
 mov x $one
 )";
-  EXPECT_NE(load_errors(t).find("uniform variable 'x' is written under a varying condition"), std::string::npos);
+  EXPECT_TRUE(slander::test::load(t) != nullptr);
 }
 
 TEST(SlanderLoader, LabelsMustNest) {
