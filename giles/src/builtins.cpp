@@ -119,19 +119,23 @@ int global_access(const std::string& k, const std::string& n, bool in_light_bloc
   // RISpec Tables 12.1-12.5 (see shared/spec/sl-builtins.md section 4).
   if (n == "ncomps" || n == "time" || n == "dtime") return 1;
   if (k == "surface") {
-    if (n == "Cs" || n == "Os" || n == "N" || n == "s" || n == "t" || n == "Ci" || n == "Oi")
+    // P, N, I writable: PRMan allows displacement inside a surface shader.
+    if (n == "Cs" || n == "Os" || n == "N" || n == "s" || n == "t" || n == "Ci" || n == "Oi" ||
+        n == "P" || n == "I")
       return 2;
     if (n == "L" || n == "Cl" || n == "Ol") return in_light_block ? 1 : 0;
-    if (n == "P" || n == "dPdu" || n == "dPdv" || n == "Ng" || n == "u" || n == "v" ||
-        n == "du" || n == "dv" || n == "E" || n == "I" || n == "dPdtime")
+    if (n == "dPdu" || n == "dPdv" || n == "Ng" || n == "u" || n == "v" ||
+        n == "du" || n == "dv" || n == "E" || n == "dPdtime")
       return 1;
     return 0;
   }
   if (k == "light") {
     if (n == "N" || n == "s" || n == "t" || n == "Cl" || n == "Ol") return 2;
+    // L exists inside illuminate/solar only; an ambient light's `L = 0` outside them is
+    // accepted by the lowering with a warning and has no effect (lower_expr.cpp).
     if (n == "L") return in_light_block ? 2 : 0;
     if (n == "P" || n == "dPdu" || n == "dPdv" || n == "Ng" || n == "u" || n == "v" ||
-        n == "du" || n == "dv" || n == "Ps" || n == "E")
+        n == "du" || n == "dv" || n == "Ps" || n == "E" || n == "I")
       return 1;
     return 0;
   }

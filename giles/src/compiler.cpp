@@ -42,10 +42,11 @@ Result compile_from(Preprocessor& pp, SourceManager& sm, DiagEngine& diags) {
     Program prog;
     if (lower_shader(tu, diags, prog) && diags.error_count() == 0) {
       std::string text;
-      if (write_slc(prog, sm, diags, text)) r.slc = std::move(text);
+      if (prog.shader_kind.empty()) r.no_shader = true;
+      else if (write_slc(prog, sm, diags, text)) r.slc = std::move(text);
     }
   }
-  r.ok = diags.error_count() == 0 && !r.slc.empty();
+  r.ok = diags.error_count() == 0 && (!r.slc.empty() || r.no_shader);
   if (!r.ok) r.slc.clear();
   r.diagnostics = std::move(diags.diagnostics());
   return r;

@@ -35,6 +35,17 @@ void Lowerer::reset() {
   used_names_.insert("PI");
 }
 
+void Lowerer::check_functions_only(const TranslationUnit& tu) {
+  reset();
+  kind_ = "surface";  // the most permissive context for globals
+  for (const auto& item : tu.items) {
+    top_funcs_[item->name].push_back(FuncEntry{item, nullptr});
+    defined_.push_back(FuncEntry{item, nullptr});
+  }
+  scopes_.push_back(std::make_shared<Scope>());
+  for (size_t k = 0; k < defined_.size() && !fatal_; ++k) check_function_body(defined_[k]);
+}
+
 void Lowerer::run_shader(const TranslationUnit& tu, const FuncDef& shader) {
   reset();
   kind_ = shader.shader_kind;
@@ -57,7 +68,8 @@ void Lowerer::run_shader(const TranslationUnit& tu, const FuncDef& shader) {
   for (const auto& fm : shader.formals) {
     if (scopes_.back()->vars.count(fm.name)) error(fm.loc, "parameter '" + fm.name + "' declared twice");
     for (const auto& g : global_vars())
-      if (fm.name == g.name) error(fm.loc, "parameter '" + fm.name + "' has the name of a predefined variable");
+      if (fm.name == g.name && global_access(kind_, g.name, true) > 0)
+        error(fm.loc, "parameter '" + fm.name + "' has the name of a predefined variable");
     Type t = fm.type;
     ConstVal c;
     bool is_const = fm.default_value && const_eval(*fm.default_value, t, c);
@@ -83,8 +95,17 @@ void Lowerer::run_shader(const TranslationUnit& tu, const FuncDef& shader) {
       // Convert the constant to the parameter's type.
       bool okc = true;
       if (t.is_array()) {
-        okc = c.type.is_array() && c.type.array == t.array &&
+        okc = c.type.is_array() && c.type.array <= t.array &&
               (c.type.base == t.base || (is_triple_base(c.type.base) && is_triple_base(t.base)));
+        if (okc && c.type.array < t.array) {  // too few values: the others are 0 (a warning)
+          warning(fm.default_value->loc, "array '" + fm.name + "' has " + std::to_string(t.array) +
+                                             " elements, the default " + std::to_string(c.type.array) +
+                                             " (the others are 0)");
+          size_t per = t.base == Base::String ? 0 : static_cast<size_t>(ncomp(t.base));
+          if (t.base == Base::String) c.strs.resize(static_cast<size_t>(t.array));
+          else c.nums.resize(per * static_cast<size_t>(t.array), 0.0);
+          c.type.array = t.array;
+        }
       } else if (c.type.is_array()) {
         okc = false;
       } else if (c.type.base == t.base || (is_pointlike_base(c.type.base) && is_pointlike_base(t.base))) {
@@ -95,8 +116,8 @@ void Lowerer::run_shader(const TranslationUnit& tu, const FuncDef& shader) {
         c.nums.assign(16, 0.0);
         for (int i = 0; i < 4; ++i) c.nums[static_cast<size_t>(i * 5)] = x;
       } else if (is_triple_base(c.type.base) && is_triple_base(t.base)) {
-        error(fm.default_value->loc, "cannot mix " + std::string(base_name(c.type.base)) + " and " +
-                                         base_name(t.base) + " (write an explicit cast)");
+        warning(fm.default_value->loc, "implicit conversion from " + std::string(base_name(c.type.base)) +
+                                           " to " + base_name(t.base) + " (components copied; write a cast to say so)");
       } else {
         okc = false;
       }
@@ -116,9 +137,11 @@ void Lowerer::run_shader(const TranslationUnit& tu, const FuncDef& shader) {
         if (fm.default_value->kind != ExprKind::ArrayLit) {
           error(fm.default_value->loc, "an array parameter is initialised with {...}");
         } else {
-          if (static_cast<int>(fm.default_value->args.size()) != t.array)
-            error(fm.default_value->loc, "array '" + fm.name + "' has " + std::to_string(t.array) +
-                                             " elements, the default " + std::to_string(fm.default_value->args.size()));
+          int n = static_cast<int>(fm.default_value->args.size());
+          std::string m = "array '" + fm.name + "' has " + std::to_string(t.array) + " elements, the default " +
+                          std::to_string(n);
+          if (n > t.array) error(fm.default_value->loc, m);
+          else if (n < t.array) warning(fm.default_value->loc, m + " (the others are 0)");
           for (size_t k = 0; k < fm.default_value->args.size() && static_cast<int>(k) < t.array; ++k) {
             Val x = gen(*fm.default_value->args[k], t.element());
             LVal lv;
@@ -160,9 +183,17 @@ bool Lowerer::lower(const TranslationUnit& tu, Program& out) {
   }
   if (!shader) {
     SourceLoc loc = tu.items.empty() ? SourceLoc{} : tu.items.front()->loc;
-    if (loc.valid()) diags_.error(loc, "no shader definition in this file");
-    else diags_.file_error("<input>", "no shader definition in this file");
-    return false;
+    if (!loc.valid()) {
+      diags_.file_error("<input>", "no shader definition in this file");
+      return false;
+    }
+    // A library of functions (a header compiled on its own): check every body, write nothing.
+    check_functions_only(tu);
+    for (const auto& p : pending_) diags_.report(p.sev, p.loc, p.msg);
+    if (errors_ > 0) return false;
+    diags_.note(loc, "no shader in this file, only functions: nothing to compile");
+    out = Program{};
+    return true;
   }
   run_shader(tu, *shader);
   if (!fatal_) apply_storage();

@@ -17,6 +17,7 @@ int arg_cost(const Type& from, const Type& to, bool output) {
   if (is_pointlike_base(from.base) && is_pointlike_base(to.base)) return 1;
   if (output) return kInf;
   if (from.base == Base::Float && is_triple_base(to.base)) return 3;
+  if (is_triple_base(from.base) && is_triple_base(to.base)) return 20;  // colour <-> point: warned
   return kInf;
 }
 

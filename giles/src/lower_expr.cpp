@@ -345,11 +345,7 @@ Val Lowerer::gen_binary(const Expr& e, const Type& expected, int into) {
     } else if (B == Base::Float) {
       rt = a.type;
     } else if (A == Base::Color || B == Base::Color) {
-      if (A != B) {
-        error(e.loc, "cannot mix " + std::string(base_name(A)) + " and " + base_name(B) +
-                         " in '" + op + "' (write an explicit cast)");
-        return Val{};
-      }
+      if (A != B) b = convert(b, a.type, e.args[1]->loc);  // warns: colour <-> point-like
       rt = a.type;
     } else {
       // point-like arithmetic: point - point = vector, point +/- vector = point
@@ -372,7 +368,15 @@ Val Lowerer::gen_binary(const Expr& e, const Type& expected, int into) {
 }
 
 Val Lowerer::gen_assign(const Expr& e, int into) {
-  auto lv = gen_lvalue(*e.args[0], true);
+  const Expr& lhs = *e.args[0];
+  if (lhs.kind == ExprKind::Ident && lhs.name == "L" && kind_ == "light" && light_block_ == 0 &&
+      !find_var("L")) {
+    // Ambient lights of the classic collections set `L = 0` outside illuminate/solar: no light
+    // direction exists there, so the value is evaluated and dropped.
+    warning(e.loc, "'L' outside illuminate or solar has no effect (an ambient light needs no L)");
+    return gen(*e.args[1], Type{Base::Vector, -1});
+  }
+  auto lv = gen_lvalue(lhs, true);
   if (!lv) {
     gen(*e.args[1], Type{});
     return Val{};

@@ -72,9 +72,12 @@ void Lowerer::gen_decl(const Stmt& s) {
         if (v.init->kind != ExprKind::ArrayLit) {
           error(v.init->loc, "an array is initialised with {...}");
         } else {
-          if (static_cast<int>(v.init->args.size()) != v.type.array)
-            error(v.init->loc, "array '" + v.name + "' has " + std::to_string(v.type.array) +
-                                   " elements, the initializer " + std::to_string(v.init->args.size()));
+          // Too many values is an error (aqsl and sdrc reject it too); too few leaves the rest 0.
+          int n = static_cast<int>(v.init->args.size());
+          std::string m = "array '" + v.name + "' has " + std::to_string(v.type.array) +
+                          " elements, the initializer " + std::to_string(n);
+          if (n > v.type.array) error(v.init->loc, m);
+          else if (n < v.type.array) warning(v.init->loc, m + " (the others are 0)");
           for (size_t k = 0; k < v.init->args.size() && static_cast<int>(k) < v.type.array; ++k) {
             Val x = gen(*v.init->args[k], v.type.element());
             LVal lv;

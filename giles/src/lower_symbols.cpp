@@ -337,8 +337,12 @@ Val Lowerer::convert(Val v, const Type& to, SourceLoc loc, bool explicit_cast) {
     emit("mov", {S(d), S(v.sym)});
     return Val{d, to, v.varying};
   }
-  if (is_triple_base(f) && is_triple_base(t) && explicit_cast) {
-    // colour <-> point-like: component by component
+  if (is_triple_base(f) && is_triple_base(t)) {
+    // colour <-> point-like: component by component. Implicitly too, as the classic compilers
+    // do, with a warning: the numbers are copied, their meaning (space) is not converted.
+    if (!explicit_cast)
+      warning(loc, "implicit conversion from " + std::string(base_name(f)) + " to " + base_name(t) +
+                       " (components copied; write a cast to say so)");
     int c[3];
     for (int i = 0; i < 3; ++i) {
       c[i] = new_temp(Type{Base::Float, -1}, v.varying);
@@ -349,11 +353,7 @@ Val Lowerer::convert(Val v, const Type& to, SourceLoc loc, bool explicit_cast) {
     emit("triple", {S(d), S(c[0]), S(c[1]), S(c[2])});
     return Val{d, to, v.varying};
   }
-  if (is_triple_base(f) && is_triple_base(t))
-    error(loc, "cannot mix " + std::string(base_name(f)) + " and " + base_name(t) +
-                   " (write an explicit cast)");
-  else
-    error(loc, "cannot convert " + type_name(v.type) + " to " + type_name(to));
+  error(loc, "cannot convert " + type_name(v.type) + " to " + type_name(to));
   return Val{};
 }
 

@@ -135,6 +135,7 @@ class Lowerer {
   // ---- pass state ----
   void reset();
   void run_shader(const TranslationUnit& tu, const FuncDef& shader);
+  void check_functions_only(const TranslationUnit& tu);
 
   // ---- diagnostics (held until the final pass) ----
   void error(SourceLoc loc, std::string m) { pending_.push_back({Severity::Error, loc, std::move(m)}); ++errors_; }

@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
       status = 1;
       continue;
     }
+    if (r.no_shader) continue;  // functions only: checked, nothing to write (a note said so)
     std::string out = output.empty() ? std::filesystem::path(in).stem().string() + ".slc" : output;
     std::ofstream o(out, std::ios::binary);
     o << r.slc;

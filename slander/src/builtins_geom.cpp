@@ -346,8 +346,11 @@ void register_geom_builtins() {
   register_builtin("ntransform_nsmn", &k_transform<2, 3>);
   register_builtin("depth_fp", &k_depth);
   register_builtin("calculatenormal_pp", &k_calculatenormal);
-  register_builtin("comp_fcf", &k_comp_c);
-  register_builtin("setcomp_xOcff", &k_setcomp_c);
+  for (const char* t : {"c", "p", "v", "n"}) {
+    std::string T(t);
+    register_builtin("comp_f" + T + "f", &k_comp_c);
+    register_builtin("setcomp_xO" + T + "ff", &k_setcomp_c);
+  }
   register_builtin("ctransform_csc", &k_ctransform<false>);
   register_builtin("ctransform_cssc", &k_ctransform<true>);
   register_builtin("comp_fmff", &k_comp_m);

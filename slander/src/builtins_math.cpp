@@ -347,6 +347,31 @@ void register_math_builtins() {
     register_builtin("clamp_" + T + T + T + T, &k_cwise<([](float a, float lo, float hi) { return std::min(std::max(a, lo), hi); }), 3>);
     register_builtin("mix_" + T + T + T + "f", &k_cwise<([](float a, float b, float t) { return a * (1.0f - t) + b * t; }), 3>);
   }
+  // Component-wise forms on triples (builtins.def: the classic compilers' overloads).
+  for (const char* t : {"c", "p", "v", "n"}) {
+    std::string T(t);
+    register_builtin("mix_" + T + T + T + T, &k_cwise<([](float a, float b, float w) { return a * (1.0f - w) + b * w; }), 3>);
+    register_builtin("abs_" + T + T, &k_cwise<([](float a) { return std::fabs(a); }), 1>);
+  }
+  for (const char* t : {"c", "p", "v"}) {
+    std::string T(t);
+    register_builtin("pow_" + T + T + T, &k_cwise<([](float a, float b) {
+      return (a < 0.0f && b != std::floor(b)) ? nanf_() : std::pow(a, b); }), 2>);
+    register_builtin("floor_" + T + T, &k_cwise<([](float a) { return std::floor(a); }), 1>);
+    register_builtin("ceil_" + T + T, &k_cwise<([](float a) { return std::ceil(a); }), 1>);
+    register_builtin("sign_" + T + T, &k_cwise<([](float a) { return a > 0.0f ? 1.0f : a < 0.0f ? -1.0f : 0.0f; }), 1>);
+    register_builtin("mod_" + T + T + T, &k_cwise<([](float a, float b) {
+      return b == 0.0f ? nanf_() : a - b * std::floor(a / b); }), 2>);
+  }
+  for (const char* t : {"c", "p"}) {
+    std::string T(t);
+    register_builtin("round_" + T + T, &k_cwise<([](float a) { return std::round(a); }), 1>);
+  }
+  register_builtin("sqrt_cc", &k_cwise<([](float a) { return a < 0.0f ? nanf_() : std::sqrt(a); }), 1>);
+  register_builtin("exp_cc", &k_cwise<([](float a) { return std::exp(a); }), 1>);
+  register_builtin("log_cc", &k_cwise<([](float a) { return a <= 0.0f ? nanf_() : std::log(a); }), 1>);
+  register_builtin("step_ccc", &k_cwise<([](float e, float v) { return v < e ? 0.0f : 1.0f; }), 2>);
+  register_builtin("smoothstep_cccc", &k_cwise<([](float a, float b, float v) { return lib::smoothstep(a, b, v); }), 3>);
   register_builtin("filterstep_fffV", &k_filterstep1);
   register_builtin("filterstep_ffffV", &k_filterstep2);
   for (const char* t : {"f", "c", "p", "v"}) {

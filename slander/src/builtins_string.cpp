@@ -297,6 +297,7 @@ void register_string_builtins() {
   register_builtin("rendererinfo_fsOa", &k_query<2>);
   register_builtin("rayinfo_fsOa", &k_query<3>);
   register_builtin("raylevel_f", &k_raylevel);
+  register_builtin("isshadowray_f", &k_raylevel);  // 0: only camera rays are shaded (raylevel 0)
 }
 
 }  // namespace slander::detail

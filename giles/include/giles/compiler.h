@@ -27,6 +27,7 @@ struct Result {
   bool ok = false;                      // no errors; `slc` is valid only when ok
   std::string slc;                      // the .slc text (or the preprocessed text for preprocess())
   std::string shader_name;              // name of the (first) shader defined, empty if none
+  bool no_shader = false;               // ok, but the file only defines functions: no .slc
   std::vector<Diagnostic> diagnostics;  // every diagnostic, in the order found
   // All diagnostics in the standard text format, concatenated.
   std::string diagnostics_text() const;

@@ -129,7 +129,15 @@ TEST(GilesChecker, InlinedCallsCarryMarkersAndLocations) {
 TEST(GilesChecker, GlobalsFollowTheShaderType) {
   EXPECT_FALSE(compile("displacement d() { Ci = 1; }").ok);
   EXPECT_TRUE(compile("displacement d() { P += N * 0.1; N = calculatenormal(P); }").ok);
-  EXPECT_FALSE(compile("light l() { L = vector(1); }").ok);
+  EXPECT_FALSE(compile("light l() { Cl = L; }").ok);  // no L outside illuminate/solar
+  giles::Result amb = compile("light l() { L = 0; Cl = 1; }");  // the classic ambient light's L = 0
+  EXPECT_TRUE(amb.ok) << amb.diagnostics_text();
+  EXPECT_NE(amb.diagnostics_text().find("warning: 'L' outside illuminate or solar has no effect"), std::string::npos);
+  EXPECT_TRUE(compile("surface s1() { P += N * 0.1; N = calculatenormal(P); I = -I; Ci = 1; }").ok);
+  EXPECT_TRUE(compile("light l() { Cl = length(I); }").ok);
+  EXPECT_TRUE(compile("surface s1(float alpha = 1) { Ci = alpha; }").ok);  // alpha: imagers only
+  EXPECT_FALSE(compile("surface s1() { Ci = alpha; }").ok);
+  EXPECT_FALSE(compile("imager i(float alpha = 1) { Ci = alpha; }").ok);
   EXPECT_TRUE(compile("light l() { solar() { L = vector(0, 0, 1); Cl = 1; } }").ok);
   EXPECT_FALSE(compile("surface s1() { Ci = Cl; }").ok);
   EXPECT_TRUE(compile("imager i() { Ci *= 0.5; alpha = 1; }").ok);
@@ -142,8 +150,47 @@ TEST(GilesChecker, ShaderWithErrorsProducesNoCode) {
 }
 
 TEST(GilesChecker, MultipleOrMissingShadersAreErrors) {
-  EXPECT_FALSE(compile("float f() { return 1; }").ok);
   EXPECT_FALSE(compile("surface a() {}\nsurface b() {}").ok);
+  EXPECT_FALSE(compile("").ok);
+}
+
+// A file of functions only (a header compiled by itself) is checked; it compiles to nothing.
+TEST(GilesChecker, FunctionsOnlyFileCompilesToNothing) {
+  giles::Result r = compile("float f() { return 1; }\ncolor g(color c) { return c * f(); }");
+  EXPECT_TRUE(r.ok) << r.diagnostics_text();
+  EXPECT_TRUE(r.no_shader);
+  EXPECT_TRUE(r.slc.empty());
+  EXPECT_NE(r.diagnostics_text().find("note: no shader in this file"), std::string::npos);
+  r = compile("float f() { return nosuch; }");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.diagnostics_text().find("undeclared variable 'nosuch'"), std::string::npos);
+}
+
+TEST(GilesChecker, ClassicCompilerLeniency) {
+  // uniform/varying return types
+  giles::Result r = compile("uniform float urand() { return 4; }\nvarying float vr() { return s; }\n"
+                            "surface t() { Ci = urand() + vr(); }");
+  EXPECT_TRUE(r.ok) << r.diagnostics_text();
+  // implicit colour <-> point conversion: a warning, the components copied
+  r = compile("surface t() { point p = Cs; color c = P; Ci = c + p; }");
+  EXPECT_TRUE(r.ok) << r.diagnostics_text();
+  EXPECT_NE(r.diagnostics_text().find("warning: implicit conversion from color to point"), std::string::npos);
+  // comp/setcomp on points, mix/pow on colours
+  r = compile("surface t() { point p = P; setcomp(p, 1, comp(P, 0)); "
+              "Ci = mix(Cs, color(1), color(0.5, 0.2, 1)) + pow(Cs, color(2)) + comp(N, 2) + ycomp(p); }");
+  EXPECT_TRUE(r.ok) << r.diagnostics_text();
+  EXPECT_NE(r.slc.find("call mix_cccc"), std::string::npos) << r.slc;
+  EXPECT_NE(r.slc.find("call pow_ccc"), std::string::npos) << r.slc;
+  EXPECT_NE(r.slc.find("call setcomp_xOpff"), std::string::npos) << r.slc;
+  // array initialisers: too few values is a warning, too many an error
+  r = compile("surface t(float k[3] = {1, 2}) { float a[3] = {1}; Ci = a[0] + k[1]; }");
+  EXPECT_TRUE(r.ok) << r.diagnostics_text();
+  EXPECT_NE(r.diagnostics_text().find("warning: array 'a' has 3 elements, the initializer 1"), std::string::npos);
+  EXPECT_NE(r.diagnostics_text().find("warning: array 'k' has 3 elements, the default 2"), std::string::npos);
+  EXPECT_TRUE(has_line(r.slc, "param uniform float[3] k 1 2 0")) << r.slc;
+  r = compile("surface t() { float a[2] = {1, 2, 3}; Ci = a[0]; }");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.diagnostics_text().find("error: array 'a' has 2 elements, the initializer 3"), std::string::npos);
 }
 
 TEST(GilesChecker, BadInputNeverCrashes) {

@@ -5,6 +5,6 @@ surface err_builtins()
     color c = texture(1, s, t);
     float d = length(Cs);
     float e = lightsource("x", a);
-    setxcomp(P, 1);
+    setxcomp(Ng, 1);
     Ci = a + b + d + e + c;
 }

@@ -1,7 +1,7 @@
 float f(float x) { x = 2; return x; }
 surface err_readonly()
 {
-    I = vector(0);
+    E = point(0);
     L = vector(1);
     PI = 3;
     Ci = f(s);
