@@ -16,6 +16,10 @@ add_library(giles STATIC
   src/storage.cpp)
 target_include_directories(giles PUBLIC include PRIVATE src ${CMAKE_CURRENT_SOURCE_DIR}/../slander/include)
 target_link_libraries(giles PRIVATE buffy_warnings)
+# The standard headers (noises.h, ...): found next to the executable when installed, else here.
+target_compile_definitions(giles PRIVATE
+  BUFFY_SHADER_INCLUDE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../scenes/shaders/include")
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/../scenes/shaders/include/ DESTINATION share/buffy/shaders/include)
 
 add_executable(giles_cli tools/giles_main.cpp)
 set_target_properties(giles_cli PROPERTIES OUTPUT_NAME giles)

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
+#include <system_error>
 
 #include "diag_engine.h"
 #include "ir.h"
@@ -57,7 +59,42 @@ Result compile_from(Preprocessor& pp, SourceManager& sm, DiagEngine& diags) {
 std::string Result::diagnostics_text() const { return join(diagnostics); }
 std::string ExpressionResult::diagnostics_text() const { return join(diagnostics); }
 
-Compiler::Compiler(Options options) : options_(std::move(options)) {}
+std::string standard_include_dir() {
+  static const std::string dir = [] {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    std::vector<fs::path> candidates;
+    fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+      fs::path bin = exe.parent_path();
+      candidates.push_back(bin / "../share/buffy/shaders/include");  // installed
+      candidates.push_back(bin / "../../scenes/shaders/include");    // <checkout>/build/bin
+      candidates.push_back(bin / "../scenes/shaders/include");
+    }
+#ifdef BUFFY_SHADER_INCLUDE_DIR
+    candidates.push_back(BUFFY_SHADER_INCLUDE_DIR);  // the source tree giles was built from
+#endif
+    for (const fs::path& c : candidates)
+      if (fs::is_regular_file(c / "noises.h", ec)) return fs::weakly_canonical(c, ec).string();
+    return std::string();
+  }();
+  return dir;
+}
+
+Compiler::Compiler(Options options) : options_(std::move(options)) {
+  if (!options_.standard_includes) return;
+  if (const char* env = std::getenv("BUFFY_SHADER_INCLUDE")) {
+    std::string s = env;
+    for (size_t b = 0; b <= s.size();) {
+      size_t e = s.find(':', b);
+      if (e == std::string::npos) e = s.size();
+      if (e > b) options_.include_paths.push_back(s.substr(b, e - b));
+      b = e + 1;
+    }
+  }
+  std::string std_dir = standard_include_dir();
+  if (!std_dir.empty()) options_.include_paths.push_back(std_dir);
+}
 
 Result Compiler::compile(const std::string& path) const {
   SourceManager sm;

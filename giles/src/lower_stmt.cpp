@@ -461,6 +461,9 @@ void Lowerer::check_function_body(const FuncEntry& f) {
   storage_.inferred.resize(sym_size);
   storage_.control.resize(sym_size);
   storage_.decl_pc.resize(sym_size);
+  // Storage-dependent diagnostics of the discarded code: its symbols are gone (their numbers
+  // are reused); the calls that inline the function are checked where they are.
+  std::erase_if(deferred_, [&](const Deferred& d) { return static_cast<size_t>(d.sym) >= sym_size; });
   for (auto it = const_syms_.begin(); it != const_syms_.end();)
     it = static_cast<size_t>(it->second) >= sym_size ? const_syms_.erase(it) : std::next(it);
   for (auto it = global_syms_.begin(); it != global_syms_.end();)

@@ -21,7 +21,15 @@ struct Options {
   bool warnings_as_errors = false;
   int max_errors = 50;             // stop after this many errors
   DiagnosticSink sink;             // optional: called for each diagnostic as it is found
+  // After include_paths: the folders of $BUFFY_SHADER_INCLUDE (':'-separated), then the standard
+  // headers (noises.h, patterns.h, filterwidth.h, rmannotes.sl, ...; standard_include_dir()).
+  bool standard_includes = true;
 };
+
+// The folder of the standard shader headers: <exe>/../share/buffy/shaders/include when installed,
+// else scenes/shaders/include of the checkout (next to the build folder, or the source folder
+// giles was built from). Empty if none exists.
+std::string standard_include_dir();
 
 struct Result {
   bool ok = false;                      // no errors; `slc` is valid only when ok

@@ -22,6 +22,7 @@ std::vector<Case> cases() {
   add(root + "/scenes/shaders", root + "/scenes/shaders");
   add(root + "/scenes/shaders/examples", root + "/scenes/shaders");
   add(root + "/scenes/corpus", root + "/scenes/corpus/include");
+  add(root + "/scenes/corpus/wild", "");  // only the standard headers (scenes/shaders/include)
   return out;
 }
 
@@ -30,9 +31,14 @@ class GilesClassic : public ::testing::TestWithParam<Case> {};
 TEST_P(GilesClassic, Compiles) {
   const Case& c = GetParam();
   giles::Options o;
-  o.include_paths.push_back(c.include);
+  if (!c.include.empty()) o.include_paths.push_back(c.include);
   giles::Result r = giles::Compiler(o).compile(c.dir + "/" + c.file);
   EXPECT_TRUE(r.ok) << r.diagnostics_text();
+  if (c.file == "library_only.sl") {  // functions only: checked, nothing written
+    EXPECT_TRUE(r.no_shader);
+    EXPECT_TRUE(r.slc.empty());
+    return;
+  }
   EXPECT_EQ(r.slc.rfind("SLC 1\n", 0), 0u);
 }
 
@@ -40,6 +46,7 @@ std::string name_of(const ::testing::TestParamInfo<Case>& info) {
   std::string d = info.param.dir;
   std::string tag = d.find("classic") != std::string::npos ? "classic"
                     : d.find("examples") != std::string::npos ? "examples"
+                    : d.find("wild") != std::string::npos     ? "wild"
                     : d.find("corpus") != std::string::npos   ? "corpus"
                                                               : "standard";
   std::string n = tag + "_" + info.param.file.substr(0, info.param.file.size() - 3);
@@ -58,6 +65,9 @@ TEST(GilesClassicSet, HasTheExpectedCollections) {
   }
   EXPECT_GE(classic, 10);
   EXPECT_GE(standard, 15);
+  int corpus = 0;
+  for (const auto& c : cases()) corpus += c.dir.find("scenes/corpus") != std::string::npos;
+  EXPECT_GE(corpus, 60);  // issue 10: at least 60 real-world-style shaders
 }
 
 }  // namespace

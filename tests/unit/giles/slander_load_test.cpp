@@ -12,7 +12,8 @@ std::vector<std::string> all_shaders() {
   std::vector<std::string> out;
   std::string root = BUFFY_SOURCE_DIR;
   for (const std::string& dir : {std::string(GILES_TEST_DIR) + "/golden", std::string(GILES_TEST_DIR) + "/classic",
-                                root + "/scenes/shaders", root + "/scenes/shaders/examples", root + "/scenes/corpus"})
+                                root + "/scenes/shaders", root + "/scenes/shaders/examples", root + "/scenes/corpus",
+                                root + "/scenes/corpus/wild"})
     for (const auto& f : giles_test::list_files(dir, ".sl"))
       if (f != "rmannotes.sl") out.push_back(dir + "/" + f);
   return out;
@@ -29,15 +30,16 @@ giles::Compiler compiler() {
 TEST(GilesSlander, EveryCompiledShaderLoads) {
   int loaded = 0;
   for (const auto& path : all_shaders()) {
-    giles::Result r = compiler().compile(path);
-    if (!r.ok) continue;  // the golden error cases
+    // The wild corpus uses only the standard headers (found by default).
+    giles::Result r = path.find("/wild/") != std::string::npos ? giles::Compiler().compile(path) : compiler().compile(path);
+    if (!r.ok || r.no_shader) continue;  // the golden error cases, function libraries
     slander::CollectingSink sink;
     auto prog = slander::load_slc_text(r.slc, path + ".slc", sink);
     EXPECT_TRUE(prog != nullptr) << path << "\n" << sink.text();
     EXPECT_EQ(sink.errors(), 0) << path << "\n" << sink.text();
     loaded += prog != nullptr;
   }
-  EXPECT_GT(loaded, 50);
+  EXPECT_GT(loaded, 80);
 }
 
 TEST(GilesSlander, ConditionProgramLoads) {

@@ -270,3 +270,30 @@ TEST(GilesStorageValues, UniformStaysUniformWithoutPartialMasks) {
 }
 
 }  // namespace
+
+namespace {
+
+// The corpus shader of the for/break example, shaded: its colour is mix(lo, hi, n / bands) with
+// n = ceil(u * bands) per point.
+TEST(GilesStorageValues, CorpusStepcountShadesCeilPerPoint) {
+  giles::Result r = giles::Compiler().compile(std::string(BUFFY_SOURCE_DIR) + "/scenes/corpus/wild/stepcount.sl");
+  ASSERT_TRUE(r.ok) << r.diagnostics_text();
+  slander::CollectingSink sink;
+  auto prog = slander::load_slc_text(r.slc, "stepcount.slc", sink);
+  ASSERT_TRUE(prog) << sink.text();
+  auto g = plane(21, 3);
+  slander::ShadingEngine eng(nullptr, &sink);
+  slander::ShaderInstance inst(prog);
+  slander::ShaderGroup grp;
+  grp.surface = &inst;
+  ASSERT_TRUE(eng.run_surface(*g, grp)) << sink.text();
+  for (int i = 0; i < g->npoints(); ++i) {
+    float u = g->comp(Global::u, 0)[i];
+    float n = std::min(10.0f, std::ceil(u * 10));
+    float w = n / 10;
+    EXPECT_NEAR(g->comp(Global::Ci, 0)[i], 0.1f * (1 - w) + 1.0f * w, 1e-5f) << "u=" << u;
+    EXPECT_NEAR(g->comp(Global::Ci, 2)[i], 0.6f * (1 - w) + 0.3f * w, 1e-5f) << "u=" << u;
+  }
+}
+
+}  // namespace
