@@ -164,6 +164,121 @@ mov Ci r
   }
 }
 
+// A return inside a loop of an inlined function: the returned points take no further
+// iteration and skip the code after the loop.
+TEST(SlanderVM, ReturnInsideALoopLeavesItForGood) {
+  auto p = load(R"(SLC 1
+surface fnloop
+global varying float u
+global varying color Ci
+local varying float r
+local uniform float k
+temp uniform float $c
+temp varying float $x
+temp varying float $b
+const uniform float $0 0
+const uniform float $1 1
+const uniform float $6 6
+const uniform float $100 100
+.code
+.main
+fnenter "f" 12
+mov r $0
+mov k $0
+loop $c 5 10 11
+lt $c k $6
+mul $x u $6
+gt $b k $x
+if $b 9 9
+return
+add r r $1
+add k k $1
+add r r $100
+fnexit
+mov Ci r
+)");
+  ASSERT_TRUE(p);
+  auto g = plane_grid(13, 2);
+  ASSERT_TRUE(run_surface(p, *g));
+  for (int i = 0; i < g->npoints(); ++i) {
+    float u = g->comp(Global::u, 0)[i];
+    float r = 0;
+    bool returned = false;
+    for (float k = 0; k < 6 && !returned; k += 1) {
+      if (k > u * 6) returned = true;
+      else r += 1;
+    }
+    if (!returned) r += 100;
+    EXPECT_EQ(ci(*g, i), r) << "u=" << u;
+  }
+}
+
+// When every active point has left the loop body (a uniform break), the rest of the body does
+// not run, not even its uniform instructions (which would otherwise run once for no point).
+TEST(SlanderVM, UniformWritesAfterAllPointsBreakDoNotRun) {
+  auto p = load(R"(SLC 1
+surface brk
+global varying color Ci
+local uniform float n
+local uniform float k
+temp uniform float $c
+temp uniform float $b
+const uniform float $0 0
+const uniform float $1 1
+const uniform float $7 7
+const uniform float $10 10
+.code
+.main
+mov n $0
+mov k $0
+loop $c 4 8 9
+lt $c k $10
+ge $b k $7
+if $b 7 7
+break 1
+add n n $1
+add k k $1
+mov Ci n
+)");
+  ASSERT_TRUE(p);
+  auto g = plane_grid(4, 2);
+  ASSERT_TRUE(run_surface(p, *g));
+  for (int i = 0; i < g->npoints(); ++i) EXPECT_EQ(ci(*g, i), 7.0f);
+}
+
+// A uniform variable written under a varying condition takes the value when any point runs the
+// write, and every point sees it (the SIMD meaning, docs/bytecode.md); when no point runs it,
+// it keeps its value.
+TEST(SlanderVM, UniformWriteUnderVaryingIfHasTheSimdMeaning) {
+  auto p = load(R"(SLC 1
+surface simd
+global varying float s
+global varying color Ci
+local uniform float x
+local uniform float y
+temp varying float $a
+temp varying float $b
+const uniform float $h 0.5
+const uniform float $big 2
+const uniform float $1 1
+const uniform float $3 3
+.code
+.main
+gt $a s $h
+if $a 3 3
+mov x $1
+gt $b s $big
+if $b 6 6
+mov y $3
+add x x y
+mov Ci x
+)");
+  ASSERT_TRUE(p);
+  auto g = plane_grid(8, 2);
+  ASSERT_TRUE(run_surface(p, *g));
+  for (int i = 0; i < g->npoints(); ++i) EXPECT_EQ(ci(*g, i), 1.0f);
+}
+
 TEST(SlanderVM, UniformConditionTakesOneBranch) {
   auto p = load(R"(SLC 1
 surface uni
