@@ -1,6 +1,6 @@
 // libFuzzer entry point for the SL compiler: any byte string goes through the preprocessor,
 // parser, checker and writer; the compiler must return (never crash, never hang). When the
-// input compiles, the .slc must start with its header and a condition must compile against it.
+// input compiles to a shader (not a file of functions only), the .slc must start with its header and a condition must compile against it.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   o.max_errors = 20;
   giles::Compiler c(o);
   giles::Result r = c.compile_buffer(src, "fuzz.sl");
-  if (r.ok) {
+  if (r.ok && r.no_shader && !r.slc.empty()) std::abort();  // functions only: no .slc
+  if (r.ok && !r.no_shader) {
     if (r.slc.rfind("SLC 1\n", 0) != 0) std::abort();
     giles::ExpressionResult e = c.compile_expression(r.slc, "s > 0.5");
     (void)e;
