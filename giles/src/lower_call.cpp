@@ -329,6 +329,8 @@ Val Lowerer::gen_user_call(const Expr& e, const FuncEntry& f, std::vector<Val>& 
         if (bound.type.is_pointlike() && !(lv.var.type == bound.type)) bound.type = lv.var.type;
       } else {
         int tmp = add_sym(SymKind::Local, unique_name(fm.name + suffix), fm.type, v.varying || lv.index_varying);
+        storage_.inferred[static_cast<size_t>(tmp)] = 1;  // a variable of the function: inferred
+        storage_.control[static_cast<size_t>(tmp)] = 1;
         mark_read(v.sym);
         emit("mov", {S(tmp), S(v.sym)});
         bound.sym = tmp;

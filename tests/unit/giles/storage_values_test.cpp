@@ -297,3 +297,19 @@ TEST(GilesStorageValues, CorpusStepcountShadesCeilPerPoint) {
 }
 
 }  // namespace
+
+namespace {
+
+// Output formals bound to array elements go through a copy: it is inferred like any variable
+// (value from a loop-carried local, written under a varying if).
+TEST(GilesStorageValues, ElementOutputsOfInlinedFunctions) {
+  Shaded r = shade(
+      "float a[3] = {0, 0, 0}; float k = 0; float i;\n"
+      "for (i = 0; i < 3; i += 1) { k = u * i; }\n"
+      "setv(a[1], k); if (v > 0.5) setv(a[2], 1);\n"
+      "Ci = a[1] + a[2] * 10;",
+      "void setv(output float x; float val) { x = val; }\n");
+  expect_values(r, [](float u, float v) { return u * 2 + (v > 0.5f ? 10.0f : 0.0f); });
+}
+
+}  // namespace
