@@ -11,6 +11,9 @@ set(DICE_SCENE_SOURCES
   src/quadrics.cpp
   src/patches.cpp
   src/polygons.cpp
+  src/nupatch.cpp
+  src/trim.cpp
+  src/subdiv.cpp
   src/primvars.cpp
   src/scene_builder.cpp
 )
@@ -26,6 +29,8 @@ add_library(dice_scene STATIC ${DICE_SCENE_SOURCES})
 target_include_directories(dice_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(dice_scene PUBLIC ribparse Imath::Imath PRIVATE buffy_warnings fmt::fmt)
+# SubdivisionMesh (src/subdiv.cpp only; no OpenSubdiv type in a public header).
+target_link_libraries(dice_scene PRIVATE buffy_opensubdiv)
 # Scene options carry the hider options and display requests.
 target_link_libraries(dice_scene PUBLIC dice_output)
 

@@ -9,6 +9,8 @@
 #include <cmath>
 #include <map>
 
+#include "nupatch.h"
+#include "subdiv.h"
 #include "surface.h"
 
 namespace dice {
@@ -525,14 +527,6 @@ void SceneBuilder::basis(const ribparse::SourceLoc&, const ribparse::Basis& u, i
   a.bicubic_bezier_u = u.name == "bezier";
   a.bicubic_bezier_v = v.name == "bezier";
 }
-void SceneBuilder::trim_curve(const ribparse::SourceLoc& loc, std::span<const int>,
-                              std::span<const int>, std::span<const float>,
-                              std::span<const float>, std::span<const float>,
-                              std::span<const int>, std::span<const float>,
-                              std::span<const float>, std::span<const float>) {
-  warn_once(loc, "TrimCurve", "NuPatch arrives with the later primitives");
-}
-
 // ---------------------------------------------------------------- transformations
 
 void SceneBuilder::identity(const ribparse::SourceLoc&) {
@@ -810,18 +804,106 @@ void SceneBuilder::patch_mesh_impl(const ribparse::SourceLoc& loc, std::string_v
   add_object(loc, request, std::move(prims));
 }
 
-// Primitives of the later issue: valid requests, reported once and skipped.
-void SceneBuilder::nu_patch(const ribparse::SourceLoc& loc, int, int, std::span<const float>,
-                            float, float, int, int, std::span<const float>, float, float,
-                            const ribparse::ParamList&) {
-  warn_once(loc, "NuPatch", "not rendered yet");
+// ---- NuPatch and TrimCurve (nupatch.cpp, trim.cpp)
+void SceneBuilder::trim_curve(const ribparse::SourceLoc& loc, std::span<const int> ncurves,
+                              std::span<const int> order, std::span<const float> knot,
+                              std::span<const float> min, std::span<const float> max,
+                              std::span<const int> n, std::span<const float> u,
+                              std::span<const float> v, std::span<const float> w) {
+  auto loops = std::make_shared<TrimLoops>();
+  std::string err;
+  if (!detail::build_trim_loops(ncurves, order, knot, min, max, n, u, v, w, *loops, &err)) {
+    error(loc, fmt::format("TrimCurve: {}", err));
+    return;
+  }
+  attrs_mut().trim = loops->loops.empty() ? nullptr : std::move(loops);
 }
-void SceneBuilder::subdivision_mesh(const ribparse::SourceLoc& loc, std::string_view,
-                                    std::span<const int>, std::span<const int>,
-                                    std::span<const std::string>, std::span<const int>,
-                                    std::span<const int>, std::span<const float>,
-                                    const ribparse::ParamList&) {
-  warn_once(loc, "SubdivisionMesh", "not rendered yet");
+void SceneBuilder::nu_patch(const ribparse::SourceLoc& loc, int nu, int uorder,
+                            std::span<const float> uknot, float umin, float umax, int nv,
+                            int vorder, std::span<const float> vknot, float vmin, float vmax,
+                            const ribparse::ParamList& params) {
+  std::vector<float> uk(uknot.begin(), uknot.end()), vk(vknot.begin(), vknot.end());
+  DICE_RECORD(nu_patch(loc, nu, uorder, uk, umin, umax, nv, vorder, vk, vmin, vmax, params))
+  if (st_->attrs->lod_hidden) return;
+  detail::NuPatchParams np;
+  np.nu = nu, np.uorder = uorder, np.nv = nv, np.vorder = vorder;
+  np.uknot = uk, np.vknot = vk;
+  np.umin = umin, np.umax = umax, np.vmin = vmin, np.vmax = vmax;
+  size_t count = size_t(std::max(0, nu)) * size_t(std::max(0, nv));
+  if (auto pw = params.find("Pw"); pw && pw->floats.size() == count * 4) {
+    np.Pw = pw->floats;
+  } else {
+    std::vector<V3> P = detail::read_positions(params, nu, nv);
+    if (P.size() != count) {
+      error(loc, "NuPatch: expected nu*nv points in \"P\", \"Pw\" or \"Pz\"");
+      return;
+    }
+    np.Pw.reserve(count * 4);
+    for (const V3& p : P) np.Pw.insert(np.Pw.end(), {p.x, p.y, p.z, 1.0f});
+  }
+  const Attributes& a = *st_->attrs;
+  if (a.trim) {
+    auto sense = a.user.find("trimcurve");
+    bool outside = sense != a.user.end() && sense->second.get_string("sense", "inside") == "outside";
+    if (outside != a.trim->keep_outside) {
+      auto t = std::make_shared<TrimLoops>(*a.trim);
+      t->keep_outside = outside;
+      np.trim = t;
+    } else {
+      np.trim = a.trim;
+    }
+  }
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  std::string err;
+  if (!detail::build_nupatch(np, info, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
+    error(loc, fmt::format("NuPatch: {}", err));
+    return;
+  }
+  add_object(loc, "NuPatch", std::move(prims));
+}
+
+// Primitives of the later issue: valid requests, reported once and skipped.
+void SceneBuilder::subdivision_mesh(const ribparse::SourceLoc& loc, std::string_view scheme,
+                                    std::span<const int> nvertices, std::span<const int> vertices,
+                                    std::span<const std::string> tags, std::span<const int> nargs,
+                                    std::span<const int> intargs, std::span<const float> floatargs,
+                                    const ribparse::ParamList& params) {
+  detail::SubdivInput in;
+  in.scheme = std::string(scheme);
+  in.nverts.assign(nvertices.begin(), nvertices.end());
+  in.verts.assign(vertices.begin(), vertices.end());
+  in.tags.assign(tags.begin(), tags.end());
+  in.nargs.assign(nargs.begin(), nargs.end());
+  in.intargs.assign(intargs.begin(), intargs.end());
+  in.floatargs.assign(floatargs.begin(), floatargs.end());
+  DICE_RECORD(subdivision_mesh(loc, in.scheme, in.nverts, in.verts, in.tags, in.nargs, in.intargs,
+                               in.floatargs, params))
+  if (st_->attrs->lod_hidden) return;
+  in.P = detail::read_positions(params);
+  if (in.P.empty()) {
+    error(loc, "SubdivisionMesh: no \"P\" given");
+    return;
+  }
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  std::string err, warn;
+  if (!detail::build_subdivision_mesh(in, info, uint32_t(st_->objects.size()), st_->seq, prims,
+                                      &err, &warn)) {
+    error(loc, fmt::format("SubdivisionMesh: {}", err));
+    return;
+  }
+  if (!warn.empty()) {
+    ribparse::Diagnostic d;
+    d.loc = loc;
+    d.severity = ribparse::Severity::Warning;
+    d.code = ribparse::ErrorCode::Consistency;
+    d.message = fmt::format("SubdivisionMesh: {}", warn);
+    sink_.report(d);
+  }
+  add_object(loc, "SubdivisionMesh", std::move(prims));
 }
 void SceneBuilder::points(const ribparse::SourceLoc& loc, int, const ribparse::ParamList&) {
   warn_once(loc, "Points", "not rendered yet");

@@ -233,6 +233,7 @@ void SurfacePiece::interpolate_vars(Grid& g, const std::vector<float>& us,
         return;
       }
       case SC::Vertex:
+        if (surf.fill_var(src, c, us.data(), nu, vs.data(), nv, dst)) return;
         if (bind.bicubic) {
           ensure_weights();
           float cp[16];
@@ -256,6 +257,8 @@ void SurfacePiece::interpolate_vars(Grid& g, const std::vector<float>& us,
       case SC::Varying:
       case SC::FaceVarying:
       case SC::FaceVertex: {
+        if (src.cls != SC::Vertex && surf.fill_var(src, c, us.data(), nu, vs.data(), nv, dst))
+          return;
         const auto& corners = src.cls == SC::Vertex      ? bind.vertex4
                               : src.cls == SC::Varying   ? bind.varying
                                                          : bind.facevarying;

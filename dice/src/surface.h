@@ -42,10 +42,10 @@ struct PrimitiveInfo {
   bool polygon = false;  // s,t default to object (x, y) rather than (u, v)
 };
 
-// One corner value as a weighted sum of up to three source items.
+// One corner value as a weighted sum of up to four source items.
 struct Corner {
-  int idx[3] = {0, 0, 0};
-  float w[3] = {1, 0, 0};
+  int idx[4] = {0, 0, 0, 0};
+  float w[4] = {1, 0, 0, 0};
   int n = 1;
 };
 
@@ -69,6 +69,14 @@ class Surface {
   virtual Box3 bound(float u0, float u1, float v0, float v1) const = 0;
   // Bicubic surfaces: the 4 basis weights in u (or v) at t, used for vertex variables.
   virtual void weights(float t, bool in_u, float w[4]) const {}
+  // Surfaces with their own interpolation for vertex (and varying, facevarying) variables
+  // (NURBS, subdivision limit surfaces): writes component c of `src` at the points
+  // (us[i], vs[j]) into dst[j * nu + i] and returns true; the default (false) uses the
+  // binding's corners instead.
+  virtual bool fill_var(const PrimvarSource& src, int c, const float* us, int nu,
+                           const float* vs, int nv, float* dst) const {
+    return false;
+  }
 };
 
 struct SurfaceRoot {

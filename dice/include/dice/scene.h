@@ -23,6 +23,8 @@
 
 namespace dice {
 
+struct TrimLoops;  // TrimCurve's loops (dice/src/nupatch.h)
+
 // A shader as requested in RIB: its name, parameters and the transform current at the request
 // ("shader" space), with the place it was written. The renderer resolves the name to a program.
 struct ShaderUse {
@@ -74,6 +76,7 @@ struct Attributes {
   int ustep = 3, vstep = 3;
   bool bicubic_bezier_u = true, bicubic_bezier_v = true;
   std::map<std::string, ribparse::ParamList> user;  // other Attribute blocks, by name
+  std::shared_ptr<const TrimLoops> trim;  // TrimCurve, applied to NuPatch (null: none)
 };
 
 // One renderable object: the primitives of one RIB request (or of one ObjectInstance), with a
