@@ -14,6 +14,9 @@ set(DICE_SCENE_SOURCES
   src/nupatch.cpp
   src/trim.cpp
   src/subdiv.cpp
+  src/item_group.cpp
+  src/points.cpp
+  src/curves.cpp
   src/primvars.cpp
   src/scene_builder.cpp
 )

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "nupatch.h"
+#include "prims.h"
 #include "subdiv.h"
 #include "surface.h"
 
@@ -905,12 +906,58 @@ void SceneBuilder::subdivision_mesh(const ribparse::SourceLoc& loc, std::string_
   }
   add_object(loc, "SubdivisionMesh", std::move(prims));
 }
-void SceneBuilder::points(const ribparse::SourceLoc& loc, int, const ribparse::ParamList&) {
-  warn_once(loc, "Points", "not rendered yet");
+void SceneBuilder::points(const ribparse::SourceLoc& loc, int npoints,
+                          const ribparse::ParamList& params) {
+  DICE_RECORD(points(loc, npoints, params))
+  if (st_->attrs->lod_hidden) return;
+  std::vector<V3> P = detail::read_positions(params);
+  if (P.empty() || (npoints > 0 && P.size() != size_t(npoints))) {
+    error(loc, "Points: \"P\" must hold npoints points");
+    return;
+  }
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  std::string err;
+  bool persp = st_->options.camera.projection == ProjectionKind::Perspective;
+  if (!detail::build_points(P, info, persp, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
+    error(loc, fmt::format("Points: {}", err));
+    return;
+  }
+  add_object(loc, "Points", std::move(prims));
 }
-void SceneBuilder::curves(const ribparse::SourceLoc& loc, std::string_view, std::span<const int>,
-                          std::string_view, const ribparse::ParamList&) {
-  warn_once(loc, "Curves", "not rendered yet");
+void SceneBuilder::curves(const ribparse::SourceLoc& loc, std::string_view type,
+                          std::span<const int> nvertices, std::string_view wrap,
+                          const ribparse::ParamList& params) {
+  std::string t(type), w(wrap);
+  std::vector<int> nv(nvertices.begin(), nvertices.end());
+  DICE_RECORD(curves(loc, t, nv, w, params))
+  if (st_->attrs->lod_hidden) return;
+  if (t != "linear" && t != "cubic") {
+    error(loc, fmt::format("Curves: unknown type \"{}\" (linear or cubic)", t));
+    return;
+  }
+  if (w != "periodic" && w != "nonperiodic") {
+    error(loc, fmt::format("Curves: unknown wrap \"{}\" (periodic or nonperiodic)", w));
+    return;
+  }
+  detail::CurvesInput in;
+  in.cubic = t == "cubic";
+  in.periodic = w == "periodic";
+  in.nvertices = nv;
+  in.P = detail::read_positions(params);
+  in.vbasis = st_->attrs->vbasis;
+  in.vstep = st_->attrs->vstep;
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  std::string err;
+  bool persp = st_->options.camera.projection == ProjectionKind::Perspective;
+  if (!detail::build_curves(in, info, persp, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
+    error(loc, fmt::format("Curves: {}", err));
+    return;
+  }
+  add_object(loc, "Curves", std::move(prims));
 }
 void SceneBuilder::blobby(const ribparse::SourceLoc& loc, int, std::span<const int>,
                           std::span<const float>, std::span<const std::string>,

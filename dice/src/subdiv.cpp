@@ -15,6 +15,8 @@
 // is cached), so a mesh costs its topology plus a bound per face, not a patch per face.
 #include "subdiv.h"
 
+#include "item_group.h"
+
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
 #include <opensubdiv/bfr/surface.h>
 #include <opensubdiv/far/error.h>
@@ -200,15 +202,6 @@ class SubdivFace : public Surface {
   std::shared_ptr<const SubdivMesh> mesh_;
   int face_, sub_, nsub_;
 };
-
-// Key of the i-th of n children: the path extended by enough bits for n.
-PieceKey child_key(const PieceKey& k, int i, int n) {
-  int bits = 0;
-  while ((1 << bits) < n) ++bits;
-  PieceKey c = k;
-  c.path = (k.path << bits) | uint64_t(i);
-  return c;
-}
 
 class SubdivGroup : public Primitive {
  public:
