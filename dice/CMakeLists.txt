@@ -17,6 +17,7 @@ set(DICE_SCENE_SOURCES
   src/item_group.cpp
   src/points.cpp
   src/curves.cpp
+  src/procedural.cpp
   src/primvars.cpp
   src/scene_builder.cpp
 )

@@ -1,4 +1,5 @@
 // buffy render SCENE.rib [-o OUT] [--threads N] [--crop X0 X1 Y0 Y1] [--frames A-B]
+//              [--allow-programs]
 // Parses the RIB, renders each frame (as its WorldEnd arrives, so one frame is in memory at a
 // time) and writes the displays it asks for, relative to the current folder. A progress bar
 // goes to a terminal; a summary line per frame gives time, grids, micropolygons and peak memory.
@@ -41,6 +42,7 @@ struct Args {
   std::string rib, output;
   int threads = 0;
   std::vector<float> crop;
+  bool allow_programs = false;
   std::string frames;
 };
 
@@ -145,6 +147,7 @@ int run_render(const Args& args) {
   dice::SceneBuilder builder(sink, on_frame);
   builder_ptr = &builder;
   builder.set_rib_path(args.rib);
+  builder.allow_programs(args.allow_programs);
   if (args.crop.size() == 4) builder.override_crop(args.crop[0], args.crop[1], args.crop[2], args.crop[3]);
   ribparse::ParseOptions po;
   bool parsed = ribparse::parse_file(args.rib, builder, sink, po);
@@ -162,6 +165,8 @@ buffy::CommandRegistration reg{
       sub.add_option("-o,--output", args->output, "file name of the primary display");
       sub.add_option("--threads", args->threads, "render threads (0: all cores)")
           ->check(CLI::Range(0, 1024));
+      sub.add_flag("--allow-programs", args->allow_programs,
+                   "allow Procedural \"RunProgram\" (runs the RIB's helper programs)");
       sub.add_option("--crop", args->crop, "crop window X0 X1 Y0 Y1 (fractions of the image)")
           ->expected(4);
       sub.add_option("--frames", args->frames, "render only frames A-B (or one frame N)");

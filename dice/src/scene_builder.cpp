@@ -10,6 +10,7 @@
 #include <map>
 
 #include "nupatch.h"
+#include "procedural.h"
 #include "prims.h"
 #include "subdiv.h"
 #include "surface.h"
@@ -176,6 +177,7 @@ void SceneBuilder::frame_end(const ribparse::SourceLoc&) {
 }
 
 void SceneBuilder::world_begin(const ribparse::SourceLoc&) {
+  if (procedural_) return;
   st_->world_to_camera = st_->ctm;
   st_->options.camera.world_to_camera = st_->ctm;
   st_->coordsys["camera"] = M44();
@@ -186,6 +188,7 @@ void SceneBuilder::world_begin(const ribparse::SourceLoc&) {
 }
 
 void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
+  if (procedural_) return;
   Scene scene;
   scene.options = st_->options;
   Options& o = scene.options;
@@ -413,6 +416,10 @@ void SceneBuilder::texture_coordinates(const ribparse::SourceLoc&, const std::ar
 }
 void SceneBuilder::light_source(const ribparse::SourceLoc& loc, std::string_view name,
                                 std::string_view handle, const ribparse::ParamList& params) {
+  if (procedural_) {
+    warn_once(loc, "LightSource inside a procedural", "lights must be declared in the scene");
+    return;
+  }
   if (motion_skip()) return;
   Light l;
   l.shader = make_shader(loc, name, params);
@@ -424,6 +431,10 @@ void SceneBuilder::light_source(const ribparse::SourceLoc& loc, std::string_view
 }
 void SceneBuilder::area_light_source(const ribparse::SourceLoc& loc, std::string_view name,
                                      std::string_view handle, const ribparse::ParamList& params) {
+  if (procedural_) {
+    warn_once(loc, "LightSource inside a procedural", "lights must be declared in the scene");
+    return;
+  }
   warn_once(loc, "AreaLightSource", "it behaves as LightSource (its geometry is rendered)");
   light_source(loc, name, handle, params);
   if (!st_->lights.empty()) st_->lights.back().area = true;
@@ -616,6 +627,11 @@ void SceneBuilder::transform_end(const ribparse::SourceLoc& loc) {
 void SceneBuilder::add_object(const ribparse::SourceLoc& loc, std::string_view request,
                               std::vector<PrimitivePtr> prims) {
   if (prims.empty()) return;
+  if (procedural_) {
+    for (auto& p : prims) collected_.push_back(std::move(p));
+    st_->attrs_shared = true;
+    return;
+  }
   Object o;
   const Attributes& a = *st_->attrs;
   if (!a.identifier.empty()) {
@@ -965,9 +981,60 @@ void SceneBuilder::blobby(const ribparse::SourceLoc& loc, int, std::span<const i
   warn_once(loc, "Blobby", "not rendered yet");
 }
 void SceneBuilder::procedural(const ribparse::SourceLoc& loc, std::string_view name,
-                              std::span<const std::string>, const ribparse::Bound&) {
-  warn_once(loc, fmt::format("Procedural \"{}\"", name), "not rendered yet");
+                              std::span<const std::string> args, const ribparse::Bound& bound) {
+  std::string n(name);
+  std::vector<std::string> a(args.begin(), args.end());
+  ribparse::Bound bd = bound;
+  if (motion_skip()) return;
+  if (record(loc, [=, this] { procedural(loc, n, a, bd); })) return;
+  if (st_->attrs->lod_hidden) return;
+  auto state = std::make_shared<ProceduralState>();
+  state->options = st_->options;
+  state->attrs = st_->attrs;
+  st_->attrs_shared = true;
+  state->ctm = st_->ctm;
+  state->world_to_camera = st_->world_to_camera;
+  state->coordsys = st_->coordsys;
+  state->lights = st_->lights;
+  state->rib_path = procedural_ ? procedural_->rib_path : rib_path_;
+  state->depth = procedural_ ? procedural_->depth + 1 : 0;
+  auto user = st_->options.user.find("user");
+  bool rib_allows = user != st_->options.user.end() &&
+                    (user->second.get_int("allowrunprogram", 0) != 0 ||
+                     user->second.get_float("allowrunprogram", 0) != 0);
+  state->allow_programs = allow_programs_ || rib_allows || (procedural_ && procedural_->allow_programs);
+  if (state->depth >= detail::kMaxProceduralDepth) {
+    error(loc, fmt::format("Procedural \"{}\": nested more than {} levels deep", n,
+                           detail::kMaxProceduralDepth));
+    return;
+  }
+  Box3 box(V3(bd[0], bd[2], bd[4]), V3(bd[1], bd[3], bd[5]));
+  std::string err;
+  PrimitivePtr p = detail::make_procedural(n, a, box, state, &err);
+  if (!p) {
+    error(loc, fmt::format("Procedural \"{}\": {}", n, err));
+    return;
+  }
+  p->object = uint32_t(st_->objects.size());
+  p->key.root = st_->seq++;
+  std::vector<PrimitivePtr> prims;
+  prims.push_back(std::move(p));
+  add_object(loc, "Procedural", std::move(prims));
 }
+void SceneBuilder::begin_procedural(std::shared_ptr<const ProceduralState> state) {
+  procedural_ = std::move(state);
+  const ProceduralState& s = *procedural_;
+  st_->options = s.options;
+  st_->attrs = std::make_shared<Attributes>(*s.attrs);
+  st_->attrs_shared = false;
+  st_->ctm = s.ctm;
+  st_->world_to_camera = s.world_to_camera;
+  st_->coordsys = s.coordsys;
+  st_->lights = s.lights;
+  st_->in_world = true;
+  rib_path_ = s.rib_path;
+}
+std::vector<PrimitivePtr> SceneBuilder::take_primitives() { return std::move(collected_); }
 void SceneBuilder::geometry(const ribparse::SourceLoc& loc, std::string_view type,
                             const ribparse::ParamList&) {
   warn_once(loc, fmt::format("Geometry \"{}\"", type), "no implementation-specific geometry");

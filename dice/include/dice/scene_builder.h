@@ -22,6 +22,8 @@
 
 namespace dice {
 
+struct ProceduralState;  // dice/src/procedural.h
+
 class SceneBuilder : public ribparse::RiTarget {
  public:
   // Called at each WorldEnd with the finished scene (the builder keeps nothing of it).
@@ -38,6 +40,15 @@ class SceneBuilder : public ribparse::RiTarget {
   // unknown: the AOV lookup for display modes naming output variables.
   int declared_components(std::string_view name) const;
   int errors() const { return errors_; }
+  // RunProgram / DynamicLoad procedurals are allowed (buffy render --allow-programs); the RIB
+  // can allow them too with Option "user" "allowrunprogram" [1].
+  void allow_programs(bool on) { allow_programs_ = on; }
+
+  // Procedural contents (procedural.cpp): starts this fresh builder inside a world block with
+  // `state`; WorldBegin/WorldEnd are then ignored and primitives are kept, not emitted.
+  void begin_procedural(std::shared_ptr<const ProceduralState> state);
+  // The primitives made since begin_procedural.
+  std::vector<PrimitivePtr> take_primitives();
 
   // ---- RiTarget ----
   void declare(const ribparse::SourceLoc& loc, std::string_view name, std::string_view declaration,
@@ -233,6 +244,9 @@ class SceneBuilder : public ribparse::RiTarget {
   float crop_[4] = {0, 1, 0, 1};
   int frames_ = 0;
   int errors_ = 0;
+  bool allow_programs_ = false;
+  std::shared_ptr<const ProceduralState> procedural_;  // non-null: building a procedural's contents
+  std::vector<PrimitivePtr> collected_;
   std::set<std::string> warned_;
   std::map<std::string, int, std::less<>> declared_;
 };
