@@ -8,6 +8,8 @@ add_executable(dice_scene_tests
   split_test.cpp
   scene_builder_test.cpp
   nupatch_test.cpp
+  subdiv_test.cpp
+  points_curves_test.cpp
 )
 target_include_directories(dice_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/dice/src)
 target_link_libraries(dice_scene_tests PRIVATE dice_scene buffy_warnings GTest::gtest_main)
