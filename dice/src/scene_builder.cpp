@@ -9,6 +9,10 @@
 #include <cmath>
 #include <map>
 
+#include "nupatch.h"
+#include "procedural.h"
+#include "prims.h"
+#include "subdiv.h"
 #include "surface.h"
 
 namespace dice {
@@ -173,6 +177,7 @@ void SceneBuilder::frame_end(const ribparse::SourceLoc&) {
 }
 
 void SceneBuilder::world_begin(const ribparse::SourceLoc&) {
+  if (procedural_) return;
   st_->world_to_camera = st_->ctm;
   st_->options.camera.world_to_camera = st_->ctm;
   st_->coordsys["camera"] = M44();
@@ -183,6 +188,7 @@ void SceneBuilder::world_begin(const ribparse::SourceLoc&) {
 }
 
 void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
+  if (procedural_) return;
   Scene scene;
   scene.options = st_->options;
   Options& o = scene.options;
@@ -410,6 +416,10 @@ void SceneBuilder::texture_coordinates(const ribparse::SourceLoc&, const std::ar
 }
 void SceneBuilder::light_source(const ribparse::SourceLoc& loc, std::string_view name,
                                 std::string_view handle, const ribparse::ParamList& params) {
+  if (procedural_) {
+    warn_once(loc, "LightSource inside a procedural", "lights must be declared in the scene");
+    return;
+  }
   if (motion_skip()) return;
   Light l;
   l.shader = make_shader(loc, name, params);
@@ -421,6 +431,10 @@ void SceneBuilder::light_source(const ribparse::SourceLoc& loc, std::string_view
 }
 void SceneBuilder::area_light_source(const ribparse::SourceLoc& loc, std::string_view name,
                                      std::string_view handle, const ribparse::ParamList& params) {
+  if (procedural_) {
+    warn_once(loc, "LightSource inside a procedural", "lights must be declared in the scene");
+    return;
+  }
   warn_once(loc, "AreaLightSource", "it behaves as LightSource (its geometry is rendered)");
   light_source(loc, name, handle, params);
   if (!st_->lights.empty()) st_->lights.back().area = true;
@@ -525,14 +539,6 @@ void SceneBuilder::basis(const ribparse::SourceLoc&, const ribparse::Basis& u, i
   a.bicubic_bezier_u = u.name == "bezier";
   a.bicubic_bezier_v = v.name == "bezier";
 }
-void SceneBuilder::trim_curve(const ribparse::SourceLoc& loc, std::span<const int>,
-                              std::span<const int>, std::span<const float>,
-                              std::span<const float>, std::span<const float>,
-                              std::span<const int>, std::span<const float>,
-                              std::span<const float>, std::span<const float>) {
-  warn_once(loc, "TrimCurve", "NuPatch arrives with the later primitives");
-}
-
 // ---------------------------------------------------------------- transformations
 
 void SceneBuilder::identity(const ribparse::SourceLoc&) {
@@ -621,6 +627,11 @@ void SceneBuilder::transform_end(const ribparse::SourceLoc& loc) {
 void SceneBuilder::add_object(const ribparse::SourceLoc& loc, std::string_view request,
                               std::vector<PrimitivePtr> prims) {
   if (prims.empty()) return;
+  if (procedural_) {
+    for (auto& p : prims) collected_.push_back(std::move(p));
+    st_->attrs_shared = true;
+    return;
+  }
   Object o;
   const Attributes& a = *st_->attrs;
   if (!a.identifier.empty()) {
@@ -810,25 +821,159 @@ void SceneBuilder::patch_mesh_impl(const ribparse::SourceLoc& loc, std::string_v
   add_object(loc, request, std::move(prims));
 }
 
+// ---- NuPatch and TrimCurve (nupatch.cpp, trim.cpp)
+void SceneBuilder::trim_curve(const ribparse::SourceLoc& loc, std::span<const int> ncurves,
+                              std::span<const int> order, std::span<const float> knot,
+                              std::span<const float> min, std::span<const float> max,
+                              std::span<const int> n, std::span<const float> u,
+                              std::span<const float> v, std::span<const float> w) {
+  auto loops = std::make_shared<TrimLoops>();
+  std::string err;
+  if (!detail::build_trim_loops(ncurves, order, knot, min, max, n, u, v, w, *loops, &err)) {
+    error(loc, fmt::format("TrimCurve: {}", err));
+    return;
+  }
+  attrs_mut().trim = loops->loops.empty() ? nullptr : std::move(loops);
+}
+void SceneBuilder::nu_patch(const ribparse::SourceLoc& loc, int nu, int uorder,
+                            std::span<const float> uknot, float umin, float umax, int nv,
+                            int vorder, std::span<const float> vknot, float vmin, float vmax,
+                            const ribparse::ParamList& params) {
+  std::vector<float> uk(uknot.begin(), uknot.end()), vk(vknot.begin(), vknot.end());
+  DICE_RECORD(nu_patch(loc, nu, uorder, uk, umin, umax, nv, vorder, vk, vmin, vmax, params))
+  if (st_->attrs->lod_hidden) return;
+  detail::NuPatchParams np;
+  np.nu = nu, np.uorder = uorder, np.nv = nv, np.vorder = vorder;
+  np.uknot = uk, np.vknot = vk;
+  np.umin = umin, np.umax = umax, np.vmin = vmin, np.vmax = vmax;
+  size_t count = size_t(std::max(0, nu)) * size_t(std::max(0, nv));
+  if (auto pw = params.find("Pw"); pw && pw->floats.size() == count * 4) {
+    np.Pw = pw->floats;
+  } else {
+    std::vector<V3> P = detail::read_positions(params, nu, nv);
+    if (P.size() != count) {
+      error(loc, "NuPatch: expected nu*nv points in \"P\", \"Pw\" or \"Pz\"");
+      return;
+    }
+    np.Pw.reserve(count * 4);
+    for (const V3& p : P) np.Pw.insert(np.Pw.end(), {p.x, p.y, p.z, 1.0f});
+  }
+  const Attributes& a = *st_->attrs;
+  if (a.trim) {
+    auto sense = a.user.find("trimcurve");
+    bool outside = sense != a.user.end() && sense->second.get_string("sense", "inside") == "outside";
+    if (outside != a.trim->keep_outside) {
+      auto t = std::make_shared<TrimLoops>(*a.trim);
+      t->keep_outside = outside;
+      np.trim = t;
+    } else {
+      np.trim = a.trim;
+    }
+  }
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  std::string err;
+  if (!detail::build_nupatch(np, info, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
+    error(loc, fmt::format("NuPatch: {}", err));
+    return;
+  }
+  add_object(loc, "NuPatch", std::move(prims));
+}
+
 // Primitives of the later issue: valid requests, reported once and skipped.
-void SceneBuilder::nu_patch(const ribparse::SourceLoc& loc, int, int, std::span<const float>,
-                            float, float, int, int, std::span<const float>, float, float,
-                            const ribparse::ParamList&) {
-  warn_once(loc, "NuPatch", "not rendered yet");
+void SceneBuilder::subdivision_mesh(const ribparse::SourceLoc& loc, std::string_view scheme,
+                                    std::span<const int> nvertices, std::span<const int> vertices,
+                                    std::span<const std::string> tags, std::span<const int> nargs,
+                                    std::span<const int> intargs, std::span<const float> floatargs,
+                                    const ribparse::ParamList& params) {
+  detail::SubdivInput in;
+  in.scheme = std::string(scheme);
+  in.nverts.assign(nvertices.begin(), nvertices.end());
+  in.verts.assign(vertices.begin(), vertices.end());
+  in.tags.assign(tags.begin(), tags.end());
+  in.nargs.assign(nargs.begin(), nargs.end());
+  in.intargs.assign(intargs.begin(), intargs.end());
+  in.floatargs.assign(floatargs.begin(), floatargs.end());
+  DICE_RECORD(subdivision_mesh(loc, in.scheme, in.nverts, in.verts, in.tags, in.nargs, in.intargs,
+                               in.floatargs, params))
+  if (st_->attrs->lod_hidden) return;
+  in.P = detail::read_positions(params);
+  if (in.P.empty()) {
+    error(loc, "SubdivisionMesh: no \"P\" given");
+    return;
+  }
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  std::string err, warn;
+  if (!detail::build_subdivision_mesh(in, info, uint32_t(st_->objects.size()), st_->seq, prims,
+                                      &err, &warn)) {
+    error(loc, fmt::format("SubdivisionMesh: {}", err));
+    return;
+  }
+  if (!warn.empty()) {
+    ribparse::Diagnostic d;
+    d.loc = loc;
+    d.severity = ribparse::Severity::Warning;
+    d.code = ribparse::ErrorCode::Consistency;
+    d.message = fmt::format("SubdivisionMesh: {}", warn);
+    sink_.report(d);
+  }
+  add_object(loc, "SubdivisionMesh", std::move(prims));
 }
-void SceneBuilder::subdivision_mesh(const ribparse::SourceLoc& loc, std::string_view,
-                                    std::span<const int>, std::span<const int>,
-                                    std::span<const std::string>, std::span<const int>,
-                                    std::span<const int>, std::span<const float>,
-                                    const ribparse::ParamList&) {
-  warn_once(loc, "SubdivisionMesh", "not rendered yet");
+void SceneBuilder::points(const ribparse::SourceLoc& loc, int npoints,
+                          const ribparse::ParamList& params) {
+  DICE_RECORD(points(loc, npoints, params))
+  if (st_->attrs->lod_hidden) return;
+  std::vector<V3> P = detail::read_positions(params);
+  if (P.empty() || (npoints > 0 && P.size() != size_t(npoints))) {
+    error(loc, "Points: \"P\" must hold npoints points");
+    return;
+  }
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  std::string err;
+  bool persp = st_->options.camera.projection == ProjectionKind::Perspective;
+  if (!detail::build_points(P, info, persp, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
+    error(loc, fmt::format("Points: {}", err));
+    return;
+  }
+  add_object(loc, "Points", std::move(prims));
 }
-void SceneBuilder::points(const ribparse::SourceLoc& loc, int, const ribparse::ParamList&) {
-  warn_once(loc, "Points", "not rendered yet");
-}
-void SceneBuilder::curves(const ribparse::SourceLoc& loc, std::string_view, std::span<const int>,
-                          std::string_view, const ribparse::ParamList&) {
-  warn_once(loc, "Curves", "not rendered yet");
+void SceneBuilder::curves(const ribparse::SourceLoc& loc, std::string_view type,
+                          std::span<const int> nvertices, std::string_view wrap,
+                          const ribparse::ParamList& params) {
+  std::string t(type), w(wrap);
+  std::vector<int> nv(nvertices.begin(), nvertices.end());
+  DICE_RECORD(curves(loc, t, nv, w, params))
+  if (st_->attrs->lod_hidden) return;
+  if (t != "linear" && t != "cubic") {
+    error(loc, fmt::format("Curves: unknown type \"{}\" (linear or cubic)", t));
+    return;
+  }
+  if (w != "periodic" && w != "nonperiodic") {
+    error(loc, fmt::format("Curves: unknown wrap \"{}\" (periodic or nonperiodic)", w));
+    return;
+  }
+  detail::CurvesInput in;
+  in.cubic = t == "cubic";
+  in.periodic = w == "periodic";
+  in.nvertices = nv;
+  in.P = detail::read_positions(params);
+  in.vbasis = st_->attrs->vbasis;
+  in.vstep = st_->attrs->vstep;
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  std::vector<PrimitivePtr> prims;
+  std::string err;
+  bool persp = st_->options.camera.projection == ProjectionKind::Perspective;
+  if (!detail::build_curves(in, info, persp, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
+    error(loc, fmt::format("Curves: {}", err));
+    return;
+  }
+  add_object(loc, "Curves", std::move(prims));
 }
 void SceneBuilder::blobby(const ribparse::SourceLoc& loc, int, std::span<const int>,
                           std::span<const float>, std::span<const std::string>,
@@ -836,9 +981,60 @@ void SceneBuilder::blobby(const ribparse::SourceLoc& loc, int, std::span<const i
   warn_once(loc, "Blobby", "not rendered yet");
 }
 void SceneBuilder::procedural(const ribparse::SourceLoc& loc, std::string_view name,
-                              std::span<const std::string>, const ribparse::Bound&) {
-  warn_once(loc, fmt::format("Procedural \"{}\"", name), "not rendered yet");
+                              std::span<const std::string> args, const ribparse::Bound& bound) {
+  std::string n(name);
+  std::vector<std::string> a(args.begin(), args.end());
+  ribparse::Bound bd = bound;
+  if (motion_skip()) return;
+  if (record(loc, [=, this] { procedural(loc, n, a, bd); })) return;
+  if (st_->attrs->lod_hidden) return;
+  auto state = std::make_shared<ProceduralState>();
+  state->options = st_->options;
+  state->attrs = st_->attrs;
+  st_->attrs_shared = true;
+  state->ctm = st_->ctm;
+  state->world_to_camera = st_->world_to_camera;
+  state->coordsys = st_->coordsys;
+  state->lights = st_->lights;
+  state->rib_path = procedural_ ? procedural_->rib_path : rib_path_;
+  state->depth = procedural_ ? procedural_->depth + 1 : 0;
+  auto user = st_->options.user.find("user");
+  bool rib_allows = user != st_->options.user.end() &&
+                    (user->second.get_int("allowrunprogram", 0) != 0 ||
+                     user->second.get_float("allowrunprogram", 0) != 0);
+  state->allow_programs = allow_programs_ || rib_allows || (procedural_ && procedural_->allow_programs);
+  if (state->depth >= detail::kMaxProceduralDepth) {
+    error(loc, fmt::format("Procedural \"{}\": nested more than {} levels deep", n,
+                           detail::kMaxProceduralDepth));
+    return;
+  }
+  Box3 box(V3(bd[0], bd[2], bd[4]), V3(bd[1], bd[3], bd[5]));
+  std::string err;
+  PrimitivePtr p = detail::make_procedural(n, a, box, state, &err);
+  if (!p) {
+    error(loc, fmt::format("Procedural \"{}\": {}", n, err));
+    return;
+  }
+  p->object = uint32_t(st_->objects.size());
+  p->key.root = st_->seq++;
+  std::vector<PrimitivePtr> prims;
+  prims.push_back(std::move(p));
+  add_object(loc, "Procedural", std::move(prims));
 }
+void SceneBuilder::begin_procedural(std::shared_ptr<const ProceduralState> state) {
+  procedural_ = std::move(state);
+  const ProceduralState& s = *procedural_;
+  st_->options = s.options;
+  st_->attrs = std::make_shared<Attributes>(*s.attrs);
+  st_->attrs_shared = false;
+  st_->ctm = s.ctm;
+  st_->world_to_camera = s.world_to_camera;
+  st_->coordsys = s.coordsys;
+  st_->lights = s.lights;
+  st_->in_world = true;
+  rib_path_ = s.rib_path;
+}
+std::vector<PrimitivePtr> SceneBuilder::take_primitives() { return std::move(collected_); }
 void SceneBuilder::geometry(const ribparse::SourceLoc& loc, std::string_view type,
                             const ribparse::ParamList&) {
   warn_once(loc, fmt::format("Geometry \"{}\"", type), "no implementation-specific geometry");
