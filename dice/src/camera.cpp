@@ -41,6 +41,20 @@ void Camera::resolve(const CameraOptions& o) {
   raster_sx_ = float(opt_.xres) / (screen_[1] - screen_[0]);
   raster_sy_ = float(opt_.yres) / (screen_[3] - screen_[2]);
 
+  // Thin lens: valid only for a finite fstop, positive focal length, and a focal distance
+  // beyond the focal length (else the lens cannot focus there); perspective only.
+  dof_ = false;
+  coc_sx_ = coc_sy_ = 0;
+  const float N = opt_.fstop, f = opt_.focal_length, D = opt_.focal_distance;
+  if (perspective() && std::isfinite(N) && N > 0 && f > 0 && std::isfinite(f) && D > f &&
+      std::isfinite(D)) {
+    const float radius = 0.5f * (f / N) * (D / (D - f));
+    coc_sx_ = radius * persp_scale_ * raster_sx_;
+    coc_sy_ = radius * persp_scale_ * raster_sy_;
+    dof_ = coc_sx_ > 0 && std::isfinite(coc_sx_) && std::isfinite(coc_sy_);
+    if (!dof_) coc_sx_ = coc_sy_ = 0;
+  }
+
   camera_to_world_ = opt_.world_to_camera.inverse();
   camera_to_screen_ = M44();
   if (perspective()) {
@@ -82,6 +96,31 @@ Box2 Camera::raster_bound(const Box3& b) const {
     out.extendBy(V2(r.x, r.y));
   }
   return out;
+}
+
+RasterClipPlane Camera::raster_clip_plane(const ClipPlane& p) const {
+  // Camera x = (rx/sx + l) m, y = (t - ry/sy) m with m = z/s (perspective) or 1; substituted
+  // into dot(P - point, n): m (nx/sx rx - ny/sy ry + nx l + ny t) + nz z - dot(point, n).
+  RasterClipPlane r;
+  const V3& n = p.normal;
+  const float m = perspective() ? 1.0f / persp_scale_ : 1.0f;
+  r.a = n.x / raster_sx_ * m;
+  r.b = -n.y / raster_sy_ * m;
+  r.c = (n.x * screen_[0] + n.y * screen_[3]) * m;
+  r.e = n.z;
+  r.d = -(p.point ^ n);
+  r.perspective = perspective();
+  return r;
+}
+
+void Camera::fill_hider_options(HiderOptions& h) const {
+  h.shutter_open = opt_.shutter_open;
+  h.shutter_close = std::max(opt_.shutter_open, opt_.shutter_close);
+  h.dof_kx = coc_sx_;
+  h.dof_ky = -coc_sy_;  // raster y grows downwards
+  h.dof_inv_focus = dof_ ? 1.0f / opt_.focal_distance : 0.0f;
+  h.clip_planes.clear();
+  for (const ClipPlane& p : opt_.clip_planes) h.clip_planes.push_back(raster_clip_plane(p));
 }
 
 float Camera::pixels_per_unit(float z) const {

@@ -14,6 +14,8 @@ void Grid::allocate(int nu_, int nv_) {
   Cs.resize(n), Os.resize(n);
   Ci.resize(0), Oi.resize(0), raster.resize(0);
   vars.clear();
+  motion_times.clear();
+  motion_P.clear();
   has_N = false;
   std::fill(edge_segments, edge_segments + 4, 0);
 }

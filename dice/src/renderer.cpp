@@ -33,7 +33,11 @@ struct ShadedGrid {
   int nu = 0, nv = 0;
   uint32_t object_id = 0;
   bool matte = false, flat = false;
+  int csg_node = -1;
   std::vector<float> x, y, z, ci[3], oi[3];
+  // Motion: raster x, y and depth at every motion time, time-major (empty: static).
+  std::vector<float> times, tx, ty, tz;
+  std::vector<std::uint8_t> hidden;  // Sides 1: micropolygons facing away (empty: none)
   std::vector<std::string> aov_names;
   std::vector<int> aov_components;
   std::vector<std::vector<float>> aov_data;  // components × npoints each
@@ -59,6 +63,13 @@ struct ShadedGrid {
     m.object_id = object_id;
     m.matte = matte;
     m.flat = flat;
+    m.csg_node = csg_node;
+    if (times.size() >= 2) {
+      m.ntimes = int(times.size());
+      m.times = times.data();
+      m.tx = tx.data(), m.ty = ty.data(), m.tz = tz.data();
+    }
+    if (!hidden.empty()) m.hidden = hidden.data();
     buf.insert(m);
   }
 };
@@ -133,6 +144,13 @@ struct Renderer::Impl {
       }
     } else {
       Box2 r = cam.raster_bound(b);
+      if (cam.depth_of_field()) {
+        // The lens spreads each point over its circle of confusion (largest at a z extreme).
+        const float c = std::min(std::max(cam.coc_radius(std::max(b.min.z, cam.near_clip())),
+                                          cam.coc_radius(b.max.z)), 1e7f);
+        const float cy = cam.coc_scale_x() > 0 ? c * cam.coc_scale_y() / cam.coc_scale_x() : c;
+        r.min -= V2(c, cy), r.max += V2(c, cy);
+      }
       r.min -= V2(float(margin_x), float(margin_y));
       r.max += V2(float(margin_x), float(margin_y));
       if (r.max.x < float(crop.x0) || r.min.x > float(crop.x1) || r.max.y < float(crop.y0) ||
@@ -187,6 +205,54 @@ struct Renderer::Impl {
     return w;
   }
 
+  // time, dtime (the shutter interval) and dPdtime (P's change over the motion samples per unit
+  // time) for a moving grid; static grids keep 0.
+  void fill_motion_globals(const Grid& g, slander::ShadingGrid& sg) const {
+    using slander::Global;
+    const HiderOptions& h = scene.options.hider;
+    sg.fill(Global::time, h.shutter_open);
+    sg.fill(Global::dtime, h.shutter_close - h.shutter_open);
+    const float span = g.motion_times.back() - g.motion_times.front();
+    if (!(span > 0)) return;
+    const Vec3Array& last = g.motion_P.back();
+    for (int c = 0; c < 3; ++c) {
+      const std::vector<float>& a = c == 0 ? g.P.x : c == 1 ? g.P.y : g.P.z;
+      const std::vector<float>& b = c == 0 ? last.x : c == 1 ? last.y : last.z;
+      float* out = sg.comp(Global::dPdtime, c);
+      for (size_t i = 0; i < g.size(); ++i) out[i] = (b[i] - a[i]) / span;
+    }
+  }
+
+  // Sides 1, per micropolygon: its geometric normal (the cross product of its diagonals, turned
+  // to agree with the shading normals at its corners) must face the eye at its centre. Fills
+  // `hidden` (one flag per micropolygon, left empty when every one is visible); false when
+  // every micropolygon faces away (the grid is culled).
+  bool sides_cull(const Grid& g, const slander::ShadingGrid& sg, std::vector<std::uint8_t>& hidden) const {
+    using slander::Global;
+    const float *nx = sg.comp(Global::N, 0), *ny = sg.comp(Global::N, 1), *nz = sg.comp(Global::N, 2);
+    const int nu = g.nu, nv = g.nv;
+    if (nu < 2 || nv < 2) return false;
+    const bool persp = scene.camera.perspective();
+    hidden.assign(size_t(nu - 1) * size_t(nv - 1), 0);
+    size_t visible = 0;
+    for (int v = 0; v + 1 < nv; ++v)
+      for (int u = 0; u + 1 < nu; ++u) {
+        const size_t i00 = g.index(u, v), i10 = i00 + 1, i01 = i00 + size_t(nu), i11 = i01 + 1;
+        const V3 p00 = g.P.get(i00), p10 = g.P.get(i10), p01 = g.P.get(i01), p11 = g.P.get(i11);
+        V3 n = (p11 - p00) % (p01 - p10);
+        V3 ns(0, 0, 0);
+        for (size_t i : {i00, i10, i01, i11}) ns += V3(nx[i], ny[i], nz[i]);
+        if ((n ^ ns) < 0) n = -n;
+        if (n.length2() == 0) n = ns;  // degenerate (a pole): the shading normals decide
+        const V3 eye = persp ? (p00 + p10 + p01 + p11) * 0.25f : V3(0, 0, 1);
+        const bool front = (n ^ eye) <= 0;
+        hidden[size_t(v) * size_t(nu - 1) + size_t(u)] = front ? 0 : 1;
+        visible += front;
+      }
+    if (visible == hidden.size()) hidden.clear();
+    return visible > 0;
+  }
+
   // Shades the diced grid; null when culled (Sides 1 and facing away after displacement).
   std::shared_ptr<ShadedGrid> shade(Worker& w, const Primitive& p, Grid& g) {
     const Object& obj = scene.objects[p.object];
@@ -197,6 +263,10 @@ struct Renderer::Impl {
     detail::fill_shading_grid(g, obj, scene.camera.perspective(), id, p.key, sg);
     size_t n = g.size();
     using slander::Global;
+    const bool moving = g.motion_times.size() >= 2 && g.motion_P.size() + 1 == g.motion_times.size();
+    if (moving) fill_motion_globals(g, sg);
+    Vec3Array undisplaced;
+    if (moving && set.group.displacement) undisplaced = g.P;
     if (set.group.displacement) {
       w.engine->run_displacement(sg, set.group);
       // The displaced P, re-snapped at the grid's edges so neighbours still meet.
@@ -214,17 +284,19 @@ struct Renderer::Impl {
         std::memcpy(sg.comp(Global::I, 1), g.P.y.data(), n * sizeof(float));
       }
       std::memcpy(sg.comp(Global::I, 2), g.P.z.data(), n * sizeof(float));
+      // The displacement (computed once, at shutter open) moves every motion sample alike.
+      if (moving)
+        for (Vec3Array& pk : g.motion_P)
+          for (size_t i = 0; i < n; ++i) {
+            pk.x[i] += g.P.x[i] - undisplaced.x[i];
+            pk.y[i] += g.P.y[i] - undisplaced.y[i];
+            pk.z[i] += g.P.z[i] - undisplaced.z[i];
+          }
     }
-    if (a.sides == 1) {
-      bool any_front = false;
-      const float *nx = sg.comp(Global::N, 0), *ny = sg.comp(Global::N, 1), *nz = sg.comp(Global::N, 2);
-      const float *ix = sg.comp(Global::I, 0), *iy = sg.comp(Global::I, 1), *iz = sg.comp(Global::I, 2);
-      for (size_t i = 0; i < n && !any_front; ++i)
-        any_front = nx[i] * ix[i] + ny[i] * iy[i] + nz[i] * iz[i] <= 0;
-      if (!any_front) {
-        culled.fetch_add(1);
-        return nullptr;
-      }
+    std::vector<std::uint8_t> hidden;
+    if (a.sides == 1 && !sides_cull(g, sg, hidden)) {
+      culled.fetch_add(1);
+      return nullptr;
     }
     if (set.group.surface) w.engine->run_surface(sg, set.group);
     else detail::default_surface(sg);
@@ -236,11 +308,28 @@ struct Renderer::Impl {
     out->object_id = id;
     out->matte = a.matte;
     out->flat = !a.smooth_shading;
+    out->csg_node = obj.csg_node;
+    out->hidden = std::move(hidden);
     out->x.resize(n), out->y.resize(n), out->z.resize(n);
     const Camera& cam = scene.camera;
     for (size_t i = 0; i < n; ++i) {
       V3 r = cam.to_raster(V3(g.P.x[i], g.P.y[i], g.P.z[i]));
       out->x[i] = r.x, out->y[i] = r.y, out->z[i] = g.P.z[i];
+    }
+    if (moving && scene.options.hider.motion_blur()) {
+      const size_t nt = g.motion_times.size();
+      out->times = g.motion_times;
+      out->tx.resize(nt * n), out->ty.resize(nt * n), out->tz.resize(nt * n);
+      std::copy(out->x.begin(), out->x.end(), out->tx.begin());
+      std::copy(out->y.begin(), out->y.end(), out->ty.begin());
+      std::copy(out->z.begin(), out->z.end(), out->tz.begin());
+      for (size_t k = 1; k < nt; ++k) {
+        const Vec3Array& pk = g.motion_P[k - 1];
+        for (size_t i = 0; i < n; ++i) {
+          V3 r = cam.to_raster(V3(pk.x[i], pk.y[i], pk.z[i]));
+          out->tx[k * n + i] = r.x, out->ty[k * n + i] = r.y, out->tz[k * n + i] = pk.z[i];
+        }
+      }
     }
     for (int c = 0; c < 3; ++c) {
       out->ci[c].assign(sg.comp(Global::Ci, c), sg.comp(Global::Ci, c) + n);
@@ -266,7 +355,7 @@ struct Renderer::Impl {
       out->aov_components.push_back(spec.components);
       out->aov_data.push_back(std::move(data));
     }
-    size_t bytes = sizeof(ShadedGrid) + n * sizeof(float) * 9;
+    size_t bytes = sizeof(ShadedGrid) + n * sizeof(float) * (9 + out->tx.size() / std::max<size_t>(n, 1) * 3) + out->hidden.size();
     for (auto& d : out->aov_data) bytes += d.size() * sizeof(float);
     out->bytes = bytes;
     out->live = &live_bytes;
@@ -331,17 +420,23 @@ struct Renderer::Impl {
       if (!sg) continue;
       sg->insert_into(*w.samples);
       // Forward to every later bucket the grid's raster bound (with the filter margin) touches.
+      // (Over every motion time, grown by the circle of confusion of each point's depth.)
       float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
-      bool behind = false;
-      for (size_t i = 0; i < sg->x.size(); ++i) {
-        if (!(sg->z[i] > 0) || !std::isfinite(sg->x[i]) || !std::isfinite(sg->y[i])) {
-          behind = true;
-          continue;
+      const bool timed = !sg->tx.empty();
+      const std::vector<float>& X = timed ? sg->tx : sg->x;
+      const std::vector<float>& Y = timed ? sg->ty : sg->y;
+      const std::vector<float>& Z = timed ? sg->tz : sg->z;
+      const HiderOptions& ho = scene.options.hider;
+      for (size_t i = 0; i < X.size(); ++i) {
+        if (!(Z[i] > 0) || !std::isfinite(X[i]) || !std::isfinite(Y[i])) continue;
+        float gx = 0, gy = 0;
+        if (ho.depth_of_field()) {
+          const float d = std::fabs(ho.dof_inv_focus - 1.0f / Z[i]);
+          gx = std::min(std::fabs(ho.dof_kx) * d, 1e7f), gy = std::min(std::fabs(ho.dof_ky) * d, 1e7f);
         }
-        x0 = std::min(x0, sg->x[i]), x1 = std::max(x1, sg->x[i]);
-        y0 = std::min(y0, sg->y[i]), y1 = std::max(y1, sg->y[i]);
+        x0 = std::min(x0, X[i] - gx), x1 = std::max(x1, X[i] + gx);
+        y0 = std::min(y0, Y[i] - gy), y1 = std::max(y1, Y[i] + gy);
       }
-      (void)behind;
       if (x0 > x1) continue;
       auto bucket_of = [&](float v, int origin, int size, int count) {
         return std::clamp(int(std::floor((v - float(origin)) / float(size))), 0, count - 1);

@@ -50,10 +50,15 @@ struct SceneBuilder::State {
   std::shared_ptr<Attributes> attrs = std::make_shared<Attributes>();
   bool attrs_shared = false;
   M44 ctm;
+  // Transform motion: the CTM at each time of ctm_times (empty: static, ctm alone).
+  std::vector<M44> ctm_motion;
+  std::vector<float> ctm_times;
   struct Saved {
     bool attribute;  // AttributeBegin (else TransformBegin)
     std::shared_ptr<Attributes> attrs;
     M44 ctm;
+    std::vector<M44> ctm_motion;
+    std::vector<float> ctm_times;
   };
   std::vector<Saved> stack;
   bool in_world = false;
@@ -70,6 +75,20 @@ struct SceneBuilder::State {
   int instancing = 0;
   bool in_motion = false;
   int motion_count = 0;
+  // The open MotionBegin block: its times, the CTM it started from, the transforms it holds
+  // (matrix, replaces the CTM) and the primitives each of its requests built.
+  std::vector<float> motion_times;
+  M44 motion_base;
+  std::vector<M44> motion_base_motion;
+  std::vector<std::pair<M44, bool>> motion_ops;
+  std::vector<std::vector<PrimitivePtr>> motion_prims;
+  std::string motion_request;
+  ribparse::SourceLoc motion_loc;
+  // Solids: the open SolidBegin blocks (node indices) and the frame's tree.
+  std::vector<int> solids;
+  std::shared_ptr<CsgTree> csg;
+  std::vector<M44> camera_motion;  // world → camera per time (a moving camera)
+  std::vector<float> camera_times;
   uint64_t seq = 0;
   std::map<std::string, int> name_counts;
 };
@@ -178,6 +197,11 @@ void SceneBuilder::world_begin(const ribparse::SourceLoc&) {
   st_->coordsys["camera"] = M44();
   st_->coordsys["world"] = st_->ctm;
   st_->ctm = M44();
+  // A moving camera: world → camera at each time (objects combine it with their own motion).
+  st_->camera_motion = std::move(st_->ctm_motion);
+  st_->camera_times = std::move(st_->ctm_times);
+  st_->ctm_motion.clear();
+  st_->ctm_times.clear();
   st_->in_world = true;
   st_->objects.clear();
 }
@@ -195,6 +219,8 @@ void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
                               o.camera.crop[2], o.camera.crop[3]);
   h.near_clip = o.camera.near_clip;
   h.far_clip = o.camera.far_clip;
+  scene.camera.fill_hider_options(h);
+  if (st_->csg && !st_->csg->empty()) scene.csg = h.csg = st_->csg;
   scene.lights = st_->lights;
   scene.objects = std::move(st_->objects);
   scene.coordinate_systems = st_->coordsys;
@@ -203,6 +229,12 @@ void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
   st_->objects.clear();
   st_->in_world = false;
   st_->ctm = st_->world_to_camera;
+  st_->ctm_motion = std::move(st_->camera_motion);
+  st_->ctm_times = std::move(st_->camera_times);
+  st_->camera_motion.clear();
+  st_->camera_times.clear();
+  st_->csg.reset();
+  st_->solids.clear();
   // Lights and objects defined in the world block end with it.
   st_->lights.erase(std::remove_if(st_->lights.begin(), st_->lights.end(),
                                    [](const Light&) { return false; }),
@@ -246,6 +278,8 @@ void SceneBuilder::projection(const ribparse::SourceLoc& loc, std::string_view n
     c.projection = ProjectionKind::Orthographic;
   }
   st_->ctm = M44();  // transforms after Projection define world → camera
+  st_->ctm_motion.clear();
+  st_->ctm_times.clear();
 }
 void SceneBuilder::clipping(const ribparse::SourceLoc&, float hither, float yon) {
   auto& c = st_->options.camera;
@@ -260,11 +294,22 @@ void SceneBuilder::clipping_plane(const ribparse::SourceLoc&, float x, float y, 
   m.inverse().transposed().multDirMatrix(V3(nx, ny, nz), n);
   st_->options.camera.clip_planes.push_back({p, n.normalized()});
 }
-void SceneBuilder::depth_of_field(const ribparse::SourceLoc& loc, float fstop, float, float) {
-  if (fstop < 1e30f) warn_once(loc, "DepthOfField", "a pinhole camera is used");
+void SceneBuilder::depth_of_field(const ribparse::SourceLoc& loc, float fstop, float focal_length,
+                                  float focal_distance) {
+  auto& c = st_->options.camera;
+  c.fstop = fstop, c.focal_length = focal_length, c.focal_distance = focal_distance;
+  if (!(fstop < 1e30f)) return;  // RI_INFINITY: a pinhole
+  if (!(fstop > 0) || !(focal_length > 0) || !(focal_distance > focal_length))
+    error(loc, "DepthOfField: fstop and focallength must be positive and focaldistance beyond "
+               "the focal length; a pinhole camera is used");
 }
 void SceneBuilder::shutter(const ribparse::SourceLoc& loc, float open, float close) {
-  if (close != open) warn_once(loc, "Shutter (motion blur)", "the shutter-open geometry is used");
+  if (!std::isfinite(open) || !std::isfinite(close) || close < open) {
+    error(loc, "Shutter: open and close must be finite, close >= open");
+    return;
+  }
+  st_->options.camera.shutter_open = open;
+  st_->options.camera.shutter_close = close;
 }
 
 // ---------------------------------------------------------------- display options
@@ -381,7 +426,7 @@ void SceneBuilder::option(const ribparse::SourceLoc& loc, std::string_view name,
 // ---------------------------------------------------------------- attributes
 
 void SceneBuilder::attribute_begin(const ribparse::SourceLoc&) {
-  st_->stack.push_back({true, st_->attrs, st_->ctm});
+  st_->stack.push_back({true, st_->attrs, st_->ctm, st_->ctm_motion, st_->ctm_times});
   st_->attrs_shared = true;
 }
 void SceneBuilder::attribute_end(const ribparse::SourceLoc& loc) {
@@ -392,6 +437,8 @@ void SceneBuilder::attribute_end(const ribparse::SourceLoc& loc) {
   }
   st_->attrs = st_->stack.back().attrs;
   st_->ctm = st_->stack.back().ctm;
+  st_->ctm_motion = std::move(st_->stack.back().ctm_motion);
+  st_->ctm_times = std::move(st_->stack.back().ctm_times);
   st_->attrs_shared = true;
   st_->stack.pop_back();
 }
@@ -535,63 +582,71 @@ void SceneBuilder::trim_curve(const ribparse::SourceLoc& loc, std::span<const in
 
 // ---------------------------------------------------------------- transformations
 
-void SceneBuilder::identity(const ribparse::SourceLoc&) {
-  if (motion_skip()) return;
-  st_->ctm = M44();
+void SceneBuilder::apply_transform(const M44& m, bool replace) {
+  State& st = *st_;
+  if (st.in_motion) {
+    // One sample of a moving transform: the CTM follows the first sample until MotionEnd.
+    st.motion_ops.emplace_back(m, replace);
+    const auto& [m0, r0] = st.motion_ops.front();
+    st.ctm = r0 ? m0 : m0 * st.motion_base;
+    return;
+  }
+  st.ctm = replace ? m : m * st.ctm;
+  if (replace) {
+    st.ctm_motion.clear();
+    st.ctm_times.clear();
+  }
+  for (M44& c : st.ctm_motion) c = m * c;
 }
+void SceneBuilder::identity(const ribparse::SourceLoc&) { apply_transform(M44(), true); }
 void SceneBuilder::transform(const ribparse::SourceLoc&, const ribparse::Matrix& m) {
-  if (motion_skip()) return;
-  st_->ctm = to_m44(m);
+  apply_transform(to_m44(m), true);
 }
 void SceneBuilder::concat_transform(const ribparse::SourceLoc&, const ribparse::Matrix& m) {
-  if (motion_skip()) return;
-  st_->ctm = to_m44(m) * st_->ctm;
+  apply_transform(to_m44(m), false);
 }
 void SceneBuilder::perspective(const ribparse::SourceLoc&, float fov) {
-  if (motion_skip()) return;
   float t = std::tan(std::clamp(fov, 1e-3f, 179.9f) * 0.5f * kDegToRad);
   M44 p(1 / t, 0, 0, 0, 0, 1 / t, 0, 0, 0, 0, 1, 1, 0, 0, 0, 0);
-  st_->ctm = p * st_->ctm;
+  apply_transform(p, false);
 }
 void SceneBuilder::translate(const ribparse::SourceLoc&, float dx, float dy, float dz) {
-  if (motion_skip()) return;
   M44 m;
   m.setTranslation(V3(dx, dy, dz));
-  st_->ctm = m * st_->ctm;
+  apply_transform(m, false);
 }
 void SceneBuilder::rotate(const ribparse::SourceLoc&, float angle, float dx, float dy, float dz) {
-  if (motion_skip()) return;
   V3 axis(dx, dy, dz);
-  if (axis.length() == 0) return;
   M44 m;
-  m.setAxisAngle(axis.normalized(), angle * kDegToRad);
-  st_->ctm = m * st_->ctm;
+  if (axis.length() > 0) m.setAxisAngle(axis.normalized(), angle * kDegToRad);
+  apply_transform(m, false);
 }
 void SceneBuilder::scale(const ribparse::SourceLoc&, float sx, float sy, float sz) {
-  if (motion_skip()) return;
   M44 m;
   m.setScale(V3(sx, sy, sz));
-  st_->ctm = m * st_->ctm;
+  apply_transform(m, false);
 }
 void SceneBuilder::skew(const ribparse::SourceLoc&, float angle, float dx1, float dy1, float dz1,
                         float dx2, float dy2, float dz2) {
-  if (motion_skip()) return;
   // Points shift parallel to v2 by an amount proportional to their component along a (the unit
   // vector perpendicular to v2 in the plane of v1 and v2), so that v1 turns by `angle` towards v2.
-  V3 v1(dx1, dy1, dz1), v2(dx2, dy2, dz2);
-  if (v1.length() == 0 || v2.length() == 0) return;
-  V3 b = v2.normalized();
-  V3 a1 = v1 - b * (v1 ^ b);
-  if (a1.length() == 0) return;
-  V3 a = a1.normalized();
-  float p = v1 ^ a, q = v1 ^ b;
-  float alpha = std::atan2(q, p), target = alpha + angle * kDegToRad;
-  if (!(target > -0.5f * float(M_PI) + 1e-4f && target < 0.5f * float(M_PI) - 1e-4f)) return;
-  float d = std::tan(target) - q / p;
   M44 m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[r][c] += d * a[r] * b[c];
-  st_->ctm = m * st_->ctm;
+  auto make = [&] {
+    V3 v1(dx1, dy1, dz1), v2(dx2, dy2, dz2);
+    if (v1.length() == 0 || v2.length() == 0) return;
+    V3 b = v2.normalized();
+    V3 a1 = v1 - b * (v1 ^ b);
+    if (a1.length() == 0) return;
+    V3 a = a1.normalized();
+    float p = v1 ^ a, q = v1 ^ b;
+    float alpha = std::atan2(q, p), target = alpha + angle * kDegToRad;
+    if (!(target > -0.5f * float(M_PI) + 1e-4f && target < 0.5f * float(M_PI) - 1e-4f)) return;
+    float d = std::tan(target) - q / p;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) m[r][c] += d * a[r] * b[c];
+  };
+  make();  // a degenerate skew is the identity (still one sample of a motion block)
+  apply_transform(m, false);
 }
 void SceneBuilder::coordinate_system(const ribparse::SourceLoc&, std::string_view space) {
   st_->coordsys[std::string(space)] = to_camera();
@@ -602,10 +657,10 @@ void SceneBuilder::coord_sys_transform(const ribparse::SourceLoc& loc, std::stri
     error(loc, fmt::format("CoordSysTransform: unknown coordinate system \"{}\"", space));
     return;
   }
-  st_->ctm = st_->in_world ? it->second * st_->world_to_camera.inverse() : it->second;
+  apply_transform(st_->in_world ? it->second * st_->world_to_camera.inverse() : it->second, true);
 }
 void SceneBuilder::transform_begin(const ribparse::SourceLoc&) {
-  st_->stack.push_back({false, nullptr, st_->ctm});
+  st_->stack.push_back({false, nullptr, st_->ctm, st_->ctm_motion, st_->ctm_times});
 }
 void SceneBuilder::transform_end(const ribparse::SourceLoc& loc) {
   if (st_->stack.empty() || st_->stack.back().attribute) {
@@ -613,15 +668,50 @@ void SceneBuilder::transform_end(const ribparse::SourceLoc& loc) {
     return;
   }
   st_->ctm = st_->stack.back().ctm;
+  st_->ctm_motion = std::move(st_->stack.back().ctm_motion);
+  st_->ctm_times = std::move(st_->stack.back().ctm_times);
   st_->stack.pop_back();
 }
 
 // ---------------------------------------------------------------- objects
 
+void SceneBuilder::attach_motion(detail::PrimitiveInfo& info) const {
+  const State& st = *st_;
+  const bool object_moves = !st.ctm_motion.empty();
+  const bool camera_moves = st.in_world && !st.camera_motion.empty();
+  if (!object_moves && !camera_moves) return;
+  const std::vector<float>& times = object_moves ? st.ctm_times : st.camera_times;
+  // A moving camera combines with a moving object only when their times agree.
+  const bool camera = camera_moves && (!object_moves || st.camera_times == st.ctm_times);
+  info.motion_times = times;
+  info.motion_to_camera.resize(times.size());
+  for (size_t k = 0; k < times.size(); ++k) {
+    const M44& obj = object_moves ? st.ctm_motion[k] : st.ctm;
+    const M44& cam = camera ? st.camera_motion[k] : st.world_to_camera;
+    info.motion_to_camera[k] = st.in_world ? obj * cam : obj;
+  }
+}
+
 void SceneBuilder::add_object(const ribparse::SourceLoc& loc, std::string_view request,
                               std::vector<PrimitivePtr> prims) {
+  if (st_->in_motion) {
+    // One sample of a deforming primitive: kept until MotionEnd merges the samples.
+    if (st_->motion_prims.empty()) {
+      st_->motion_request = std::string(request);
+      st_->motion_loc = loc;
+    }
+    st_->motion_prims.push_back(std::move(prims));
+    return;
+  }
   if (prims.empty()) return;
   Object o;
+  if (!st_->solids.empty()) {
+    // Geometry directly inside a union/intersection/difference is its own primitive solid.
+    int node = st_->solids.back();
+    if (st_->csg->nodes()[size_t(node)].op != CsgOp::Primitive)
+      node = st_->csg->add(CsgOp::Primitive, node);
+    o.csg_node = node;
+  }
   const Attributes& a = *st_->attrs;
   if (!a.identifier.empty()) {
     o.name = a.identifier;
@@ -644,13 +734,13 @@ void SceneBuilder::quadric(const ribparse::SourceLoc& loc, std::string_view requ
   const auto& q = *static_cast<const detail::QuadricParams*>(qp);
   st_->attrs_shared = true;
   auto info = detail::make_info(params, to_camera(), st_->attrs);
+  attach_motion(*info);
   std::vector<PrimitivePtr> prims;
   detail::build_quadric(q, info, uint32_t(st_->objects.size()), st_->seq, prims);
   add_object(loc, request, std::move(prims));
 }
 
 #define DICE_RECORD(...)                                          \
-  if (motion_skip()) return;                                      \
   if (record(loc, [=, this, params = ribparse::ParamList(params)] { __VA_ARGS__; })) return;
 
 void SceneBuilder::sphere(const ribparse::SourceLoc& loc, float radius, float zmin, float zmax,
@@ -719,6 +809,7 @@ void SceneBuilder::polygons_common(const ribparse::SourceLoc& loc, std::string_v
   }
   st_->attrs_shared = true;
   auto info = detail::make_info(params, to_camera(), st_->attrs);
+  attach_motion(*info);
   info->polygon = true;
   std::vector<PrimitivePtr> prims;
   std::string err;
@@ -800,6 +891,7 @@ void SceneBuilder::patch_mesh_impl(const ribparse::SourceLoc& loc, std::string_v
   }
   st_->attrs_shared = true;
   auto info = detail::make_info(params, to_camera(), st_->attrs);
+  attach_motion(*info);
   std::vector<PrimitivePtr> prims;
   std::string err;
   if (!detail::build_patch_mesh(bicubic, nu, uwrap == "periodic", nv, vwrap == "periodic", P,
@@ -844,9 +936,31 @@ void SceneBuilder::geometry(const ribparse::SourceLoc& loc, std::string_view typ
   warn_once(loc, fmt::format("Geometry \"{}\"", type), "no implementation-specific geometry");
 }
 void SceneBuilder::solid_begin(const ribparse::SourceLoc& loc, std::string_view op) {
-  if (op != "primitive") warn_once(loc, "SolidBegin (CSG)", "primitives render as surfaces");
+  CsgOp kind;
+  if (op == "primitive") kind = CsgOp::Primitive;
+  else if (op == "union") kind = CsgOp::Union;
+  else if (op == "intersection") kind = CsgOp::Intersection;
+  else if (op == "difference") kind = CsgOp::Difference;
+  else {
+    error(loc, fmt::format("SolidBegin: unknown operation \"{}\" (\"primitive\", \"union\", "
+                           "\"intersection\" or \"difference\"); treated as \"union\"", op));
+    kind = CsgOp::Union;
+  }
+  if (!st_->csg) st_->csg = std::make_shared<CsgTree>();
+  if (st_->csg->size() >= 32767) {
+    error(loc, "SolidBegin: too many solids in one frame");
+    st_->solids.push_back(st_->solids.empty() ? st_->csg->add(kind, -1) : st_->solids.back());
+    return;
+  }
+  st_->solids.push_back(st_->csg->add(kind, st_->solids.empty() ? -1 : st_->solids.back()));
 }
-void SceneBuilder::solid_end(const ribparse::SourceLoc&) {}
+void SceneBuilder::solid_end(const ribparse::SourceLoc& loc) {
+  if (st_->solids.empty()) {
+    error(loc, "SolidEnd without SolidBegin");
+    return;
+  }
+  st_->solids.pop_back();
+}
 
 void SceneBuilder::object_begin(const ribparse::SourceLoc& loc, std::string_view handle) {
   if (st_->recording) {
@@ -857,7 +971,7 @@ void SceneBuilder::object_begin(const ribparse::SourceLoc& loc, std::string_view
   st_->defining = std::string(handle);
   st_->object_begin_ctm = st_->ctm;
   st_->current.clear();
-  st_->stack.push_back({true, st_->attrs, st_->ctm});
+  st_->stack.push_back({true, st_->attrs, st_->ctm, st_->ctm_motion, st_->ctm_times});
   st_->attrs_shared = true;
 }
 void SceneBuilder::object_end(const ribparse::SourceLoc& loc) {
@@ -887,21 +1001,87 @@ void SceneBuilder::object_instance(const ribparse::SourceLoc& loc, std::string_v
   }
   ++st_->instancing;
   M44 saved = st_->ctm;
+  std::vector<M44> saved_motion = st_->ctm_motion;
   for (const Recorded& r : it->second) {
     st_->ctm = r.relative * saved;
+    for (size_t k = 0; k < saved_motion.size(); ++k) st_->ctm_motion[k] = r.relative * saved_motion[k];
     r.call();
   }
   st_->ctm = saved;
+  st_->ctm_motion = std::move(saved_motion);
   --st_->instancing;
 }
-void SceneBuilder::motion_begin(const ribparse::SourceLoc& loc, std::span<const float>) {
-  warn_once(loc, "MotionBegin (motion blur)", "the first sample of each motion block is used");
-  st_->in_motion = true;
-  st_->motion_count = 0;
+void SceneBuilder::motion_begin(const ribparse::SourceLoc& loc, std::span<const float> times) {
+  State& st = *st_;
+  if (st.in_motion) {
+    error(loc, "MotionBegin inside a motion block");
+    return;
+  }
+  st.motion_times.assign(times.begin(), times.end());
+  bool ascending = !st.motion_times.empty();
+  for (size_t i = 0; i < st.motion_times.size(); ++i)
+    ascending = ascending && std::isfinite(st.motion_times[i]) &&
+                (i == 0 || st.motion_times[i] > st.motion_times[i - 1]);
+  if (!ascending) {
+    error(loc, "MotionBegin: the times must be finite and increasing");
+    st.motion_times.assign(1, 0.0f);  // the block's first request is used
+  }
+  st.in_motion = true;
+  st.motion_count = 0;
+  st.motion_base = st.ctm;
+  st.motion_base_motion = st.ctm_motion;
+  st.motion_ops.clear();
+  st.motion_prims.clear();
 }
-void SceneBuilder::motion_end(const ribparse::SourceLoc&) {
-  st_->in_motion = false;
-  st_->motion_count = 0;
+void SceneBuilder::motion_end(const ribparse::SourceLoc& loc) {
+  State& st = *st_;
+  if (!st.in_motion) {
+    error(loc, "MotionEnd without MotionBegin");
+    return;
+  }
+  st.in_motion = false;
+  st.motion_count = 0;
+  const size_t n = st.motion_times.size();
+  // Without a shutter interval only the block's first request counts (the shutter-open one).
+  const bool blur = st.options.camera.shutter_close > st.options.camera.shutter_open && n >= 2;
+  if (!st.motion_ops.empty()) {
+    if (st.motion_ops.size() != n && blur)
+      error(loc, fmt::format("MotionBegin has {} times but the block holds {} transforms", n,
+                             st.motion_ops.size()));
+    const bool moving = blur && st.motion_ops.size() == n;
+    // The earlier motion of the CTM combines with this one when the times agree.
+    const bool base_moves = !st.motion_base_motion.empty() && st.ctm_times == st.motion_times;
+    auto sample = [&](size_t k) {
+      const auto& [m, replace] = st.motion_ops[k];
+      return replace ? m : m * (base_moves ? st.motion_base_motion[k] : st.motion_base);
+    };
+    st.ctm = sample(0);
+    if (moving) {
+      st.ctm_motion.resize(n);
+      for (size_t k = 0; k < n; ++k) st.ctm_motion[k] = sample(k);
+      st.ctm_times = st.motion_times;
+    } else if (!base_moves) {
+      st.ctm_motion.clear();
+      st.ctm_times.clear();
+    }
+  }
+  if (!st.motion_prims.empty()) {
+    std::vector<std::vector<PrimitivePtr>> samples = std::move(st.motion_prims);
+    st.motion_prims.clear();
+    const std::string request = st.motion_request;
+    std::vector<PrimitivePtr> prims;
+    std::string err;
+    if (blur && samples.size() == n && detail::merge_motion(st.motion_times, samples, prims, &err)) {
+      add_object(st.motion_loc, request, std::move(prims));
+    } else {
+      if (blur && samples.size() != n)
+        err = fmt::format("MotionBegin has {} times but the block holds {} requests", n,
+                          samples.size());
+      if (blur) error(st.motion_loc, fmt::format("{} in a motion block: {}; its first sample is used", request, err));
+      add_object(st.motion_loc, request, std::move(samples.front()));
+    }
+  }
+  st.motion_ops.clear();
 }
 void SceneBuilder::make_texture(const ribparse::SourceLoc& loc, std::string_view, std::string_view,
                                 std::string_view, std::string_view, std::string_view, float, float,

@@ -72,7 +72,14 @@ inline float corner_value(const PrimvarSource& s, const Corner& k, int c) {
 }  // namespace
 
 Box3 SurfacePiece::bound() const {
-  return transform_box(root_->surface->bound(u0_, u1_, v0_, v1_), root_->info->to_camera);
+  Box3 b = transform_box(root_->surface->bound(u0_, u1_, v0_, v1_), root_->info->to_camera);
+  // A moving piece is bounded over its whole path: every motion sample's bound (the path
+  // between two samples is their linear blend, inside the union of the two boxes).
+  for (int k = 1; k < root_->motion_samples(); ++k) {
+    Box3 bk = transform_box(root_->surface_at(k).bound(u0_, u1_, v0_, v1_), root_->to_camera_at(k));
+    if (!bk.isEmpty()) b.extendBy(bk);
+  }
+  return b;
 }
 
 float SurfacePiece::edge_length(const DiceSettings& s, bool in_u, float fixed, float a,
@@ -186,6 +193,24 @@ bool SurfacePiece::dice(const DiceSettings& s, const DiceEstimate& e, Grid& g) c
   g.edge_segments[1] = rate(false, u1_, v0_, v1_, std::max(1, nv - 1));
   g.snap_edges();
 
+  // Motion: the same (u, v) points at each later motion time, snapped at the same edge rates.
+  if (root_->motion_samples() >= 2) {
+    const int nt = root_->motion_samples();
+    g.motion_times = info.motion_times;
+    g.motion_P.resize(size_t(nt - 1));
+    Grid scratch;
+    scratch.nu = nu, scratch.nv = nv;
+    scratch.P.resize(n), scratch.dPdu.resize(n), scratch.dPdv.resize(n);
+    for (int k = 1; k < nt; ++k) {
+      const Surface& sk = root_->surface_at(k);
+      for (int j = 0; j < nv; ++j) sk.eval_row(us.data(), nu, vs[size_t(j)], scratch, g.index(0, j));
+      transform_points(scratch.P, root_->to_camera_at(k), n);
+      std::copy(g.edge_segments, g.edge_segments + 4, scratch.edge_segments);
+      scratch.snap_edges();
+      g.motion_P[size_t(k - 1)] = scratch.P;
+    }
+  }
+
   g.compute_geometric_normals(info.flip_normals);
   interpolate_vars(g, us, vs);
   if (!polygon_st && info.ist < 0 && info.is < 0) {
@@ -201,6 +226,50 @@ bool SurfacePiece::dice(const DiceSettings& s, const DiceEstimate& e, Grid& g) c
   }
   if (!g.has_N) {
     g.N = g.Ng;
+  }
+  return true;
+}
+
+bool merge_motion(const std::vector<float>& times, std::vector<std::vector<PrimitivePtr>>& samples,
+                  std::vector<PrimitivePtr>& out, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (samples.size() < 2 || samples.size() != times.size())
+    return fail("a motion block needs one request per time");
+  const size_t count = samples[0].size();
+  for (const auto& s : samples)
+    if (s.size() != count) return fail("the motion samples do not have the same topology");
+  std::shared_ptr<PrimitiveInfo> info;  // one per request, shared by its pieces
+  const PrimitiveInfo* base_info = nullptr;
+  for (size_t i = 0; i < count; ++i) {
+    const auto* base = dynamic_cast<const SurfacePiece*>(samples[0][i].get());
+    if (!base) return fail("this primitive cannot deform over time");
+    if (!info || base_info != base->root().info.get()) {
+      base_info = base->root().info.get();
+      info = std::make_shared<PrimitiveInfo>(*base_info);
+      // Transform motion with other times than the deformation's cannot be combined.
+      if (info->motion_times != times) info->motion_to_camera.clear();
+      info->motion_times = times;
+    }
+    auto root = std::make_shared<SurfaceRoot>();
+    root->surface = base->root().surface;
+    root->info = info;
+    root->binding = base->root().binding;
+    root->gu0 = base->root().gu0, root->gu1 = base->root().gu1;
+    root->gv0 = base->root().gv0, root->gv1 = base->root().gv1;
+    for (size_t k = 1; k < samples.size(); ++k) {
+      const auto* later = dynamic_cast<const SurfacePiece*>(samples[k][i].get());
+      if (!later || later->u0() != base->u0() || later->u1() != base->u1() ||
+          later->v0() != base->v0() || later->v1() != base->v1())
+        return fail("the motion samples do not have the same topology");
+      root->motion_surfaces.push_back(later->root().surface);
+    }
+    auto piece = std::make_unique<SurfacePiece>(root, base->u0(), base->u1(), base->v0(), base->v1());
+    piece->object = base->object;
+    piece->key = base->key;
+    out.push_back(std::move(piece));
   }
   return true;
 }

@@ -40,6 +40,10 @@ struct PrimitiveInfo {
   std::vector<PrimvarSource> vars;
   int iN = -1, iCs = -1, iOs = -1, is = -1, it = -1, ist = -1;  // standard variables present
   bool polygon = false;  // s,t default to object (x, y) rather than (u, v)
+  // Motion blur: the times of a MotionBegin block (empty: static) and, for a moving transform,
+  // object → camera at each time (empty: to_camera at every time).
+  std::vector<float> motion_times;
+  std::vector<M44> motion_to_camera;
 };
 
 // One corner value as a weighted sum of up to three source items.
@@ -72,8 +76,19 @@ class Surface {
 };
 
 struct SurfaceRoot {
-  std::unique_ptr<Surface> surface;
+  std::shared_ptr<const Surface> surface;
   std::shared_ptr<const PrimitiveInfo> info;
+  // Deformation motion: the surface at each later time of info->motion_times (the same
+  // parameterisation: a MotionBegin block of one request with the same topology); empty when
+  // only the transform moves.
+  std::vector<std::shared_ptr<const Surface>> motion_surfaces;
+  int motion_samples() const { return int(info->motion_times.size()); }
+  const Surface& surface_at(int k) const {
+    return k == 0 || motion_surfaces.empty() ? *surface : *motion_surfaces[size_t(k - 1)];
+  }
+  const M44& to_camera_at(int k) const {
+    return info->motion_to_camera.empty() ? info->to_camera : info->motion_to_camera[size_t(k)];
+  }
   PrimvarBinding binding;
   // The root's (u, v) in the primitive's parameterisation: global = g0 + local * (g1 - g0).
   float gu0 = 0, gu1 = 1, gv0 = 0, gv1 = 1;
@@ -143,6 +158,11 @@ bool build_polygons(const std::vector<int>& nloops, const std::vector<int>& nver
                     const std::vector<int>& verts, const std::vector<V3>& P,
                     const std::shared_ptr<const PrimitiveInfo>& info, uint32_t object,
                     uint64_t& seq, std::vector<PrimitivePtr>& out, std::string* error);
+// Deformation motion: `samples[k]` are the pieces one request built for motion time times[k]
+// (same request, same topology). Returns sample 0's pieces carrying every sample's surface, or
+// false (with `error`) when the samples do not match.
+bool merge_motion(const std::vector<float>& times, std::vector<std::vector<PrimitivePtr>>& samples,
+                  std::vector<PrimitivePtr>& out, std::string* error);
 void build_quadric(const QuadricParams& q, const std::shared_ptr<const PrimitiveInfo>& info,
                    uint32_t object, uint64_t& seq, std::vector<PrimitivePtr>& out);
 }  // namespace dice::detail

@@ -12,7 +12,11 @@
 #include <Imath/ImathMatrix.h>
 #include <Imath/ImathVec.h>
 
+#include <cmath>
+#include <limits>
 #include <vector>
+
+#include "dice/output/hider_options.h"
 
 namespace dice {
 
@@ -43,6 +47,11 @@ struct CameraOptions {
   float near_clip = 1e-10f, far_clip = 1e30f;
   M44 world_to_camera;                       // the CTM at WorldBegin
   std::vector<ClipPlane> clip_planes;        // camera space
+  // DepthOfField fstop focallength focaldistance (fstop infinite: a pinhole camera).
+  float fstop = std::numeric_limits<float>::infinity();
+  float focal_length = 1.0f, focal_distance = 1.0f;
+  // Shutter open close (equal: no motion blur).
+  float shutter_open = 0.0f, shutter_close = 0.0f;
 };
 
 // The resolved camera: every transform between the standard spaces, and the pixel window.
@@ -95,6 +104,22 @@ class Camera {
   // Raster pixel size of a camera-space length at depth z (for dicing rates): pixels per unit.
   float pixels_per_unit(float z) const;
 
+  // Depth of field (thin lens, perspective only). The lens has diameter A = focallength/fstop;
+  // a point at depth z is imaged as a disk whose diameter on the film (at the focal length) is
+  // the thin-lens circle of confusion c = A f |z - D| / (z (D - f)). In raster pixels its radius
+  // is coc_scale_x() * |1/D - 1/z| (coc_scale_y() vertically): the scale is
+  // (A/2) (D / (D - f)) times the pixels per unit of screen at unit depth.
+  bool depth_of_field() const { return dof_; }
+  float coc_scale_x() const { return coc_sx_; }
+  float coc_scale_y() const { return coc_sy_; }
+  float coc_radius(float z) const {
+    return dof_ && z > 0 ? coc_sx_ * std::fabs(1.0f / opt_.focal_distance - 1.0f / z) : 0.0f;
+  }
+  // A camera-space clipping plane as the hider tests it per sample (raster x, y and depth).
+  RasterClipPlane raster_clip_plane(const ClipPlane& p) const;
+  // The options the hider takes from the camera: shutter, lens, clipping planes.
+  void fill_hider_options(HiderOptions& h) const;
+
  private:
   void resolve(const CameraOptions& o);
 
@@ -103,6 +128,8 @@ class Camera {
   int crop_px_[4] = {0, 640, 0, 480};
   float persp_scale_ = 1.0f;            // 1 / tan(fov/2)
   float raster_sx_ = 1, raster_sy_ = 1; // screen → raster scale
+  bool dof_ = false;
+  float coc_sx_ = 0, coc_sy_ = 0;
   M44 camera_to_world_, camera_to_screen_, screen_to_ndc_, ndc_to_raster_;
 };
 

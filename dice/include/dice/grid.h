@@ -56,6 +56,11 @@ struct Grid {
   Vec3Array Cs, Os;                // per point (filled from the attribute when not a primvar)
   bool has_N = false;              // N came from a primitive variable (else N = Ng)
   std::vector<GridVar> vars;
+  // Motion blur: the times of the primitive's motion samples (empty: static) and camera-space P
+  // at each later time (motion_P[k - 1] at motion_times[k]; P itself is at motion_times[0],
+  // where the grid is shaded).
+  std::vector<float> motion_times;
+  std::vector<Vec3Array> motion_P;
 
   // After shading:
   Vec3Array Ci, Oi;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dice/camera.h"
+#include "dice/output/csg.h"
 #include "dice/output/display.h"
 #include "dice/output/hider_options.h"
 #include "dice/primitive.h"
@@ -85,6 +86,7 @@ struct Object {
   M44 object_to_camera;
   std::vector<std::shared_ptr<const Primitive>> primitives;  // roots, never mutated
   std::string request;  // "Sphere", "PatchMesh", ... (for the viewer)
+  int csg_node = -1;    // the primitive solid (Scene::csg) its surfaces bound, or -1
   ribparse::SourceLoc loc;
 };
 
@@ -95,6 +97,7 @@ struct Scene {
   std::vector<Object> objects;
   std::map<std::string, M44> coordinate_systems;  // named space → camera (space to camera)
   uint64_t primitive_count = 0;
+  std::shared_ptr<const CsgTree> csg;  // SolidBegin blocks (null: none)
   std::string rib_path;  // the RIB file, for shader lookup relative to it
   // Object id (index + 1) → object, or null for kNoObject / out of range.
   const Object* object_by_id(uint32_t id) const {

@@ -22,6 +22,10 @@
 
 namespace dice {
 
+namespace detail {
+struct PrimitiveInfo;
+}
+
 class SceneBuilder : public ribparse::RiTarget {
  public:
   // Called at each WorldEnd with the finished scene (the builder keeps nothing of it).
@@ -208,6 +212,11 @@ class SceneBuilder : public ribparse::RiTarget {
                   std::vector<PrimitivePtr> prims);
   // True when the current request must be skipped: later samples of a motion block.
   bool motion_skip();
+  // Applies a transform request (m·CTM, or m alone when `replace`) to the CTM and its motion
+  // samples; inside a motion block it is one sample of a moving transform.
+  void apply_transform(const M44& m, bool replace);
+  // Gives a new primitive the motion of the CTM (and of the camera).
+  void attach_motion(detail::PrimitiveInfo& info) const;
   // Records the call for ObjectInstance when inside ObjectBegin/End; returns true if recorded.
   bool record(const ribparse::SourceLoc& loc, std::function<void()> call);
   void warn_once(const ribparse::SourceLoc& loc, const std::string& what, const std::string& why);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dice/output/csg.h"
 #include "dice/output/sample_buffer.h"
 
 namespace dice {
@@ -14,7 +15,8 @@ void SampleBuffer::composite(size_t s, SampleValue& out, float* aov_out,
                              std::vector<std::int32_t>& order) const {
   out = SampleValue{};
   out.z2 = opaque_z2_[s];
-  if (list_[s] < 0) {
+  const bool csg = !csg_list_.empty() && csg_list_[s] >= 0;
+  if (list_[s] < 0 && !csg) {
     // Fast path (the common case): at most one opaque fragment. Same arithmetic as below.
     const std::int32_t fi = opaque_[s];
     if (fi < 0) {
@@ -47,6 +49,7 @@ void SampleBuffer::composite(size_t s, SampleValue& out, float* aov_out,
   const float zo = opaque_z_[s];
   for (std::int32_t f = list_[s]; f >= 0; f = fragments_[size_t(f)].next)
     if (fragments_[size_t(f)].z < zo) order.push_back(f);
+  if (csg) csg_survivors(s, zo, order);
   // Insertion order breaks depth ties (lists are built newest first, slots grow with time).
   std::sort(order.begin(), order.end(), [&](std::int32_t x, std::int32_t y) {
     const float zx = fragments_[size_t(x)].z, zy = fragments_[size_t(y)].z;
@@ -85,6 +88,32 @@ void SampleBuffer::composite(size_t s, SampleValue& out, float* aov_out,
   out.g = C[1];
   out.b = C[2];
   out.a = (A[0] + A[1] + A[2]) * (1.0f / 3.0f);
+}
+
+void SampleBuffer::csg_survivors(size_t s, float zo, std::vector<std::int32_t>& order) const {
+  // The sample's hits on solids in front of the nearest opaque surface, front to back; each
+  // toggles its primitive's parity and is kept when its top-level solid's inside-ness changes.
+  const CsgTree* tree = options_.csg.get();
+  const size_t first = order.size();
+  for (std::int32_t f = csg_list_[s]; f >= 0; f = fragments_[size_t(f)].next)
+    if (fragments_[size_t(f)].z < zo) order.push_back(f);
+  auto nearer = [&](std::int32_t x, std::int32_t y) {
+    const float zx = fragments_[size_t(x)].z, zy = fragments_[size_t(y)].z;
+    return zx < zy || (zx == zy && x < y);
+  };
+  std::sort(order.begin() + long(first), order.end(), nearer);
+  if (!tree || tree->empty()) return;  // no tree: every hit is an ordinary surface
+  csg_parity_.assign(tree->size(), 0);
+  size_t keep = first;
+  for (size_t i = first; i < order.size(); ++i) {
+    const int node = fragments_[size_t(order[i])].csg;
+    if (node < 0 || size_t(node) >= tree->size()) continue;
+    const int root = tree->nodes()[size_t(node)].root;
+    const bool before = tree->inside(root, csg_parity_);
+    csg_parity_[size_t(node)] ^= 1;
+    if (tree->inside(root, csg_parity_) != before) order[keep++] = order[i];
+  }
+  order.resize(keep);
 }
 
 SampleBuffer::SampleValue SampleBuffer::sample_value(int px, int py, int k) const {

@@ -11,13 +11,12 @@
 #include <cmath>
 
 #include "dice/output/sample_buffer.h"
+#include "sample_deposit.h"
 #include "sample_hash.h"
 
 namespace dice {
 
 namespace {
-
-constexpr size_t kMaxFragments = size_t(1) << 24;  // per bucket; beyond, transparent hits drop
 
 float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
@@ -82,6 +81,7 @@ void SampleBuffer::reset(const PixelRect& bucket) {
   opaque_z_.assign(n, std::numeric_limits<float>::infinity());
   opaque_z2_.assign(n, std::numeric_limits<float>::infinity());
   list_.assign(n, -1);
+  csg_list_.clear();  // allocated by the first hit on a solid
   fragments_.clear();
   fragment_aovs_.clear();
   stats_ = {};
@@ -102,6 +102,86 @@ void SampleBuffer::reset(const PixelRect& bucket) {
           if (sx_[s] >= float(px + 1)) sx_[s] = std::nextafter(float(px + 1), float(px));
           if (sy_[s] >= float(py + 1)) sy_[s] = std::nextafter(float(py + 1), float(py));
         }
+  if (options_.motion_blur() || options_.depth_of_field()) layout_time_and_lens();
+}
+
+void SampleBuffer::lens_point(int stratum, float ju, float jv, float& lu, float& lv) const {
+  // Polar strata: xs rings of equal area (r = sqrt) by ys sectors; each stratum is an annular
+  // sector, so lens_bound() can bound it exactly.
+  const float a = (float(stratum % xs_) + ju) / float(xs_);
+  const float b = (float(stratum / xs_) + jv) / float(ys_);
+  const float r = std::sqrt(std::min(a, 1.0f)), phi = 2.0f * float(M_PI) * b;
+  lu = r * std::cos(phi);
+  lv = r * std::sin(phi);
+}
+
+void SampleBuffer::lens_bound(int stratum, float out[4]) const {
+  const float r0 = std::sqrt(float(stratum % xs_) / float(xs_));
+  const float r1 = std::sqrt(float(stratum % xs_ + 1) / float(xs_));
+  const float p0 = 2.0f * float(M_PI) * float(stratum / xs_) / float(ys_);
+  const float p1 = 2.0f * float(M_PI) * float(stratum / xs_ + 1) / float(ys_);
+  float u0 = 1e30f, u1 = -1e30f, v0 = 1e30f, v1 = -1e30f;
+  auto add = [&](float r, float p) {
+    const float u = r * std::cos(p), v = r * std::sin(p);
+    u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+  };
+  for (float r : {r0, r1}) {
+    add(r, p0), add(r, p1);
+    for (int q = 0; q <= 4; ++q) {  // axis directions inside the sector reach the extremes
+      const float p = float(q) * 0.5f * float(M_PI);
+      if (p > p0 && p < p1) add(r, p);
+    }
+  }
+  constexpr float kPad = 1e-5f;  // float rounding of cos/sin
+  out[0] = u0 - kPad, out[1] = u1 + kPad, out[2] = v0 - kPad, out[3] = v1 + kPad;
+}
+
+void SampleBuffer::layout_time_and_lens() {
+  // Times and lens points are stratified like the positions (xs*ys strata each), and paired
+  // with the position strata through a per-pixel permutation so that time, lens and position
+  // are uncorrelated; every value depends only on the pixel, the sample and the seed.
+  const int spp = xs_ * ys_;
+  const size_t n = sx_.size();
+  const bool motion = options_.motion_blur(), lens = options_.depth_of_field();
+  st_.assign(motion ? n : 0, options_.shutter_open);
+  slu_.assign(lens ? n : 0, 0.0f);
+  slv_.assign(lens ? n : 0, 0.0f);
+  stratum_sample_.assign(n, 0);
+  std::vector<int> perm(static_cast<size_t>(spp));
+  const unsigned seed = options_.seed;
+  auto permute = [&](int px, int py, int dim) {
+    for (int i = 0; i < spp; ++i) perm[size_t(i)] = i;
+    for (int i = spp - 1; i > 0; --i) {
+      const int j = int(output_detail::hash_pixel(px, py, i, dim, seed) % std::uint32_t(i + 1));
+      std::swap(perm[size_t(i)], perm[size_t(j)]);
+    }
+  };
+  const float t0 = options_.shutter_open, dt = options_.shutter_close - options_.shutter_open;
+  size_t s = 0;
+  for (int py = sample_pixels_.y0; py < sample_pixels_.y1; ++py)
+    for (int px = sample_pixels_.x0; px < sample_pixels_.x1; ++px, s += size_t(spp)) {
+      if (motion) {
+        permute(px, py, 2);
+        for (int k = 0; k < spp; ++k) {
+          const float j = options_.jitter ? output_detail::hash_unit(px, py, k, 3, seed) : 0.5f;
+          st_[s + size_t(k)] = t0 + dt * std::min((float(perm[size_t(k)]) + j) / float(spp), 1.0f);
+          stratum_sample_[s + size_t(perm[size_t(k)])] = k;
+        }
+      }
+      if (lens) {
+        permute(px, py, 4);
+        for (int k = 0; k < spp; ++k) {
+          const int stratum = perm[size_t(k)];
+          const float ju = options_.jitter ? output_detail::hash_unit(px, py, k, 5, seed) : 0.5f;
+          const float jv = options_.jitter ? output_detail::hash_unit(px, py, k, 6, seed) : 0.5f;
+          float lu, lv;
+          lens_point(stratum, ju, jv, lu, lv);
+          slu_[s + size_t(k)] = lu;
+          slv_[s + size_t(k)] = lv;
+          if (!motion) stratum_sample_[s + size_t(stratum)] = k;
+        }
+      }
+    }
 }
 
 bool SampleBuffer::holds(int px, int py, int k) const {
@@ -121,6 +201,21 @@ float SampleBuffer::sample_y(int px, int py, int k) const {
   const size_t s = (size_t(py - sample_pixels_.y0) * size_t(sample_pixels_.width()) +
                     size_t(px - sample_pixels_.x0)) * size_t(xs_ * ys_) + size_t(k);
   return sy_[s];
+}
+
+float SampleBuffer::sample_time(int px, int py, int k) const {
+  if (!holds(px, py, k)) return std::numeric_limits<float>::quiet_NaN();
+  return st_.empty() ? options_.shutter_open : st_[sample_index(px, py, k)];
+}
+
+float SampleBuffer::sample_lens_u(int px, int py, int k) const {
+  if (!holds(px, py, k)) return std::numeric_limits<float>::quiet_NaN();
+  return slu_.empty() ? 0.0f : slu_[sample_index(px, py, k)];
+}
+
+float SampleBuffer::sample_lens_v(int px, int py, int k) const {
+  if (!holds(px, py, k)) return std::numeric_limits<float>::quiet_NaN();
+  return slv_.empty() ? 0.0f : slv_[sample_index(px, py, k)];
 }
 
 void SampleBuffer::insert(const MicroGrid& grid) {
@@ -143,6 +238,11 @@ void SampleBuffer::insert(const MicroGrid& grid) {
         break;
       }
   }
+  const bool moving = grid.ntimes >= 2 && grid.times && grid.tx && grid.ty && grid.tz;
+  if (moving || options_.depth_of_field()) {
+    insert_blurred(grid, aov_map);
+    return;
+  }
   const float rx0 = float(sample_pixels_.x0), ry0 = float(sample_pixels_.y0);
   const float rx1 = float(sample_pixels_.x1), ry1 = float(sample_pixels_.y1);
   const float near_clip = options_.near_clip, far_clip = options_.far_clip;
@@ -152,6 +252,7 @@ void SampleBuffer::insert(const MicroGrid& grid) {
   const int nu = grid.nu;
   for (int v = 0; v + 1 < grid.nv; ++v) {
     for (int u = 0; u + 1 < nu; ++u) {
+      if (grid.hidden && grid.hidden[v * (nu - 1) + u]) continue;
       const int i00 = v * nu + u, i10 = i00 + 1, i01 = i00 + nu, i11 = i01 + 1;
       const int idx[4] = {i00, i10, i11, i01};
       float bx0 = X[i00], bx1 = X[i00], by0 = Y[i00], by1 = Y[i00];
@@ -226,7 +327,6 @@ void SampleBuffer::insert_triangle(const Triangle& t, const MicroGrid& grid, con
   const int py1 = to_pixel(t.by1, spy0, sample_pixels_.y1 - 1);
   if (px0 > px1 || py0 > py1) return;
   const int spp = xs_ * ys_;
-  const float near_clip = options_.near_clip, far_clip = options_.far_clip;
   const float* Z = grid.z;
   const int a = t.v[0], b = t.v[1], c = t.v[2];
   for (int py = py0; py <= py1; ++py) {
@@ -250,85 +350,7 @@ void SampleBuffer::insert_triangle(const Triangle& t, const MicroGrid& grid, con
         const float w0 = float(e[1] * t.inv_area), w1 = float(e[2] * t.inv_area);
         const float w2 = float(e[0] * t.inv_area);
         const float z = w0 * Z[a] + w1 * Z[b] + w2 * Z[c];
-        if (!(z >= near_clip && z <= far_clip)) continue;
-        if (z >= opaque_z_[s]) {
-          // Hidden behind the nearest opaque surface; still the second-nearest candidate.
-          if (z < opaque_z2_[s]) {
-            bool opaque = true;
-            for (int ch = 0; ch < 3; ++ch) {
-              const float* o = grid.oi[ch];
-              const float ov = !o ? 1.0f
-                                  : (grid.flat ? o[t.flat_vertex]
-                                               : w0 * o[a] + w1 * o[b] + w2 * o[c]);
-              opaque = opaque && ov >= options_.opaque_threshold;
-            }
-            if (opaque) opaque_z2_[s] = z;
-          }
-          continue;
-        }
-        float ci[3], oi[3];
-        for (int ch = 0; ch < 3; ++ch) {
-          const float* cp = grid.ci[ch];
-          const float* op = grid.oi[ch];
-          if (grid.flat) {
-            ci[ch] = cp ? cp[t.flat_vertex] : 0.0f;
-            oi[ch] = op ? op[t.flat_vertex] : 1.0f;
-          } else {
-            ci[ch] = cp ? w0 * cp[a] + w1 * cp[b] + w2 * cp[c] : 0.0f;
-            oi[ch] = op ? w0 * op[a] + w1 * op[b] + w2 * op[c] : 1.0f;
-          }
-        }
-        const bool opaque = oi[0] >= options_.opaque_threshold &&
-                            oi[1] >= options_.opaque_threshold &&
-                            oi[2] >= options_.opaque_threshold;
-        std::int32_t slot;
-        if (opaque) {
-          opaque_z2_[s] = opaque_z_[s];
-          opaque_z_[s] = z;
-          slot = opaque_[s];
-          if (slot < 0) {
-            if (fragments_.size() >= kMaxFragments) continue;
-            slot = std::int32_t(fragments_.size());
-            fragments_.push_back({});
-            fragment_aovs_.resize(fragments_.size() * size_t(aov_floats_));
-            opaque_[s] = slot;
-          }
-        } else {
-          if (fragments_.size() >= kMaxFragments) continue;
-          slot = std::int32_t(fragments_.size());
-          fragments_.push_back({});
-          fragment_aovs_.resize(fragments_.size() * size_t(aov_floats_));
-        }
-        ++stats_.fragments;
-        Fragment& f = fragments_[size_t(slot)];
-        f.z = z;
-        for (int ch = 0; ch < 3; ++ch) {
-          f.ci[ch] = ci[ch];
-          f.oi[ch] = oi[ch];
-        }
-        f.id = grid.object_id;
-        f.matte = grid.matte;
-        if (!opaque) {
-          f.next = list_[s];
-          list_[s] = slot;
-        } else {
-          f.next = -1;
-        }
-        float* out = fragment_aovs_.data() + size_t(slot) * size_t(aov_floats_);
-        for (size_t k2 = 0; k2 < aovs_.size(); ++k2) {
-          const int g = aov_map[k2];
-          const int nc = aovs_[k2].components;
-          for (int ch = 0; ch < nc; ++ch) {
-            float val = 0.0f;
-            if (g >= 0) {
-              const MicroGridAov& ga = grid.aovs[size_t(g)];
-              const int gc = std::min(ch, std::max(ga.components, 1) - 1);
-              const float* d = (gc < 3) ? ga.data[gc] : nullptr;
-              if (d) val = grid.flat ? d[t.flat_vertex] : w0 * d[a] + w1 * d[b] + w2 * d[c];
-            }
-            *out++ = val;
-          }
-        }
+        deposit(s, z, w0, w1, w2, a, b, c, t.flat_vertex, grid, aov_map);
       }
     }
   }

@@ -3,6 +3,7 @@
 # static library `dice_output` from the same sources, so the output side and its tests build
 # even while the rest of dice is under construction. Include it from anywhere.
 set(DICE_OUTPUT_SOURCES
+  src/output/csg.cpp
   src/output/display.cpp
   src/output/display_write.cpp
   src/output/framebuffer.cpp
@@ -10,6 +11,7 @@ set(DICE_OUTPUT_SOURCES
   src/output/image_compare.cpp
   src/output/pixel_filter.cpp
   src/output/resolve.cpp
+  src/output/sample_blur.cpp
   src/output/sample_buffer.cpp
 )
 if(NOT TARGET dice_output)

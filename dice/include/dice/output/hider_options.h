@@ -5,7 +5,9 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <string_view>
+#include <vector>
 
 #include "dice/output/pixel_filter.h"
 
@@ -35,6 +37,18 @@ struct Quantize {
 enum class DepthFilter { min, max, average, midpoint };
 
 bool parse_depth_filter(std::string_view name, DepthFilter& out);
+
+// A ClippingPlane in raster terms: a hit at raster (x, y) and camera depth z is removed when
+// (a x + b y + c) * (perspective ? z : 1) + e z + d > 0 (Camera::raster_clip_plane makes it).
+struct RasterClipPlane {
+  float a = 0, b = 0, c = 0, e = 0, d = 0;
+  bool perspective = false;
+  bool clips(float x, float y, float z) const {
+    return (a * x + b * y + c) * (perspective ? z : 1.0f) + e * z + d > 0.0f;
+  }
+};
+
+class CsgTree;
 
 struct HiderOptions {
   // Format
@@ -73,6 +87,21 @@ struct HiderOptions {
   // The object id (picking) and the AOVs of a sample are those of its front-most fragment whose
   // mean opacity is >= pick_threshold.
   float pick_threshold = 0.1f;
+
+  // Motion blur (Shutter open close): with close > open every sample gets a time in
+  // [open, close], stratified and paired with the pixel's position strata (see sample_buffer.h);
+  // moving grids (MicroGrid::ntimes > 1) are sampled at each sample's time.
+  float shutter_open = 0.0f, shutter_close = 0.0f;
+  bool motion_blur() const { return shutter_close > shutter_open; }
+  // Depth of field (thin lens): each sample gets a point (lu, lv) on the unit lens disk; a vertex
+  // at camera depth z is seen displaced by (dof_kx lu, dof_ky lv) * (dof_inv_focus - 1/z) raster
+  // pixels (Camera::coc_scale_x/y, 1/focaldistance). dof_kx == 0: a pinhole.
+  float dof_kx = 0.0f, dof_ky = 0.0f, dof_inv_focus = 0.0f;
+  bool depth_of_field() const { return dof_kx != 0.0f || dof_ky != 0.0f; }
+  // ClippingPlane, tested per sample hit.
+  std::vector<RasterClipPlane> clip_planes;
+  // Solid (CSG) tree: grids with MicroGrid::csg_node >= 0 are resolved per sample through it.
+  std::shared_ptr<const CsgTree> csg;
 
   // The crop rect actually used: `crop` clamped to the image, or the whole image if empty.
   PixelRect crop_or_full() const;

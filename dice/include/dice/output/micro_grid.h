@@ -43,6 +43,18 @@ struct MicroGrid {
   // ShadingInterpolation "constant": each micropolygon takes the values of its first vertex
   // (u,v) everywhere; otherwise ("smooth") values are interpolated across it (Gouraud).
   bool flat = false;
+  // Motion: ntimes >= 2 positions per vertex at times[0..ntimes), ascending, stored time-major
+  // in tx/ty/tz (vertex i at time k: [k * nu * nv + i]); x/y/z are then ignored. Positions at a
+  // sample's time are interpolated linearly between the two surrounding times (clamped).
+  int ntimes = 0;
+  const float* times = nullptr;
+  const float* tx = nullptr;
+  const float* ty = nullptr;
+  const float* tz = nullptr;
+  // Sides 1: per micropolygon ((nu-1) x (nv-1), row-major), nonzero = faces away, not sampled.
+  const std::uint8_t* hidden = nullptr;
+  // The CSG primitive node (CsgTree) this grid's surface bounds; -1: not part of a solid.
+  int csg_node = -1;
 };
 
 }  // namespace dice

@@ -11,6 +11,15 @@
 //                   micropolygon with a vertex at or behind the eye (z <= 0 or not finite) is
 //                   dropped (the scene side splits at the eye plane). Opaque fragments replace
 //                   what is behind them (early-out); transparent ones are kept in a depth list.
+//   Motion blur and depth of field (HiderOptions::motion_blur/depth_of_field): each sample also
+//                   has a time in the shutter interval and a point on the lens, stratified
+//                   separately (xs*ys strata each) and paired with the position strata by a
+//                   per-pixel permutation, so they too depend only on the pixel. Moving grids
+//                   (and every grid when the lens is open) go through a second sampler that
+//                   places each micropolygon's vertices at the sample's time and lens point
+//                   before the same exact coverage test; static scenes never touch it.
+//   CSG             hits on solids' surfaces (MicroGrid::csg_node) are all kept per sample and
+//                   resolved through HiderOptions::csg when compositing (see csg.h).
 //   resolve(block)  composites each sample front to back (Ci, Oi premultiplied; matte fragments
 //                   hide but add nothing), then filters samples to pixels with normalised
 //                   weights; depth per the depth filter over the pixel's own samples; object id
@@ -72,6 +81,11 @@ class SampleBuffer {
   bool holds(int px, int py, int k) const;
   float sample_x(int px, int py, int k) const;
   float sample_y(int px, int py, int k) const;
+  // The sample's time (shutter open when there is no motion blur) and lens point (unit disk;
+  // 0, 0 for a pinhole).
+  float sample_time(int px, int py, int k) const;
+  float sample_lens_u(int px, int py, int k) const;
+  float sample_lens_v(int px, int py, int k) const;
   // Composited sample values (front-to-back over all fragments): rgb colour, alpha (mean of
   // the three opacity channels composited), depth (see HiderOptions::z_threshold; +inf when
   // nothing), winning object id, and how many fragments the sample holds.
@@ -94,6 +108,7 @@ class SampleBuffer {
     float oi[3];
     std::uint32_t id;
     bool matte;
+    std::int16_t csg;   // CSG primitive node, or -1
     std::int32_t next;  // next fragment of the same sample's transparent list, or -1
   };
   struct Triangle;
@@ -101,7 +116,24 @@ class SampleBuffer {
   // aov_out (aov_floats_ values; zeros when nothing is picked). `order` is scratch space.
   void composite(size_t sample, SampleValue& out, float* aov_out,
                  std::vector<std::int32_t>& order) const;
+  // Appends the sample's visible CSG hits nearer than zo to `order` (sorted among themselves).
+  void csg_survivors(size_t s, float zo, std::vector<std::int32_t>& order) const;
   void insert_triangle(const Triangle& t, const MicroGrid& grid, const int* aov_map);
+  void layout_time_and_lens();
+  // Lens stratum -> point on the unit disk (jitter ju, jv in [0,1)), and the stratum's bound
+  // (u0, u1, v0, v1) over every jitter.
+  void lens_point(int stratum, float ju, float jv, float& lu, float& lv) const;
+  void lens_bound(int stratum, float out[4]) const;
+  // Moving grids and depth of field (sample_blur.cpp).
+  void insert_blurred(const MicroGrid& grid, const int* aov_map);
+  // Records a hit of sample s at depth z with barycentric weights on grid vertices a, b, c
+  // (defined in sample_deposit.h, shared by both samplers).
+  inline void deposit(size_t s, float z, float w0, float w1, float w2, int a, int b, int c,
+                      int flat_vertex, const MicroGrid& grid, const int* aov_map);
+  size_t sample_index(int px, int py, int k) const {
+    return (size_t(py - sample_pixels_.y0) * size_t(sample_pixels_.width()) +
+            size_t(px - sample_pixels_.x0)) * size_t(xs_ * ys_) + size_t(k);
+  }
 
   HiderOptions options_;
   std::vector<AovSpec> aovs_;
@@ -111,6 +143,13 @@ class SampleBuffer {
   PixelRect sample_pixels_;
   // Per sample (index = ((py - y0) * w + (px - x0)) * spp + k):
   std::vector<float> sx_, sy_;
+  std::vector<float> st_;             // time (motion blur only)
+  std::vector<float> slu_, slv_;      // lens point (depth of field only)
+  // Per pixel, stratum j -> the sample k in that time stratum (motion blur) or else lens
+  // stratum (depth of field only): the blurred sampler visits one stratum at a time.
+  std::vector<std::int32_t> stratum_sample_;
+  std::vector<std::int32_t> csg_list_;  // head of the sample's CSG hit list, or -1 (solids only)
+  mutable std::vector<std::uint8_t> csg_parity_;  // composite() scratch
   std::vector<std::int32_t> opaque_;  // index into fragments_ of the nearest opaque, or -1
   std::vector<float> opaque_z_;       // its depth (+inf: none), the early-out test
   std::vector<float> opaque_z2_;      // second-nearest opaque depth (midpoint depth filter)
