@@ -97,28 +97,39 @@ void SampleBuffer::insert_blurred(const MicroGrid& grid, const int* aov_map) {
         ++stats_.culled_micropolygons;
         continue;
       }
-      // The vertices at time t (linear between the surrounding motion samples).
-      auto at_time = [&](float t, int c, float& x, float& y, float& z) {
-        int k0 = 0;
-        float f = 0.0f;
-        if (timed) {
-          if (t >= grid.times[nt - 1]) {
-            k0 = nt - 2, f = 1.0f;
-          } else if (t > grid.times[0]) {
-            while (k0 + 2 < nt && t >= grid.times[k0 + 1]) ++k0;
-            const float span = grid.times[k0 + 1] - grid.times[k0];
-            f = span > 0.0f ? (t - grid.times[k0]) / span : 0.0f;
-          }
+      // The motion segment (k0, k0 + 1) and blend f at time t (clamped to the motion times).
+      auto segment = [&](float t, int& k0, float& f) {
+        k0 = 0, f = 0.0f;
+        if (!timed) return;
+        if (t >= grid.times[nt - 1]) {
+          k0 = nt - 2, f = 1.0f;
+        } else if (t > grid.times[0]) {
+          while (k0 + 2 < nt && t >= grid.times[k0 + 1]) ++k0;
+          const float span = grid.times[k0 + 1] - grid.times[k0];
+          f = span > 0.0f ? (t - grid.times[k0]) / span : 0.0f;
         }
+      };
+      // Corner c at that segment and blend.
+      auto at = [&](int k0, float f, int c, float& x, float& y, float& z) {
         const size_t at0 = size_t(k0) * np + size_t(idx[c]);
         x = TX[at0], y = TY[at0], z = TZ[at0];
-        if (timed && f > 0.0f) {
+        if (f > 0.0f) {
           const size_t at1 = at0 + np;
           x += (TX[at1] - x) * f;
           y += (TY[at1] - y) * f;
           z += (TZ[at1] - z) * f;
         }
       };
+      auto at_time = [&](float t, int c, float& x, float& y, float& z) {
+        int k0;
+        float f;
+        segment(t, k0, f);
+        at(k0, f, c, x, y, z);
+      };
+      // Static corners seen through the lens: their circle-of-confusion factors, once.
+      float dofd[4] = {0, 0, 0, 0};
+      if (lens && !timed)
+        for (int c = 0; c < 4; ++c) dofd[c] = inv_focus - 1.0f / TZ[idx[c]];
       // One stratum at a time (of time when moving, else of the lens): its samples can only
       // see the micropolygon within the bound of that stratum's times or lens points.
       for (int j = 0; j < spp; ++j) {
@@ -168,12 +179,16 @@ void SampleBuffer::insert_blurred(const MicroGrid& grid, const int* aov_map) {
             if (sxf < sb[0] || sxf > sb[1] || syf < sb[2] || syf > sb[3]) continue;
             ++stats_.sample_tests;
             float X[4], Y[4], Z[4];
+            int k0 = 0;
+            float f = 0.0f;
+            segment(timed ? st_[s] : 0.0f, k0, f);
+            const float lu = lens ? kx * slu_[s] : 0.0f, lv = lens ? ky * slv_[s] : 0.0f;
             for (int c = 0; c < 4; ++c) {
-              at_time(timed ? st_[s] : 0.0f, c, X[c], Y[c], Z[c]);
+              at(k0, f, c, X[c], Y[c], Z[c]);
               if (lens) {
-                const float d = inv_focus - 1.0f / Z[c];
-                X[c] += kx * slu_[s] * d;
-                Y[c] += ky * slv_[s] * d;
+                const float d = timed ? inv_focus - 1.0f / Z[c] : dofd[c];
+                X[c] += lu * d;
+                Y[c] += lv * d;
               }
             }
             // Two triangles sharing the diagonal i00-i11 (corners 0, 2).

@@ -3,6 +3,7 @@
 include(${CMAKE_CURRENT_LIST_DIR}/../../../../dice/src/output/sources.cmake)
 add_executable(dice_output_tests
   sample_buffer_test.cpp
+  blur_sample_test.cpp
   composite_test.cpp
   filter_test.cpp
   display_test.cpp
