@@ -223,15 +223,17 @@ struct Renderer::Impl {
     }
   }
 
-  // Sides 1, per micropolygon: its geometric normal (the cross product of its diagonals, turned
-  // to agree with the shading normals at its corners) must face the eye at its centre. Fills
-  // `hidden` (one flag per micropolygon, left empty when every one is visible); false when
-  // every micropolygon faces away (the grid is culled).
-  bool sides_cull(const Grid& g, const slander::ShadingGrid& sg, std::vector<std::uint8_t>& hidden) const {
-    using slander::Global;
-    const float *nx = sg.comp(Global::N, 0), *ny = sg.comp(Global::N, 1), *nz = sg.comp(Global::N, 2);
+  // Sides 1, per micropolygon: its geometric normal (the cross product of its mean u and v
+  // edges, oriented as the grid's Ng is to dPdu x dPdv) must face the eye at its centre. Fills
+  // `hidden` (one flag per micropolygon, left empty when every one is visible); false when every
+  // micropolygon faces away (the grid is culled).
+  bool sides_cull(const Grid& g, std::vector<std::uint8_t>& hidden) const {
     const int nu = g.nu, nv = g.nv;
     if (nu < 2 || nv < 2) return false;
+    // The grid's orientation (flipped or not), decided by all its points so poles do not matter.
+    double orient = 0;
+    for (size_t i = 0; i < g.size(); ++i) orient += double((g.dPdu.get(i) % g.dPdv.get(i)) ^ g.Ng.get(i));
+    const float sign = orient < 0 ? -1.0f : 1.0f;
     const bool persp = scene.camera.perspective();
     hidden.assign(size_t(nu - 1) * size_t(nv - 1), 0);
     size_t visible = 0;
@@ -239,11 +241,7 @@ struct Renderer::Impl {
       for (int u = 0; u + 1 < nu; ++u) {
         const size_t i00 = g.index(u, v), i10 = i00 + 1, i01 = i00 + size_t(nu), i11 = i01 + 1;
         const V3 p00 = g.P.get(i00), p10 = g.P.get(i10), p01 = g.P.get(i01), p11 = g.P.get(i11);
-        V3 n = (p11 - p00) % (p01 - p10);
-        V3 ns(0, 0, 0);
-        for (size_t i : {i00, i10, i01, i11}) ns += V3(nx[i], ny[i], nz[i]);
-        if ((n ^ ns) < 0) n = -n;
-        if (n.length2() == 0) n = ns;  // degenerate (a pole): the shading normals decide
+        const V3 n = ((p10 - p00) + (p11 - p01)) % ((p01 - p00) + (p11 - p10)) * sign;
         const V3 eye = persp ? (p00 + p10 + p01 + p11) * 0.25f : V3(0, 0, 1);
         const bool front = (n ^ eye) <= 0;
         hidden[size_t(v) * size_t(nu - 1) + size_t(u)] = front ? 0 : 1;
@@ -294,7 +292,7 @@ struct Renderer::Impl {
           }
     }
     std::vector<std::uint8_t> hidden;
-    if (a.sides == 1 && !sides_cull(g, sg, hidden)) {
+    if (a.sides == 1 && !sides_cull(g, hidden)) {
       culled.fetch_add(1);
       return nullptr;
     }

@@ -1044,10 +1044,9 @@ void SceneBuilder::motion_end(const ribparse::SourceLoc& loc) {
   const size_t n = st.motion_times.size();
   // Without a shutter interval only the block's first request counts (the shutter-open one).
   const bool blur = st.options.camera.shutter_close > st.options.camera.shutter_open && n >= 2;
+  // (The parser reports a block whose request count differs from its times; its first
+  // request is used.)
   if (!st.motion_ops.empty()) {
-    if (st.motion_ops.size() != n && blur)
-      error(loc, fmt::format("MotionBegin has {} times but the block holds {} transforms", n,
-                             st.motion_ops.size()));
     const bool moving = blur && st.motion_ops.size() == n;
     // The earlier motion of the CTM combines with this one when the times agree.
     const bool base_moves = !st.motion_base_motion.empty() && st.ctm_times == st.motion_times;
@@ -1074,10 +1073,8 @@ void SceneBuilder::motion_end(const ribparse::SourceLoc& loc) {
     if (blur && samples.size() == n && detail::merge_motion(st.motion_times, samples, prims, &err)) {
       add_object(st.motion_loc, request, std::move(prims));
     } else {
-      if (blur && samples.size() != n)
-        err = fmt::format("MotionBegin has {} times but the block holds {} requests", n,
-                          samples.size());
-      if (blur) error(st.motion_loc, fmt::format("{} in a motion block: {}; its first sample is used", request, err));
+      if (blur && samples.size() == n)
+        error(st.motion_loc, fmt::format("{} in a motion block: {}; its first sample is used", request, err));
       add_object(st.motion_loc, request, std::move(samples.front()));
     }
   }

@@ -2,6 +2,8 @@
 # frames (slander, the hider) and are added when the full `dice` library exists.
 add_executable(dice_scene_tests
   camera_test.cpp
+  camera_lens_test.cpp
+  motion_builder_test.cpp
   quadric_test.cpp
   patch_test.cpp
   polygon_test.cpp
@@ -13,7 +15,7 @@ target_link_libraries(dice_scene_tests PRIVATE dice_scene buffy_warnings GTest::
 gtest_discover_tests(dice_scene_tests DISCOVERY_TIMEOUT 60)
 
 if(TARGET dice)
-  add_executable(dice_render_tests render_test.cpp)
+  add_executable(dice_render_tests render_test.cpp camera_effects_test.cpp)
   target_include_directories(dice_render_tests PRIVATE ${PROJECT_SOURCE_DIR}/dice/src)
   target_link_libraries(dice_render_tests PRIVATE dice buffy_warnings GTest::gtest_main)
   target_compile_definitions(dice_render_tests PRIVATE

@@ -185,9 +185,10 @@ TEST(DiceSceneBuilder, UnsupportedRequestsWarnOnceByName) {
     for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
     return n;
   };
-  EXPECT_EQ(count("MotionBegin"), 1u) << text;
+  // Motion blocks are supported now (no warning); Points still warns once.
+  EXPECT_EQ(count("MotionBegin"), 0u) << text;
   EXPECT_EQ(count("Points"), 1u) << text;
-  // The first sample of each motion block is used: two Translate 0 0 1.
+  // Without a Shutter interval the first sample of each motion block is used: two Translate 0 0 1.
   EXPECT_EQ(origin_in_camera(b->scenes[0].objects[0]), V3(0, 0, 2));
 }
 

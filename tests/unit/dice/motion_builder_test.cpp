@@ -1,0 +1,175 @@
+// Motion blocks in the graphics state: moving transforms (any number of samples, combined with
+// the transforms around them), deforming primitives, bounds over the whole path, motion
+// positions in the diced grids, and the errors for malformed blocks.
+#include <gtest/gtest.h>
+
+#include "dice/scene_builder.h"
+#include "ribparse/parser.h"
+#include "surface.h"
+#include "test_util.h"
+
+using namespace dice;
+
+namespace {
+struct Built {
+  std::vector<Scene> scenes;
+  ribparse::CollectingSink sink;
+};
+
+std::unique_ptr<Built> build(const std::string& rib) {
+  auto b = std::make_unique<Built>();
+  SceneBuilder builder(b->sink, [&](Scene& s) { b->scenes.push_back(std::move(s)); });
+  ribparse::parse_string(rib, "test.rib", builder, b->sink);
+  return b;
+}
+
+const detail::SurfacePiece& piece(const Scene& s, size_t object) {
+  return dynamic_cast<const detail::SurfacePiece&>(*s.objects.at(object).primitives.at(0));
+}
+
+V3 origin_at(const detail::SurfacePiece& p, int k) {
+  V3 r;
+  p.root().to_camera_at(k).multVecMatrix(V3(0, 0, 0), r);
+  return r;
+}
+}  // namespace
+
+TEST(MotionBuilder, ThreeSampleTransformComposesWithTheCtm) {
+  auto b = build(R"(
+    Shutter 0 1
+    Translate 0 0 10
+    WorldBegin
+      Translate 1 0 0
+      MotionBegin [0 0.5 1]
+        Translate 0 0 0
+        Translate 1 2 0
+        Translate 2 0 0
+      MotionEnd
+      Scale 2 2 2
+      Sphere 1 -1 1 360
+    WorldEnd)");
+  ASSERT_EQ(b->scenes.size(), 1u) << b->sink.text();
+  EXPECT_EQ(b->sink.count(ribparse::Severity::Error), 0u) << b->sink.text();
+  const auto& p = piece(b->scenes[0], 0);
+  ASSERT_EQ(p.root().motion_samples(), 3);
+  EXPECT_EQ(p.root().info->motion_times, (std::vector<float>{0, 0.5f, 1}));
+  EXPECT_EQ(origin_at(p, 0), V3(1, 0, 10));
+  EXPECT_EQ(origin_at(p, 1), V3(2, 2, 10));
+  EXPECT_EQ(origin_at(p, 2), V3(3, 0, 10));
+  // The Scale after the block applies at every time: radius 2 around each position.
+  Box3 bound = p.bound();
+  EXPECT_NEAR(bound.min.x, -1, 1e-3);
+  EXPECT_NEAR(bound.max.x, 5, 1e-3);
+  EXPECT_NEAR(bound.max.y, 4, 1e-3);
+  // The diced grid carries the positions at the later times.
+  Grid g = test::dice_at(p, 5, 5);
+  ASSERT_EQ(g.motion_P.size(), 2u);
+  for (size_t i = 0; i < g.size(); ++i) {
+    EXPECT_NEAR(g.motion_P[0].x[i] - g.P.x[i], 1, 1e-4);
+    EXPECT_NEAR(g.motion_P[0].y[i] - g.P.y[i], 2, 1e-4);
+    EXPECT_NEAR(g.motion_P[1].x[i] - g.P.x[i], 2, 1e-4);
+  }
+}
+
+TEST(MotionBuilder, AttributeBlocksRestoreTheMovingCtm) {
+  auto b = build(R"(
+    Shutter 0 1
+    WorldBegin
+      AttributeBegin
+        MotionBegin [0 1] Translate 0 0 0 Translate 1 0 0 MotionEnd
+        Sphere 1 -1 1 360
+      AttributeEnd
+      Sphere 1 -1 1 360
+    WorldEnd)");
+  ASSERT_EQ(b->scenes.size(), 1u);
+  EXPECT_EQ(piece(b->scenes[0], 0).root().motion_samples(), 2);
+  EXPECT_EQ(piece(b->scenes[0], 1).root().motion_samples(), 0);
+}
+
+TEST(MotionBuilder, DeformingSphereKeepsEverySample) {
+  auto b = build(R"(
+    Shutter 0 1
+    WorldBegin
+      Translate 0 0 5
+      MotionBegin [0 1]
+        Sphere 0.5 -0.5 0.5 360
+        Sphere 0.9 -0.9 0.9 360
+      MotionEnd
+    WorldEnd)");
+  ASSERT_EQ(b->scenes.size(), 1u);
+  EXPECT_EQ(b->sink.count(ribparse::Severity::Error), 0u) << b->sink.text();
+  ASSERT_EQ(b->scenes[0].objects.size(), 1u);
+  const auto& p = piece(b->scenes[0], 0);
+  ASSERT_EQ(p.root().motion_samples(), 2);
+  EXPECT_EQ(p.root().motion_surfaces.size(), 1u);
+  EXPECT_NEAR(p.bound().max.x, 0.9, 1e-3);
+  Grid g = test::dice_at(p, 9, 9);
+  ASSERT_EQ(g.motion_P.size(), 1u);
+  for (size_t i = 0; i < g.size(); ++i) {
+    const V3 c(0, 0, 5);
+    EXPECT_NEAR((g.P.get(i) - c).length(), 0.5, 1e-4);
+    EXPECT_NEAR((g.motion_P[0].get(i) - c).length(), 0.9, 1e-4);
+  }
+}
+
+TEST(MotionBuilder, ClosedShutterUsesTheFirstSample) {
+  auto b = build(R"(
+    WorldBegin
+      MotionBegin [0 1] Translate 0 0 0 Translate 5 0 0 MotionEnd
+      MotionBegin [0 1] Sphere 0.5 -0.5 0.5 360 Sphere 0.9 -0.9 0.9 360 MotionEnd
+    WorldEnd)");
+  ASSERT_EQ(b->scenes.size(), 1u);
+  EXPECT_EQ(b->sink.count(ribparse::Severity::Error), 0u) << b->sink.text();
+  const auto& p = piece(b->scenes[0], 0);
+  EXPECT_EQ(p.root().motion_samples(), 0);
+  EXPECT_NEAR(p.bound().max.x, 0.5, 1e-3);
+}
+
+TEST(MotionBuilder, MalformedBlocksAreReported) {
+  auto b = build(R"(
+    Shutter 0 1
+    WorldBegin
+      MotionBegin [0 0.5 1] Translate 0 0 0 Translate 1 0 0 MotionEnd
+      MotionBegin [1 0] Translate 0 0 0 Translate 1 0 0 MotionEnd
+      MotionEnd
+      Sphere 1 -1 1 360
+    WorldEnd)");
+  ASSERT_EQ(b->scenes.size(), 1u);
+  // The parser reports each: 2 transforms for 3 times, decreasing times, MotionEnd twice
+  // without a MotionBegin (the rejected block's and the extra one); the builder adds none.
+  EXPECT_EQ(b->sink.count(ribparse::Severity::Error), 4u) << b->sink.text();
+  EXPECT_EQ(b->scenes[0].objects.size(), 1u);
+  EXPECT_EQ(piece(b->scenes[0], 0).root().motion_samples(), 0);
+}
+
+TEST(MotionBuilder, SolidsBuildTheCsgTree) {
+  auto b = build(R"(
+    WorldBegin
+      SolidBegin "difference"
+        SolidBegin "primitive" Sphere 1 -1 1 360 SolidEnd
+        SolidBegin "union"
+          SolidBegin "primitive" Sphere 1 -1 1 360 SolidEnd
+          Sphere 1 -1 1 360
+        SolidEnd
+      SolidEnd
+      Sphere 1 -1 1 360
+      SolidBegin "bogus" SolidEnd
+      SolidEnd
+    WorldEnd)");
+  ASSERT_EQ(b->scenes.size(), 1u);
+  // The parser reports the unknown operation and the two unmatched SolidEnds.
+  EXPECT_EQ(b->sink.count(ribparse::Severity::Error), 3u) << b->sink.text();
+  const Scene& s = b->scenes[0];
+  ASSERT_TRUE(s.csg);
+  ASSERT_EQ(s.objects.size(), 4u);
+  const auto& nodes = s.csg->nodes();
+  EXPECT_EQ(nodes[size_t(s.objects[0].csg_node)].op, CsgOp::Primitive);
+  EXPECT_EQ(nodes[size_t(s.objects[0].csg_node)].parent, 0);
+  const int u = nodes[size_t(s.objects[1].csg_node)].parent;
+  EXPECT_EQ(nodes[size_t(u)].op, CsgOp::Union);
+  // Geometry directly in the union becomes its own primitive solid there.
+  EXPECT_EQ(nodes[size_t(s.objects[2].csg_node)].parent, u);
+  EXPECT_NE(s.objects[2].csg_node, s.objects[1].csg_node);
+  EXPECT_EQ(s.objects[3].csg_node, -1);
+  EXPECT_EQ(s.options.hider.csg, s.csg);
+}
