@@ -34,6 +34,7 @@ struct ShadedGrid {
   uint32_t object_id = 0;
   bool matte = false, flat = false;
   int csg_node = -1;
+  float lod_lo = 0, lod_hi = 1;
   std::vector<float> x, y, z, ci[3], oi[3];
   // Motion: raster x, y and depth at every motion time, time-major (empty: static).
   std::vector<float> times, tx, ty, tz;
@@ -64,6 +65,7 @@ struct ShadedGrid {
     m.matte = matte;
     m.flat = flat;
     m.csg_node = csg_node;
+    m.lod_lo = lod_lo, m.lod_hi = lod_hi;
     if (times.size() >= 2) {
       m.ntimes = int(times.size());
       m.times = times.data();
@@ -307,6 +309,7 @@ struct Renderer::Impl {
     out->matte = a.matte;
     out->flat = !a.smooth_shading;
     out->csg_node = obj.csg_node;
+    out->lod_lo = a.lod_lo, out->lod_hi = a.lod_hi;
     out->hidden = std::move(hidden);
     out->x.resize(n), out->y.resize(n), out->z.resize(n);
     const Camera& cam = scene.camera;

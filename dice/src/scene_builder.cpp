@@ -516,15 +516,54 @@ void SceneBuilder::matte(const ribparse::SourceLoc&, bool on) { attrs_mut().matt
 void SceneBuilder::bound(const ribparse::SourceLoc&, const ribparse::Bound&) {
   // A hint only: every primitive computes its own (tighter) bound.
 }
-void SceneBuilder::detail(const ribparse::SourceLoc& loc, const ribparse::Bound&) {
-  warn_once(loc, "Detail (level of detail)",
-            "representations whose DetailRange includes infinity are rendered");
+void SceneBuilder::detail(const ribparse::SourceLoc&, const ribparse::Bound& b) {
+  // The bound is in the current space; its raster area measures the detail (camera space here,
+  // projected when a DetailRange needs it).
+  Box3 box;
+  const M44 m = to_camera();
+  for (int i = 0; i < 8; ++i) {
+    V3 c(b[(i & 1) ? 1 : 0], b[(i & 2) ? 3 : 2], b[(i & 4) ? 5 : 4]), r;
+    m.multVecMatrix(c, r);
+    box.extendBy(r);
+  }
+  Attributes& a = attrs_mut();
+  a.detail_bound = box;
+  a.has_detail = true;
 }
-void SceneBuilder::detail_range(const ribparse::SourceLoc& loc, float, float, float,
+void SceneBuilder::detail_range(const ribparse::SourceLoc& loc, float minv, float lowt, float upt,
                                 float maxv) {
-  warn_once(loc, "DetailRange (level of detail)",
-            "representations whose DetailRange includes infinity are rendered");
-  attrs_mut().lod_hidden = maxv < 1e37f;
+  if (!(minv <= lowt && lowt <= upt && upt <= maxv)) {
+    error(loc, "DetailRange: minvisible <= lowertransition <= uppertransition <= maxvisible is "
+               "required; the range is ignored");
+    return;
+  }
+  Attributes& a = attrs_mut();
+  // The detail: raster area of the Detail bound times RelativeDetail (no Detail, or a bound
+  // reaching behind the eye: infinite).
+  float detail = std::numeric_limits<float>::infinity();
+  if (a.has_detail) {
+    Camera cam(st_->options.camera);
+    if (!cam.perspective() || a.detail_bound.min.z >= cam.near_clip()) {
+      Box2 r = cam.raster_bound(a.detail_bound);
+      detail = (r.max.x - r.min.x) * (r.max.y - r.min.y) * st_->options.relative_detail;
+    }
+  }
+  // Importance 0..1: ramps up from minvisible to lowertransition, down from uppertransition to
+  // maxvisible. A ramping-up representation takes the top of the per-sample LOD value range and
+  // a ramping-down one the bottom, so two representations crossing over share the samples.
+  a.lod_lo = 0, a.lod_hi = 1, a.lod_hidden = false;
+  auto ramp = [](float x, float from, float to) {
+    if (!std::isfinite(x)) return 1.0f;
+    return to > from ? std::clamp((x - from) / (to - from), 0.0f, 1.0f) : 1.0f;
+  };
+  if (detail < minv || detail > maxv || (std::isinf(detail) && maxv < 1e37f)) {
+    a.lod_hidden = true;
+  } else if (detail < lowt) {
+    a.lod_lo = 1.0f - ramp(detail, minv, lowt);
+  } else if (detail > upt) {
+    a.lod_hi = 1.0f - ramp(detail, upt, maxv);
+  }
+  if (a.lod_lo >= a.lod_hi) a.lod_hidden = true;
 }
 void SceneBuilder::geometric_approximation(const ribparse::SourceLoc& loc, std::string_view type,
                                            float) {

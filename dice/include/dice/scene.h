@@ -70,7 +70,13 @@ struct Attributes {
   float displacement_bound = 0;     // radius, in displacement_bound_space units
   std::string displacement_bound_space = "object";
   std::string identifier;
-  bool lod_hidden = false;          // DetailRange excludes RI_INFINITY (the LOD fallback)
+  // Level of detail: the camera-space Detail bound, and the part [lod_lo, lod_hi) of the per-
+  // sample LOD value range this representation covers (DetailRange transitions); lod_hidden:
+  // outside its range.
+  Box3 detail_bound;
+  bool has_detail = false;
+  float lod_lo = 0, lod_hi = 1;
+  bool lod_hidden = false;
   std::array<float, 16> ubasis{}, vbasis{};
   int ustep = 3, vstep = 3;
   bool bicubic_bezier_u = true, bicubic_bezier_v = true;

@@ -203,6 +203,20 @@ float SampleBuffer::sample_y(int px, int py, int k) const {
   return sy_[s];
 }
 
+float SampleBuffer::lod_of_sample(size_t s) const {
+  const size_t spp = size_t(xs_ * ys_), w = size_t(sample_pixels_.width());
+  const int k = int(s % spp);
+  const size_t p = s / spp;
+  const int px = sample_pixels_.x0 + int(p % w), py = sample_pixels_.y0 + int(p / w);
+  const float v = output_detail::hash_unit(px, py, 0, 7, options_.seed) + float(k) * 0.618034f;
+  return v - std::floor(v);
+}
+
+float SampleBuffer::sample_lod(int px, int py, int k) const {
+  if (!holds(px, py, k)) return std::numeric_limits<float>::quiet_NaN();
+  return lod_of_sample(sample_index(px, py, k));
+}
+
 float SampleBuffer::sample_time(int px, int py, int k) const {
   if (!holds(px, py, k)) return std::numeric_limits<float>::quiet_NaN();
   return st_.empty() ? options_.shutter_open : st_[sample_index(px, py, k)];

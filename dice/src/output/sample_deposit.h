@@ -19,6 +19,10 @@ constexpr size_t kMaxFragments = size_t(1) << 24;  // per bucket; beyond, transp
                                                          const int* aov_map) {
   using output_detail::kMaxFragments;
   if (!(z >= options_.near_clip && z <= options_.far_clip)) return;
+  if (grid.lod_lo > 0.0f || grid.lod_hi < 1.0f) {
+    const float l = lod_of_sample(s);
+    if (!(l >= grid.lod_lo && l < grid.lod_hi)) return;
+  }
   if (!options_.clip_planes.empty()) {
     for (const RasterClipPlane& cp : options_.clip_planes)
       if (cp.clips(sx_[s], sy_[s], z)) return;

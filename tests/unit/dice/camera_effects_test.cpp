@@ -310,3 +310,43 @@ TEST(DiceClip, ClippingPlaneCutsPerSample) {
     EXPECT_NEAR(column / 64, expected, expected == 0.0f || expected == 1.0f ? 1e-6 : 0.05) << x;
   }
 }
+
+namespace {
+// Two representations of a full-frame card: red for low detail, blue for high, crossing over
+// between 512 and 1536 pixels of detail; the Detail bound covers 32 x 32 = 1024 pixels.
+std::unique_ptr<Frame> lod(float relative_detail) {
+  return render(std::string(kOrtho) + "RelativeDetail " + std::to_string(relative_detail) + R"(
+    WorldBegin
+      Translate 0 0 5
+      Surface "constant"
+      Detail [-0.5 0.5 -0.5 0.5 0 0]
+      AttributeBegin
+        DetailRange 0 0 512 1536
+        Color [1 0 0]
+        Polygon "P" [-2 -2 0  2 -2 0  2 2 0  -2 2 0]
+      AttributeEnd
+      AttributeBegin
+        DetailRange 512 1536 1e38 1e38
+        Color [0 0 1]
+        Polygon "P" [-2 -2 0  2 -2 0  2 2 0  -2 2 0]
+      AttributeEnd
+    WorldEnd)");
+}
+}  // namespace
+
+TEST(DiceLod, DetailRangeBlendsTheTransitionPerSample) {
+  auto low = lod(0.25f), mid = lod(1.0f), high = lod(2.0f);
+  ASSERT_TRUE(low->fb && mid->fb && high->fb);
+  double red = 0, blue = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      EXPECT_FLOAT_EQ(low->red(x, y), 1.0f);
+      EXPECT_FLOAT_EQ(high->fb->rgba_at(x, y)[2], 1.0f);
+      EXPECT_FLOAT_EQ(high->red(x, y), 0.0f);
+      // Halfway through the transition each sample sees exactly one of the two.
+      EXPECT_NEAR(mid->alpha(x, y), 1.0f, 1e-5f);
+      red += mid->red(x, y), blue += mid->fb->rgba_at(x, y)[2];
+    }
+  EXPECT_NEAR(red / 4096, 0.5, 0.02);
+  EXPECT_NEAR(blue / 4096, 0.5, 0.02);
+}

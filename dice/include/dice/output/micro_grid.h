@@ -55,6 +55,9 @@ struct MicroGrid {
   const std::uint8_t* hidden = nullptr;
   // The CSG primitive node (CsgTree) this grid's surface bounds; -1: not part of a solid.
   int csg_node = -1;
+  // Level of detail: only samples whose LOD value (SampleBuffer::sample_lod, uniform in [0,1)
+  // and stratified per pixel) lies in [lod_lo, lod_hi) see this grid (a DetailRange transition).
+  float lod_lo = 0.0f, lod_hi = 1.0f;
 };
 
 }  // namespace dice

@@ -86,6 +86,9 @@ class SampleBuffer {
   float sample_time(int px, int py, int k) const;
   float sample_lens_u(int px, int py, int k) const;
   float sample_lens_v(int px, int py, int k) const;
+  // The sample's level-of-detail value in [0, 1): a per-pixel rotation of the golden-ratio
+  // sequence over k, so each pixel's samples spread evenly (see MicroGrid::lod_lo).
+  float sample_lod(int px, int py, int k) const;
   // Composited sample values (front-to-back over all fragments): rgb colour, alpha (mean of
   // the three opacity channels composited), depth (see HiderOptions::z_threshold; +inf when
   // nothing), winning object id, and how many fragments the sample holds.
@@ -130,6 +133,7 @@ class SampleBuffer {
   // (defined in sample_deposit.h, shared by both samplers).
   inline void deposit(size_t s, float z, float w0, float w1, float w2, int a, int b, int c,
                       int flat_vertex, const MicroGrid& grid, const int* aov_map);
+  float lod_of_sample(size_t s) const;
   size_t sample_index(int px, int py, int k) const {
     return (size_t(py - sample_pixels_.y0) * size_t(sample_pixels_.width()) +
             size_t(px - sample_pixels_.x0)) * size_t(xs_ * ys_) + size_t(k);
