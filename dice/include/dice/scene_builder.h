@@ -5,9 +5,10 @@
 // It keeps the whole graphics state of RISpec §4: the options (saved and restored by
 // FrameBegin/FrameEnd), the attribute stack (with the transform, the light list and the
 // shaders), the transform stack, named coordinate systems, retained objects
-// (ObjectBegin/End, ObjectInstance) and light handles. Valid requests it does not support
-// (motion blur, depth of field, level of detail, NuPatch until the later primitives land, ...)
-// are reported once each, by name, as warnings, and otherwise ignored (the spec's fallbacks).
+// (ObjectBegin/End, ObjectInstance), light handles, motion blocks (moving transforms and
+// deforming primitives), solids (the CSG tree) and level of detail. Valid requests it does not
+// support (NuPatch until the later primitives land, ...) are reported once each, by name, as
+// warnings, and otherwise ignored (the spec's fallbacks).
 #pragma once
 
 #include <functional>
