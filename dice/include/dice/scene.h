@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dice/camera.h"
+#include "dice/output/csg.h"
 #include "dice/output/display.h"
 #include "dice/output/hider_options.h"
 #include "dice/primitive.h"
@@ -73,7 +74,13 @@ struct Attributes {
   float displacement_bound = 0;     // radius, in displacement_bound_space units
   std::string displacement_bound_space = "object";
   std::string identifier;
-  bool lod_hidden = false;          // DetailRange excludes RI_INFINITY (the LOD fallback)
+  // Level of detail: the camera-space Detail bound, and the part [lod_lo, lod_hi) of the per-
+  // sample LOD value range this representation covers (DetailRange transitions); lod_hidden:
+  // outside its range.
+  Box3 detail_bound;
+  bool has_detail = false;
+  float lod_lo = 0, lod_hi = 1;
+  bool lod_hidden = false;
   std::array<float, 16> ubasis{}, vbasis{};
   int ustep = 3, vstep = 3;
   bool bicubic_bezier_u = true, bicubic_bezier_v = true;
@@ -90,6 +97,7 @@ struct Object {
   M44 object_to_camera;
   std::vector<std::shared_ptr<const Primitive>> primitives;  // roots, never mutated
   std::string request;  // "Sphere", "PatchMesh", ... (for the viewer)
+  int csg_node = -1;    // the primitive solid (Scene::csg) its surfaces bound, or -1
   ribparse::SourceLoc loc;
 };
 
@@ -100,6 +108,7 @@ struct Scene {
   std::vector<Object> objects;
   std::map<std::string, M44> coordinate_systems;  // named space → camera (space to camera)
   uint64_t primitive_count = 0;
+  std::shared_ptr<const CsgTree> csg;  // SolidBegin blocks (null: none)
   std::string rib_path;  // the RIB file, for shader lookup relative to it
   // Object id (index + 1) → object, or null for kNoObject / out of range.
   const Object* object_by_id(uint32_t id) const {

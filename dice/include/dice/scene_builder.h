@@ -5,9 +5,10 @@
 // It keeps the whole graphics state of RISpec §4: the options (saved and restored by
 // FrameBegin/FrameEnd), the attribute stack (with the transform, the light list and the
 // shaders), the transform stack, named coordinate systems, retained objects
-// (ObjectBegin/End, ObjectInstance) and light handles. Valid requests it does not support
-// (motion blur, depth of field, level of detail, NuPatch until the later primitives land, ...)
-// are reported once each, by name, as warnings, and otherwise ignored (the spec's fallbacks).
+// (ObjectBegin/End, ObjectInstance), light handles, motion blocks (moving transforms and
+// deforming primitives), solids (the CSG tree) and level of detail. Valid requests it does not
+// support (NuPatch until the later primitives land, ...) are reported once each, by name, as
+// warnings, and otherwise ignored (the spec's fallbacks).
 #pragma once
 
 #include <functional>
@@ -23,6 +24,9 @@
 namespace dice {
 
 struct ProceduralState;  // dice/src/procedural.h
+namespace detail {
+struct PrimitiveInfo;
+}
 
 class SceneBuilder : public ribparse::RiTarget {
  public:
@@ -219,6 +223,11 @@ class SceneBuilder : public ribparse::RiTarget {
                   std::vector<PrimitivePtr> prims);
   // True when the current request must be skipped: later samples of a motion block.
   bool motion_skip();
+  // Applies a transform request (m·CTM, or m alone when `replace`) to the CTM and its motion
+  // samples; inside a motion block it is one sample of a moving transform.
+  void apply_transform(const M44& m, bool replace);
+  // Gives a new primitive the motion of the CTM (and of the camera).
+  void attach_motion(detail::PrimitiveInfo& info) const;
   // Records the call for ObjectInstance when inside ObjectBegin/End; returns true if recorded.
   bool record(const ribparse::SourceLoc& loc, std::function<void()> call);
   void warn_once(const ribparse::SourceLoc& loc, const std::string& what, const std::string& why);
