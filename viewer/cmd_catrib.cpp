@@ -1,5 +1,6 @@
 // `buffy catrib FILE...`: parses RIB (ASCII, binary or gzip) and writes it back to stdout as
-// normalized ASCII RIB (or binary with --binary). ReadArchive is kept as a request unless
+// normalized ASCII RIB (or binary with --binary). Where a request may stand is checked only
+// with --strict (archive fragments print as they are). ReadArchive is kept as a request unless
 // --expand inlines the archives. Diagnostics go to stderr; the exit code is 1 when any error
 // was reported. The files are parsed as one stream, like the renderer would.
 #include <CLI/CLI.hpp>
@@ -29,6 +30,7 @@ struct CatribArgs {
   bool binary = false;
   bool expand = false;
   std::string error_mode = "print";
+  bool strict = false;
 };
 
 int run_catrib(const CatribArgs& args) {
@@ -40,6 +42,10 @@ int run_catrib(const CatribArgs& args) {
   ribparse::ParseOptions popt;
   popt.expand_archives = args.expand;
   popt.archive_search_path = args.search_path;
+  // Without --strict a file is printed wherever its requests stand (an archive fragment has
+  // no WorldBegin); block pairing is always checked.
+  popt.check_scope = args.strict;
+  popt.strict = args.strict;
   popt.mode = args.error_mode == "ignore"  ? ribparse::ErrorMode::Ignore
               : args.error_mode == "abort" ? ribparse::ErrorMode::Abort
                                            : ribparse::ErrorMode::Print;
@@ -67,6 +73,8 @@ buffy::CommandRegistration reg{
       sub.add_flag("--expand", args->expand, "inline ReadArchive and ArchiveBegin/End archives");
       sub.add_option("-I,--archive-path", args->search_path,
                      "directory searched by ReadArchive (repeatable)");
+      sub.add_flag("--strict", args->strict,
+                   "check where each request may stand (RISpec block rules) as errors");
       sub.add_option("--errors", args->error_mode, "error handler: ignore, print or abort")
           ->check(CLI::IsMember({"ignore", "print", "abort"}));
       return std::function<int()>([args] { return run_catrib(*args); });

@@ -398,8 +398,14 @@ void Lexer::lex_string(Token& t) {
           for (int k = 0; k < 2 && p_ < end_ && *p_ >= '0' && *p_ <= '7'; ++k)
             v = v * 8 + (*p_++ - '0');
           t.str += char(v & 0xff);
+        } else if (c == 'a' || c == 'v') {
+          t.str += c == 'a' ? '\a' : '\v';
+        } else if (c == '\'' || c == '?') {
+          t.str += char(c);
         } else {
-          t.str += char(c);  // unknown escape: the backslash is dropped
+          // Not a C escape: the backslash stays, so Windows paths ("..\shaders") survive.
+          t.str += '\\';
+          t.str += char(c);
         }
     }
     run = p_;

@@ -338,7 +338,11 @@ unsigned Parser::Impl::effective_scope() const {
 
 bool Parser::Impl::check_scope(RequestId id) {
   const RequestInfo& info = request_info(id);
-  if (motion.active && id != RequestId::MotionEnd) {
+  if (motion.active && id == RequestId::ReadArchive) {
+    // The archive's own requests are the motion's samples (counted as they are read); when it
+    // is passed on unexpanded, the count can no longer be checked.
+    if (!opts.expand_archives) motion.unexpanded_archive = true;
+  } else if (motion.active && id != RequestId::MotionEnd) {
     if (!info.moving) {
       error_req("not allowed inside MotionBegin/MotionEnd", ErrorCode::BadMotion);
       return false;
@@ -358,8 +362,16 @@ bool Parser::Impl::check_scope(RequestId id) {
       return false;
     }
   }
+  if (!opts.check_scope) return true;
   unsigned scope = effective_scope();
   if (info.scopes & scope) return true;
+  if (info.category == Category::Option && (scope & (kW | kS | kOb)) && !opts.strict) {
+    // What both reference renderers do: report it, ignore it, and render the frame with the
+    // options given before WorldBegin.
+    report(Severity::Warning, ErrorCode::NotOptions, req_loc, req_offset,
+           req_name() + ": ignored inside a world block (options must come before WorldBegin)");
+    return false;
+  }
   const char* where = scope == kB ? "outside a frame or world block"
                       : scope == kF ? "in a frame block outside the world block"
                       : scope == kW ? "inside a world block"
@@ -454,23 +466,8 @@ bool Parser::Impl::pop_block(BlockKind kind, const char* begin_name) {
 // ---- archives ----
 
 std::string Parser::Impl::resolve_archive(const std::string& name) const {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  auto usable = [&](const fs::path& p) { return fs::is_regular_file(p, ec); };
-  fs::path n(name);
-  if (n.is_absolute()) return usable(n) ? name : std::string();
-  std::string base = input ? input->dir : std::string();
-  fs::path here = base.empty() ? n : fs::path(base) / n;
-  if (usable(here)) return here.string();
-  const std::vector<std::string>& path =
-      opt.archive_path_set ? opt.archive_path : opts.archive_search_path;
-  for (const std::string& dir : path) {
-    fs::path d(dir);
-    if (d.is_relative() && !base.empty()) d = fs::path(base) / d;
-    fs::path candidate = d / n;
-    if (usable(candidate)) return candidate.string();
-  }
-  return {};
+  return find_archive(name, opt.archive_path_set ? opt.archive_path : opts.archive_search_path,
+                      input ? std::string_view(input->dir) : std::string_view());
 }
 
 void Parser::Impl::read_archive(const std::string& name) {
@@ -563,6 +560,59 @@ void Parser::Impl::record_inline_archive(std::string name) {
 }
 
 // ---- public API ----
+
+std::string find_archive(std::string_view name, const std::vector<std::string>& search_path,
+                         std::string_view including_dir) {
+  namespace fs = std::filesystem;
+  std::string n(name);
+  std::replace(n.begin(), n.end(), '\\', '/');
+  if (n.empty()) return {};
+  std::error_code ec;
+  std::vector<std::string> spellings{n};
+  constexpr std::string_view kExt = ".rib";
+  if (n.size() > kExt.size() && n.compare(n.size() - kExt.size(), kExt.size(), kExt) == 0)
+    spellings.push_back(n.substr(0, n.size() - kExt.size()));
+  else spellings.push_back(n + std::string(kExt));
+  auto try_in = [&](const fs::path& dir) -> std::string {
+    for (const std::string& s : spellings) {
+      fs::path candidate = dir.empty() ? fs::path(s) : dir / s;
+      if (fs::is_regular_file(candidate, ec)) return candidate.string();
+    }
+    return {};
+  };
+  if (fs::path(n).is_absolute()) return try_in(fs::path());
+  fs::path base(including_dir);
+  for (const std::string& entry : search_path) {
+    fs::path d(entry);
+    if (d.is_relative() && !base.empty()) d = base / d;
+    if (std::string found = try_in(d); !found.empty()) return found;
+  }
+  if (std::string found = try_in(base); !found.empty()) return found;
+  return base.empty() ? std::string() : try_in(fs::path());
+}
+
+std::vector<std::string> expand_search_path(std::string_view value,
+                                            const std::vector<std::string>& previous,
+                                            const std::vector<std::string>& standard) {
+  std::string v(value);
+  std::replace(v.begin(), v.end(), '\\', '/');
+  std::vector<std::string> path;
+  size_t i = 0;
+  while (i <= v.size()) {
+    size_t end = v.find_first_of(":;", i);
+    // A Windows drive letter ("C:/shaders") is not a separator.
+    if (end == i + 1 && v[end] == ':' && std::isalpha(static_cast<unsigned char>(v[i])) &&
+        end + 1 < v.size() && v[end + 1] == '/')
+      end = v.find_first_of(":;", end + 1);
+    if (end == std::string::npos) end = v.size();
+    std::string entry = v.substr(i, end - i);
+    if (entry == "&") path.insert(path.end(), previous.begin(), previous.end());
+    else if (entry == "@") path.insert(path.end(), standard.begin(), standard.end());
+    else if (!entry.empty()) path.push_back(std::move(entry));
+    i = end + 1;
+  }
+  return path;
+}
 
 Parser::Parser(RiTarget& target, DiagnosticSink& sink, ParseOptions options)
     : impl_(std::make_unique<Impl>(target, sink, std::move(options))) {}

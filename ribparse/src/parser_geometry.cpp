@@ -116,8 +116,10 @@ static bool check_count_sum(Parser::Impl& im, const std::vector<int>& counts, in
                             const char* indexed_name, const char* indexed_unit) {
   size_t total = 0;
   for (int v : counts) {
-    if (v < min_each) {
-      im.error_req(min_each == 1 ? std::string("every ") + item + " needs at least one loop"
+    if (v < min_each || v < 0) {
+      im.error_req(min_each <= 0 ? std::string("every ") + item + " needs a count >= 0, found " +
+                                       std::to_string(v)
+                   : min_each == 1 ? std::string("every ") + item + " needs at least one loop"
                                  : std::string("every ") + item + " needs at least " +
                                        std::to_string(min_each) + " vertices, found " +
                                        std::to_string(v),
@@ -163,7 +165,7 @@ void Parser::Impl::handle_PointsGeneralPolygons() {
     return;
   if (!check_count_sum(*this, nloops, 1, "polygon", "nloops", nverts.size(), "nvertices",
                        "loops") ||
-      !check_count_sum(*this, nverts, 3, "loop", "nvertices", verts.size(), "vertices",
+      !check_count_sum(*this, nverts, 0, "loop", "nvertices", verts.size(), "vertices",
                        "indices"))
     return;
   size_t n;
@@ -173,7 +175,81 @@ void Parser::Impl::handle_PointsGeneralPolygons() {
   c.varying = c.vertex = n;
   c.facevarying = c.facevertex = verts.size();
   if (!validate_counts(c)) return;
+  if (!drop_degenerate_loops()) return;
   target.points_general_polygons(req_loc, nloops, nverts, verts, params);
+}
+
+// PointsGeneralPolygons loops of fewer than 3 vertices (exporters write them for collapsed
+// holes): a hole is skipped, a polygon whose outer loop is degenerate is skipped whole, with
+// a warning each; the uniform and facevarying values of what is skipped go with it. False
+// (after a warning) when nothing is left.
+bool Parser::Impl::drop_degenerate_loops() {
+  std::vector<int>& nloops = ints[0];
+  std::vector<int>& nverts = ints[1];
+  std::vector<int>& verts = ints[2];
+  bool any = false;
+  for (int v : nverts) any = any || v < 3;
+  if (!any) return true;
+  std::vector<char> keep_poly(nloops.size(), 1);
+  std::vector<char> keep_corner(verts.size(), 1);
+  std::vector<int> new_loops, new_nverts, new_verts;
+  size_t loop = 0, corner = 0;
+  for (size_t poly = 0; poly < nloops.size(); ++poly) {
+    bool outer_bad = nverts[loop] < 3;
+    if (outer_bad) {
+      warn_req("polygon " + std::to_string(poly) + " has an outer loop of " +
+               std::to_string(nverts[loop]) + (nverts[loop] == 1 ? " vertex" : " vertices") +
+               ", the polygon is skipped");
+      keep_poly[poly] = 0;
+    }
+    int kept = 0;
+    for (int l = 0; l < nloops[poly]; ++l, ++loop) {
+      int nv = nverts[loop];
+      bool keep = !outer_bad && nv >= 3;
+      if (!outer_bad && nv < 3)
+        warn_req("loop " + std::to_string(l) + " of polygon " + std::to_string(poly) + " has " +
+                 std::to_string(nv) + (nv == 1 ? " vertex" : " vertices") +
+                 ", the loop is skipped");
+      for (int k = 0; k < nv; ++k, ++corner) {
+        keep_corner[corner] = keep;
+        if (keep) new_verts.push_back(verts[corner]);
+      }
+      if (keep) {
+        new_nverts.push_back(nv);
+        ++kept;
+      }
+    }
+    if (kept) new_loops.push_back(kept);
+  }
+  if (new_loops.empty()) {
+    warn_req("no polygon is left, the request is skipped");
+    return false;
+  }
+  auto filter = [](auto& values, const std::vector<char>& keep, size_t per) {
+    size_t out = 0;
+    for (size_t i = 0; i < keep.size(); ++i)
+      if (keep[i]) {
+        for (size_t k = 0; k < per; ++k) values[out * per + k] = values[i * per + k];
+        ++out;
+      }
+    values.resize(out * per);
+  };
+  for (size_t i = 0; i < params.size(); ++i) {
+    Param& p = params[i];
+    const std::vector<char>* keep = nullptr;
+    if (p.storage == StorageClass::Uniform) keep = &keep_poly;
+    else if (p.storage == StorageClass::FaceVarying || p.storage == StorageClass::FaceVertex)
+      keep = &keep_corner;
+    if (!keep || p.inferred_type) continue;
+    size_t per = size_t(p.components) * size_t(p.array_size);
+    if (!p.floats.empty()) filter(p.floats, *keep, per);
+    if (!p.ints.empty()) filter(p.ints, *keep, per);
+    if (!p.strings.empty()) filter(p.strings, *keep, per);
+  }
+  nloops = std::move(new_loops);
+  nverts = std::move(new_nverts);
+  verts = std::move(new_verts);
+  return true;
 }
 
 void Parser::Impl::handle_Patch() {
@@ -217,8 +293,14 @@ void Parser::Impl::handle_PatchMesh() {
     return;
   }
   bool periodic[2];
-  const std::string* wraps[2] = {&uwrap, &vwrap};
+  std::string* wraps[2] = {&uwrap, &vwrap};
   for (int i = 0; i < 2; ++i) {
+    if (*wraps[i] == "wrap" || *wraps[i] == "nowrap") {
+      // Older exporters' spelling (Aqsis rejects it, Pixie and PRMan accept it).
+      std::string meant = *wraps[i] == "wrap" ? "periodic" : "nonperiodic";
+      warn_req("wrap mode \"" + *wraps[i] + "\" read as \"" + meant + "\"");
+      *wraps[i] = meant;
+    }
     if (*wraps[i] == "periodic") periodic[i] = true;
     else if (*wraps[i] == "nonperiodic") periodic[i] = false;
     else {

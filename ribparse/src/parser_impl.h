@@ -131,6 +131,7 @@ struct Parser::Impl {
     size_t count = 0;
     detail::RequestId request = detail::RequestId::Count;
     SourceLoc loc;
+    bool unexpanded_archive = false;  // a ReadArchive passed on: the count is not checked
   } motion;
 
   // Reusable scratch storage (capacity kept across requests).
@@ -207,9 +208,11 @@ struct Parser::Impl {
 #undef RIB_REQUEST
   void shader_request(void (RiTarget::*fn)(const SourceLoc&, std::string_view,
                                           const ParamList&));
+  void extension_request(int nargs, bool with_params);
   void record_options(std::string_view name);
   void record_attributes(std::string_view name);
   bool quadric_params();
+  bool drop_degenerate_loops();  // PointsGeneralPolygons (ints[0..2]): false if none is left
 };
 
 }  // namespace ribparse

@@ -674,12 +674,20 @@ bool Parser::Impl::read_params(ParamContext ctx) {
       }
       dup = !seen_names.insert(p.name).second;
     }
-    if (dup) {
-      error_at(name_tok, req_name() + ": parameter \"" + p.name.substr(0, 80) + "\" given twice",
-               ErrorCode::Consistency);
-      return false;
-    }
     if (!read_param_value(p, name_tok, inferred, ctx)) return false;
+    if (dup) {
+      // As PRMan does: the last one wins, in the place of the first.
+      report(Severity::Warning, ErrorCode::Consistency, loc_of(name_tok), name_tok.offset,
+             req_name() + ": parameter \"" + params[params.size() - 1].name.substr(0, 80) +
+                 "\" given twice, the last value is used");
+      size_t last = params.size() - 1;
+      size_t first = 0;
+      while (params[first].name != params[last].name) ++first;
+      std::swap(params[first], params[last]);
+      param_offsets[first] = param_offsets[last];
+      params.pop_back();
+      param_offsets.pop_back();
+    }
   }
 }
 
@@ -698,6 +706,18 @@ bool Parser::Impl::validate_counts(const ClassCounts& counts) {
     }
     size_t per = size_t(p.components) * size_t(p.array_size);
     size_t expected = items * per;
+    if (p.value_count() > expected) {
+      // Extra values: what is needed is used.
+      report(Severity::Warning, ErrorCode::Consistency, p.loc, param_offsets[index],
+             req_name() + ": parameter \"" + p.name + "\" has " +
+                 std::to_string(p.value_count()) + " values, expected " +
+                 std::to_string(expected) + ": the extra values are ignored");
+      Param& m = params[index];
+      if (!m.floats.empty()) m.floats.resize(expected);
+      if (!m.ints.empty()) m.ints.resize(expected);
+      if (!m.strings.empty()) m.strings.resize(expected);
+      continue;
+    }
     if (p.value_count() != expected) {
       std::string decl = std::string(storage_class_name(p.storage)) + " " +
                          std::string(param_type_name(p.type));

@@ -1,6 +1,7 @@
 // Handlers of the non-geometric requests: declarations, blocks, options, attributes,
 // transformations, texture utilities, archives and conditional RIB. Each reads its arguments,
 // checks them, and calls the target only when the whole request is valid.
+#include <algorithm>
 #include <cmath>
 
 #include "parser_impl.h"
@@ -200,12 +201,13 @@ void Parser::Impl::handle_MotionBegin() {
   motion.count = 0;
   motion.request = RequestId::Count;
   motion.loc = req_loc;
+  motion.unexpanded_archive = false;
   target.motion_begin(req_loc, motion.times);
 }
 
 void Parser::Impl::handle_MotionEnd() {
   if (!expect_no_args()) return;
-  if (motion.active && motion.count != motion.times.size())
+  if (motion.active && !motion.unexpanded_archive && motion.count != motion.times.size())
     error_req("the motion block has " + std::to_string(motion.count) + " request(s) for its " +
                   std::to_string(motion.times.size()) + " times",
               ErrorCode::BadMotion);
@@ -408,6 +410,10 @@ void Parser::Impl::handle_Option() {
   if (!arg_string(&name, "option name") || !read_params(ParamContext::Option) ||
       !validate_uniform_params())
     return;
+  // Paths written on Windows ("..\\shaders") work as written.
+  if (name == "searchpath" || name == "defaultsearchpath")
+    for (size_t i = 0; i < params.size(); ++i)
+      for (std::string& v : params[i].strings) std::replace(v.begin(), v.end(), '\\', '/');
   record_options(name);
   target.option(req_loc, name, params);
 }
@@ -421,21 +427,9 @@ void Parser::Impl::record_options(std::string_view name) {
     else continue;
     opt.options[std::string(name) + ":" + p.name] = v;
     if (name == "searchpath" && p.name == "archive" && !p.strings.empty()) {
-      std::vector<std::string> previous =
-          opt.archive_path_set ? opt.archive_path : opts.archive_search_path;
-      std::vector<std::string> path;
-      std::string_view s = p.strings[0];
-      while (!s.empty()) {
-        size_t colon = s.find(':');
-        std::string_view entry = s.substr(0, colon);
-        if (entry == "&") path.insert(path.end(), previous.begin(), previous.end());
-        else if (entry == "@")
-          path.insert(path.end(), opts.archive_search_path.begin(), opts.archive_search_path.end());
-        else if (!entry.empty()) path.emplace_back(entry);
-        if (colon == std::string_view::npos) break;
-        s.remove_prefix(colon + 1);
-      }
-      opt.archive_path = std::move(path);
+      opt.archive_path = expand_search_path(
+          p.strings[0], opt.archive_path_set ? opt.archive_path : opts.archive_search_path,
+          opts.archive_search_path);
       opt.archive_path_set = true;
     }
   }
@@ -739,6 +733,36 @@ void Parser::Impl::handle_Resource() {
     return;
   target.resource(req_loc, handle, type, params);
 }
+
+// ---- requests outside RISpec 3.2 (PRMan, BMRT, later versions) ----
+
+// `nargs` string arguments, then a parameter list when `params` is set.
+void Parser::Impl::extension_request(int nargs, bool with_params) {
+  std::vector<std::string>& args = strings[0];
+  args.resize(size_t(nargs));
+  for (int i = 0; i < nargs; ++i)
+    if (!arg_string(&args[size_t(i)], i == 0 ? "name" : "handle")) return;
+  if (with_params) {
+    if (!read_params(ParamContext::Shader) || !validate_uniform_params(true)) return;
+  } else {
+    if (!expect_no_args()) return;
+    params.clear();
+  }
+  target.extension_request(req_loc, request_info(req).name, args, params);
+}
+
+void Parser::Impl::handle_GeometricRepresentation() { extension_request(1, false); }
+void Parser::Impl::handle_Camera() { extension_request(1, true); }
+void Parser::Impl::handle_PixelSampleImager() { extension_request(1, true); }
+void Parser::Impl::handle_Shader() { extension_request(2, true); }
+void Parser::Impl::handle_System() { extension_request(1, false); }
+void Parser::Impl::handle_ScopedCoordinateSystem() { extension_request(1, false); }
+void Parser::Impl::handle_Bxdf() { extension_request(2, true); }
+void Parser::Impl::handle_Pattern() { extension_request(2, true); }
+void Parser::Impl::handle_Light() { extension_request(2, true); }
+void Parser::Impl::handle_Integrator() { extension_request(2, true); }
+void Parser::Impl::handle_DisplayFilter() { extension_request(2, true); }
+void Parser::Impl::handle_SampleFilter() { extension_request(2, true); }
 
 // ---- transformations ----
 

@@ -831,6 +831,14 @@ void RibWriter::resource(const SourceLoc&, std::string_view handle, std::string_
   w.params(p);
   w.end();
 }
+void RibWriter::extension_request(const SourceLoc&, std::string_view request,
+                                  std::span<const std::string> args, const ParamList& p) {
+  auto& w = *impl_;
+  w.begin(request);
+  for (const std::string& a : args) w.string(a);
+  w.params(p);
+  w.end();
+}
 void RibWriter::resource_begin(const SourceLoc&) { impl_->push("ResourceBegin"); }
 void RibWriter::resource_end(const SourceLoc&) { impl_->pop("ResourceEnd"); }
 void RibWriter::read_archive(const SourceLoc&, std::string_view name, const ParamList& p) {

@@ -39,7 +39,26 @@ struct ParseOptions {
   size_t max_array_values = size_t(1) << 28;  // values in one [ ] array
   size_t max_string_bytes = size_t(1) << 24;
   size_t max_errors = 1000;           // stop after this many errors (reported as one more)
+  // Check where each request may stand (requests.def). Off for archive fragments read on their
+  // own (catrib without --strict): block pairing is still checked.
+  bool check_scope = true;
+  // Lenient forms become errors: an option request inside the world block (otherwise a
+  // warning, and the request is ignored).
+  bool strict = false;
 };
+
+// Archive name resolution, shared by ReadArchive and Procedural "DelayedReadArchive": `name`
+// (backslashes read as '/') is looked up in each directory of `search_path` (relative ones
+// relative to `including_dir`), then in `including_dir`, then in the current folder; in each
+// place as written, then with ".rib" added (or removed, when the name ends in ".rib").
+// Returns the path found, or empty.
+std::string find_archive(std::string_view name, const std::vector<std::string>& search_path,
+                         std::string_view including_dir);
+// A searchpath option value ("dir:&:@"; backslashes read as '/') as a list of directories:
+// "&" stands for `previous`, "@" for `standard`.
+std::vector<std::string> expand_search_path(std::string_view value,
+                                            const std::vector<std::string>& previous,
+                                            const std::vector<std::string>& standard);
 
 class Parser {
  public:

@@ -247,6 +247,13 @@ class RiTarget {
   virtual void resource_begin(const SourceLoc& loc) {}
   virtual void resource_end(const SourceLoc& loc) {}
 
+  // ---- requests known by name but outside RISpec 3.2 ----
+  // GeometricRepresentation, Camera, PixelSampleImager, Shader, System, ScopedCoordinateSystem,
+  // Bxdf, Pattern, Light, Integrator, DisplayFilter, SampleFilter (PRMan, BMRT and later
+  // RISpec versions): the request's name, its string arguments in order and its parameter list.
+  virtual void extension_request(const SourceLoc& loc, std::string_view request,
+                                 std::span<const std::string> args, const ParamList& params) {}
+
   // ---- archives ----
   // Only when not expanding (ParseOptions::expand_archives == false).
   virtual void read_archive(const SourceLoc& loc, std::string_view name, const ParamList& params) {}

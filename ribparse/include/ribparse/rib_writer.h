@@ -180,6 +180,8 @@ class RibWriter : public RiTarget {
                       std::string_view texture, const ParamList& params) override;
   void resource(const SourceLoc& loc, std::string_view handle, std::string_view type,
                 const ParamList& params) override;
+  void extension_request(const SourceLoc& loc, std::string_view request,
+                         std::span<const std::string> args, const ParamList& params) override;
   void resource_begin(const SourceLoc& loc) override;
   void resource_end(const SourceLoc& loc) override;
   void read_archive(const SourceLoc& loc, std::string_view name, const ParamList& params) override;

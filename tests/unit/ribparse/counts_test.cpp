@@ -1,5 +1,6 @@
 // The storage-class count rules of every primitive (RISpec §5): for each one, a parameter of
-// each class with the right number of values is accepted and one value fewer is rejected.
+// each class with the right number of values is accepted, one value fewer is rejected (the
+// primitive is dropped) and one value more is truncated with a warning.
 #include <gtest/gtest.h>
 
 #include "test_util.h"
@@ -79,10 +80,21 @@ TEST(RibCounts, EveryClassOfEveryPrimitive) {
     for (auto [cls, n] : classes) {
       auto good = ribtest::cat(with_param(c, cls, n));
       EXPECT_TRUE(good.ok) << c.prim << " " << cls << " " << n << "\n" << good.diags;
-      auto bad = ribtest::cat(with_param(c, cls, n + 1));
-      EXPECT_FALSE(bad.ok) << c.prim << " " << cls << " " << n + 1;
+      EXPECT_EQ(good.diags, "") << c.prim << " " << cls << " " << n;
+      auto bad = ribtest::cat(with_param(c, cls, n - 1));
+      EXPECT_FALSE(bad.ok) << c.prim << " " << cls << " " << n - 1;
       EXPECT_NE(bad.diags.find("expected " + std::to_string(n) + " ("), std::string::npos)
           << bad.diags;
+      EXPECT_EQ(bad.out.find(" q\""), std::string::npos) << "the primitive is dropped";
+      // Extra values: a warning, and the primitive keeps the values it needs.
+      auto extra = ribtest::cat(with_param(c, cls, n + 1));
+      EXPECT_TRUE(extra.ok) << c.prim << " " << cls << " " << n + 1 << "\n" << extra.diags;
+      EXPECT_NE(extra.diags.find("warning: " + std::string(c.prim).substr(0, std::string(c.prim).find(' ')) +
+                                 ": parameter \"q\" has " + std::to_string(n + 1) + " values, expected " +
+                                 std::to_string(n) + ": the extra values are ignored"),
+                std::string::npos)
+          << extra.diags;
+      EXPECT_EQ(extra.out, good.out) << c.prim << " " << cls;
     }
   }
 }

@@ -73,12 +73,15 @@ TEST(RibLexer, FastFloatPathMatchesFromChars) {
 
 TEST(RibLexer, StringsAndEscapes) {
   auto t = lex_all(R"("plain" "a\nb\t\\\"q\101" "line\
-cont" "unknown\q")");
-  ASSERT_EQ(t.size(), 4u);
+cont" "unknown\q" "..\..\shaders" "\a\v\'\?")");
+  ASSERT_EQ(t.size(), 6u);
   EXPECT_EQ(t[0].str, "plain");
   EXPECT_EQ(t[1].str, "a\nb\t\\\"qA");
   EXPECT_EQ(t[2].str, "linecont");
-  EXPECT_EQ(t[3].str, "unknownq");
+  // Not a C escape: the backslash stays (Windows paths).
+  EXPECT_EQ(t[3].str, "unknown\\q");
+  EXPECT_EQ(t[4].str, "..\\..\\shaders");
+  EXPECT_EQ(t[5].str, "\a\v'?");
 }
 
 TEST(RibLexer, UnterminatedString) {

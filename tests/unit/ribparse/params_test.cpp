@@ -164,5 +164,7 @@ TEST(RibParams, StandardNameWithOtherShapeOnAShaderFallsBackToInferred) {
   std::string diags;
   surface_params("Declare \"intensity\" \"uniform float\"\nSurface \"custom\" \"intensity\" [1 0.5]",
                  &diags);
-  EXPECT_NE(diags.find("has 2 values, expected 1"), std::string::npos);
+  EXPECT_NE(diags.find("warning: Surface: parameter \"intensity\" has 2 values, expected 1: the extra values are ignored"),
+            std::string::npos)
+      << diags;
 }
