@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "ribparse/parser.h"
 #include "test_util.h"
 
 using ribtest::write_text;
@@ -142,4 +143,82 @@ TEST(RibArchive, GzippedArchive) {
   auto r = parse_file(d + "/main.rib");
   EXPECT_TRUE(r.ok) << r.diags;
   EXPECT_EQ(r.out, "WorldBegin\n  Sphere 1 -1 1 360\nWorldEnd\n");
+}
+
+// The lookup order: the search path, the including file's folder, the current folder; in each
+// place the name as written, then with ".rib" added (or removed).
+TEST(RibArchive, LookupOrderAndRibSuffix) {
+  namespace fs = std::filesystem;
+  std::string d = ribtest::temp_dir("order");
+  fs::create_directories(d + "/scene");
+  fs::create_directories(d + "/lib");
+  fs::create_directories(d + "/cwd");
+  write_text(d + "/scene/main.rib",
+             "Option \"searchpath\" \"archive\" \"../lib:@\"\nWorldBegin\n"
+             "ReadArchive \"both\"\nReadArchive \"here.rib\"\nReadArchive \"cwd\"\n"
+             "ReadArchive \"std.rib\"\nWorldEnd\n");
+  write_text(d + "/lib/both.rib", "Sphere 1 -1 1 360\n");   // search path: wins
+  write_text(d + "/scene/both.rib", "Disk 0 1 360\n");
+  write_text(d + "/scene/here", "Cone 1 1 360\n");           // ".rib" removed
+  write_text(d + "/cwd/cwd.rib", "Torus 1 0.2 0 360 360\n");  // the current folder
+  write_text(d + "/std.rib", "Paraboloid 1 0 1 360\n");      // "@": the default path
+  fs::path saved = fs::current_path();
+  fs::current_path(d + "/cwd");
+  ribparse::ParseOptions o;
+  o.archive_search_path = {d};
+  auto r = parse_file(d + "/scene/main.rib", o);
+  fs::current_path(saved);
+  EXPECT_TRUE(r.ok) << r.diags;
+  EXPECT_EQ(r.out,
+            "Option \"searchpath\" \"archive\" [\"../lib:@\"]\nWorldBegin\n  Sphere 1 -1 1 360\n"
+            "  Cone 1 1 360\n  Torus 1 0.2 0 360 360\n  Paraboloid 1 0 1 360\nWorldEnd\n");
+}
+
+// Windows-made files: backslashes in the search path and in archive names.
+TEST(RibArchive, BackslashPaths) {
+  std::string d = ribtest::temp_dir("backslash");
+  std::filesystem::create_directories(d + "/models/parts");
+  std::filesystem::create_directories(d + "/scenes");
+  write_text(d + "/scenes/main.rib",
+             "Option \"searchpath\" \"archive\" \"..\\models\"\nWorldBegin\n"
+             "ReadArchive \"parts\\wheel.rib\"\nReadArchive \"..\\models\\parts\\wheel\"\n"
+             "WorldEnd\n");
+  write_text(d + "/models/parts/wheel.rib", "Disk 0 1 360\n");
+  auto r = parse_file(d + "/scenes/main.rib");
+  EXPECT_TRUE(r.ok) << r.diags;
+  EXPECT_EQ(r.out, "Option \"searchpath\" \"archive\" [\"../models\"]\nWorldBegin\n"
+                   "  Disk 0 1 360\n  Disk 0 1 360\nWorldEnd\n");
+  EXPECT_EQ(ribparse::find_archive("..\\models\\parts\\wheel", {}, d + "/scenes"),
+            d + "/scenes/../models/parts/wheel.rib");
+  EXPECT_EQ(ribparse::expand_search_path("C:\\rib\\lib;&:@", {"prev"}, {"std"}),
+            (std::vector<std::string>{"C:/rib/lib", "prev", "std"}));
+}
+
+// ReadArchive inside MotionBegin: the archive's requests are the motion's samples.
+TEST(RibArchive, ReadArchiveInsideMotionBlock) {
+  std::string d = ribtest::temp_dir("motion");
+  write_text(d + "/move.rib", "Translate 0 0 0\nTranslate 1 0 0\n");
+  write_text(d + "/main.rib",
+             "WorldBegin\nMotionBegin [0 1]\nReadArchive \"move.rib\"\nMotionEnd\n"
+             "Sphere 1 -1 1 360\nWorldEnd\n");
+  auto r = parse_file(d + "/main.rib");
+  EXPECT_TRUE(r.ok) << r.diags;
+  EXPECT_EQ(r.out, "WorldBegin\n  MotionBegin [0 1]\n    Translate 0 0 0\n    Translate 1 0 0\n"
+                   "  MotionEnd\n  Sphere 1 -1 1 360\nWorldEnd\n");
+  ribparse::ParseOptions keep;
+  keep.expand_archives = false;
+  auto kept = parse_file(d + "/main.rib", keep);
+  EXPECT_TRUE(kept.ok) << kept.diags;
+  EXPECT_NE(kept.out.find("MotionBegin [0 1]\n    ReadArchive \"move.rib\"\n  MotionEnd"),
+            std::string::npos)
+      << kept.out;
+  // The archive's requests are still checked as motion samples.
+  write_text(d + "/three.rib", "Translate 0 0 0\nTranslate 1 0 0\nTranslate 2 0 0\n");
+  write_text(d + "/bad.rib",
+             "WorldBegin\nMotionBegin [0 1]\nReadArchive \"three.rib\"\nMotionEnd\nWorldEnd\n");
+  auto bad = parse_file(d + "/bad.rib");
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.diags.find("three.rib:3:1: error: Translate: more requests than the 2 times"),
+            std::string::npos)
+      << bad.diags;
 }

@@ -157,5 +157,35 @@ TEST(RibErrors, DuplicateInALongParameterList) {
   auto ok = cat(rib);
   EXPECT_TRUE(ok.ok) << ok.diags;
   auto dup = cat(rib + " \"p7\" 2");
-  EXPECT_NE(dup.diags.find("parameter \"p7\" given twice"), std::string::npos);
+  EXPECT_NE(dup.diags.find("warning: Option: parameter \"p7\" given twice, the last value is used"),
+            std::string::npos);
+  // The last value, in the place of the first, once.
+  EXPECT_TRUE(dup.ok) << dup.diags;
+  EXPECT_NE(dup.out.find("\"p6\" [1] \"p7\" [2] \"p8\""), std::string::npos)
+      << dup.out;
+  EXPECT_EQ(dup.out.find("p7\" [1]"), std::string::npos) << dup.out;
+}
+
+// An archive fragment (no WorldBegin) prints as it is; --strict checks where each request may
+// stand; unbalanced blocks are errors either way.
+TEST(RibCatrib, ArchiveFragmentsAndStrict) {
+  std::string d = ribtest::temp_dir("fragment");
+  ribtest::write_text(d + "/part.rib",
+                      "AttributeBegin\nColor [1 0 0]\nSphere 1 -1 1 360\nAttributeEnd\n");
+  auto lenient = catrib(d + "/part.rib");
+  EXPECT_EQ(lenient.code, 0);
+  EXPECT_EQ(lenient.err, "");
+  EXPECT_EQ(lenient.out, "AttributeBegin\n  Color [1 0 0]\n  Sphere 1 -1 1 360\nAttributeEnd\n");
+  auto strict = catrib("--strict " + d + "/part.rib");
+  EXPECT_EQ(strict.code, 1);
+  EXPECT_EQ(strict.err, d + "/part.rib:3:1: error: Sphere: not allowed outside a frame or world "
+                            "block (geometry belongs between WorldBegin and WorldEnd or in an "
+                            "object definition)\nSphere 1 -1 1 360\n^\n");
+  ribtest::write_text(d + "/open.rib", "AttributeBegin\nSphere 1 -1 1 360\n");
+  auto open = catrib(d + "/open.rib");
+  EXPECT_EQ(open.code, 1);
+  EXPECT_EQ(open.err, d + "/open.rib:1:1: error: AttributeBegin without AttributeEnd at end of "
+                          "input\nAttributeBegin\n^\n");
+  ribtest::write_text(d + "/close.rib", "Sphere 1 -1 1 360\nTransformEnd\n");
+  EXPECT_EQ(catrib(d + "/close.rib").code, 1);
 }
