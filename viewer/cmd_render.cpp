@@ -2,7 +2,9 @@
 // Parses the RIB, renders each frame (as its WorldEnd arrives, so one frame is in memory at a
 // time) and writes the displays it asks for, relative to the current folder. A progress bar
 // goes to a terminal; a summary line per frame gives time, grids, micropolygons and peak memory.
-// Exit code 1 on any error (RIB, shader, render or display).
+// Errors in the scene (a bad request, a missing shader or texture) are reported and cost only
+// what failed; the frame still renders. Exit code 0 when every frame was written (warnings and
+// such errors included), 1 when a frame could not be written; with --strict any error gives 1.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -42,6 +44,7 @@ struct Args {
   int threads = 0;
   std::vector<float> crop;
   std::string frames;
+  bool strict = false;
 };
 
 bool parse_frames(const std::string& text, int& a, int& b) {
@@ -75,7 +78,8 @@ int run_render(const Args& args) {
   dice::ShaderLibrary shaders(sink, dice::ShaderLibrary::default_standard_dirs(exe));
   bool tty = isatty(fileno(stderr));
   int frame_index = 0;
-  bool failed = false;
+  bool failed = false;       // a frame (or one of its displays) could not be written
+  bool had_errors = false;   // reported errors (exit 1 only with --strict)
   dice::SceneBuilder* builder_ptr = nullptr;
   auto on_frame = [&](dice::Scene& scene) {
     ++frame_index;
@@ -112,7 +116,7 @@ int run_render(const Args& args) {
     std::vector<dice::AovSpec> aovs = dice::aovs_for_displays(resolved);
     dice::Framebuffer fb(scene.options.hider, aovs);
     dice::Renderer renderer(scene, shaders, sink);
-    if (!renderer.prepare()) failed = true;
+    if (!renderer.prepare()) had_errors = true;
     dice::RenderOptions ro;
     ro.threads = args.threads;
     if (tty) {
@@ -124,7 +128,7 @@ int run_render(const Args& args) {
         std::fflush(stderr);
       };
     }
-    if (!renderer.render(fb, ro)) failed = true;
+    if (!renderer.render(fb, ro)) had_errors = true;
     if (tty) std::fputs("\r\033[K", stderr);
     for (const auto& d : resolved) {
       bool ok = dice::write_display(fb, d, {}, [&](const std::string& message) {
@@ -147,12 +151,16 @@ int run_render(const Args& args) {
   builder.set_rib_path(args.rib);
   if (args.crop.size() == 4) builder.override_crop(args.crop[0], args.crop[1], args.crop[2], args.crop[3]);
   ribparse::ParseOptions po;
+  po.strict = args.strict;
   bool parsed = ribparse::parse_file(args.rib, builder, sink, po);
-  if (builder.frames_emitted() == 0 && parsed) {
-    std::fprintf(stderr, "buffy render: %s has no WorldBegin/WorldEnd block\n", args.rib.c_str());
+  if (builder.frames_emitted() == 0) {
+    if (parsed)
+      std::fprintf(stderr, "buffy render: %s has no WorldBegin/WorldEnd block\n",
+                   args.rib.c_str());
     failed = true;
   }
-  return (!parsed || failed || sink.errors > 0 || builder.errors() > 0) ? 1 : 0;
+  if (!parsed || sink.errors > 0 || builder.errors() > 0) had_errors = true;
+  return (failed || (args.strict && had_errors)) ? 1 : 0;
 }
 
 buffy::CommandRegistration reg{
@@ -165,6 +173,7 @@ buffy::CommandRegistration reg{
       sub.add_option("--crop", args->crop, "crop window X0 X1 Y0 Y1 (fractions of the image)")
           ->expected(4);
       sub.add_option("--frames", args->frames, "render only frames A-B (or one frame N)");
+      sub.add_flag("--strict", args->strict, "exit 1 when any error was reported");
       return std::function<int()>([args] { return run_render(*args); });
     }};
 

@@ -410,7 +410,10 @@ bool Renderer::prepare() {
   auto load = [&](const ShaderUse& use, slander::ShaderType want)
       -> std::unique_ptr<slander::ShaderInstance> {
     if (use.empty() || use.name == "null") return nullptr;
-    auto program = shaders_.load(use.name, m.shader_dirs, use.loc);
+    auto program = shaders_.load(use.name, m.shader_dirs, use.loc,
+                                 want == slander::ShaderType::Surface
+                                     ? "the default surface is used"
+                                     : "the shader is left out");
     if (!program) return nullptr;
     if (program->type() != want) {
       ribparse::Diagnostic d;

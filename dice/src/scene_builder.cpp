@@ -378,6 +378,16 @@ void SceneBuilder::option(const ribparse::SourceLoc& loc, std::string_view name,
   (void)loc;
 }
 
+void SceneBuilder::extension_request(const ribparse::SourceLoc& loc, std::string_view request,
+                                     std::span<const std::string> args,
+                                     const ribparse::ParamList& params) {
+  for (const auto& p : params) p.looked_up = true;
+  // "primitive" is the representation every primitive has here.
+  if (request == "GeometricRepresentation" && !args.empty() && args[0] == "primitive") return;
+  warn_once(loc, std::string(request),
+            request == "System" ? "the command is not run" : "the request is ignored");
+}
+
 // ---------------------------------------------------------------- attributes
 
 void SceneBuilder::attribute_begin(const ribparse::SourceLoc&) {

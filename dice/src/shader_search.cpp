@@ -93,15 +93,19 @@ std::string ShaderLibrary::find(const std::string& name, const std::vector<std::
 
 std::shared_ptr<const slander::Program> ShaderLibrary::load(const std::string& name,
                                                             const std::vector<std::string>& dirs,
-                                                            const ribparse::SourceLoc& loc) {
+                                                            const ribparse::SourceLoc& loc,
+                                                            std::string_view fallback) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (auto it = cache_.find(name); it != cache_.end()) return it->second;
-  auto fail = [&](const std::string& message) {
+  // `message` is one line; `details` (compiler output) follows it on the next lines.
+  auto fail = [&](const std::string& message, std::string details = {}) {
     ribparse::Diagnostic d;
     d.loc = loc;
     d.severity = ribparse::Severity::Error;
     d.code = ribparse::ErrorCode::NoShader;
-    d.message = message;
+    d.message = fallback.empty() ? message : message + "; " + std::string(fallback);
+    while (!details.empty() && details.back() == '\n') details.pop_back();
+    if (!details.empty()) d.message += ":\n" + details;
     sink_.report(d);
     cache_[name] = nullptr;
     return nullptr;
@@ -117,8 +121,9 @@ std::shared_ptr<const slander::Program> ShaderLibrary::load(const std::string& n
   if (fs::path(path).extension() == ".sl") {
     giles::Compiler compiler;
     giles::Result r = compiler.compile(path);
-    if (!r.ok) return fail(fmt::format("shader \"{}\" ({}) does not compile:\n{}", name, path,
-                                       r.diagnostics_text()));
+    if (!r.ok)
+      return fail(fmt::format("shader \"{}\" ({}) does not compile", name, path),
+                  r.diagnostics_text());
     program = slander::load_slc_text(r.slc, path, fwd);
   } else {
     program = slander::load_slc_file(path, fwd);

@@ -76,6 +76,10 @@ class SceneBuilder : public ribparse::RiTarget {
   void option(const ribparse::SourceLoc& loc, std::string_view name,
               const ribparse::ParamList& params) override;
 
+  void extension_request(const ribparse::SourceLoc& loc, std::string_view request,
+                         std::span<const std::string> args,
+                         const ribparse::ParamList& params) override;
+
   void attribute_begin(const ribparse::SourceLoc& loc) override;
   void attribute_end(const ribparse::SourceLoc& loc) override;
   void color(const ribparse::SourceLoc& loc, std::span<const float> c) override;

@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ribparse/diagnostics.h"
@@ -30,10 +31,11 @@ class ShaderLibrary {
   std::vector<std::string> search_dirs(const std::vector<std::string>& searchpath,
                                        const std::string& rib_path) const;
   // Finds and loads `name` (cached). Null (after one error at `loc`) when it cannot be found or
-  // does not load or compile.
+  // does not load or compile; `fallback` ("the default surface is used") ends that message.
   std::shared_ptr<const slander::Program> load(const std::string& name,
                                                const std::vector<std::string>& dirs,
-                                               const ribparse::SourceLoc& loc);
+                                               const ribparse::SourceLoc& loc,
+                                               std::string_view fallback = {});
   // The path a name resolves to ("" if none), without loading it.
   std::string find(const std::string& name, const std::vector<std::string>& dirs) const;
 
