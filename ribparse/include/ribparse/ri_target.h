@@ -8,7 +8,9 @@
 // and types, that it is legal in the current block (WorldBegin/AttributeBegin/... nesting),
 // the parameter list typed (standard tokens, Declare, inline declarations) and its value
 // counts per storage class against the primitive's topology, and indices in range. A request
-// that fails any check is reported to the DiagnosticSink and never reaches the target.
+// that fails any check is reported to the DiagnosticSink and never reaches the target. Lenient
+// forms (a parameter given twice, extra values, PatchMesh "nowrap", degenerate
+// PointsGeneralPolygons loops) are reported as warnings and reach the target corrected.
 // Every method receives the SourceLoc of its request keyword. Every default does nothing, so a
 // target overrides only what it needs.
 //
