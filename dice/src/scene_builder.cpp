@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 
+#include "ribparse/parser.h"
 #include "surface.h"
 
 namespace dice {
@@ -21,21 +22,10 @@ M44 to_m44(const ribparse::Matrix& m) {
              m[13], m[14], m[15]);
 }
 
+// A searchpath value: ':' or ';' separated, "&" = the previous path, "@" kept for the shader
+// library's standard folders, a drive letter ("C:/shaders") kept whole (ribparse's rules).
 std::vector<std::string> split_path(const std::string& text, const std::vector<std::string>& old) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (start <= text.size()) {
-    size_t end = text.find(':', start);
-    if (end == std::string::npos) end = text.size();
-    std::string part = text.substr(start, end - start);
-    if (part == "&") {
-      out.insert(out.end(), old.begin(), old.end());
-    } else if (!part.empty()) {
-      out.push_back(part);
-    }
-    start = end + 1;
-  }
-  return out;
+  return ribparse::expand_search_path(text, old, {"@"});
 }
 }  // namespace
 

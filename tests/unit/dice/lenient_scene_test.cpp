@@ -105,3 +105,17 @@ TEST(DiceLenient, AFailingRequestCostsOnlyItself) {
   EXPECT_EQ(b->scenes[0].objects[2].request, "PointsGeneralPolygons");
   EXPECT_EQ(b->scenes[0].objects[3].request, "Disk");
 }
+
+// Search paths written on Windows: backslashes, ";" separators and drive letters (a backslash
+// that starts a C escape, "\\r", must be doubled in RIB as always).
+TEST(DiceLenient, WindowsSearchPaths) {
+  auto b = build(R"(
+    Option "searchpath" "shader" "..\shaders"
+    Option "searchpath" "shader" "C:\\rib\\shaders;&:@" "texture" "maps\wood;.\maps"
+    WorldBegin Sphere 1 -1 1 360 WorldEnd)");
+  ASSERT_EQ(b->scenes.size(), 1u) << b->sink.text();
+  EXPECT_EQ(b->sink.text(), "");
+  EXPECT_EQ(b->scenes[0].options.shader_path,
+            (std::vector<std::string>{"C:/rib/shaders", "../shaders", "@"}));
+  EXPECT_EQ(b->scenes[0].options.texture_path, (std::vector<std::string>{"maps/wood", "./maps"}));
+}
