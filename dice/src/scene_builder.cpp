@@ -13,6 +13,7 @@
 #include "procedural.h"
 #include "prims.h"
 #include "subdiv.h"
+#include "ribparse/parser.h"
 #include "surface.h"
 
 namespace dice {
@@ -25,21 +26,10 @@ M44 to_m44(const ribparse::Matrix& m) {
              m[13], m[14], m[15]);
 }
 
+// A searchpath value: ':' or ';' separated, "&" = the previous path, "@" kept for the shader
+// library's standard folders, a drive letter ("C:/shaders") kept whole (ribparse's rules).
 std::vector<std::string> split_path(const std::string& text, const std::vector<std::string>& old) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (start <= text.size()) {
-    size_t end = text.find(':', start);
-    if (end == std::string::npos) end = text.size();
-    std::string part = text.substr(start, end - start);
-    if (part == "&") {
-      out.insert(out.end(), old.begin(), old.end());
-    } else if (!part.empty()) {
-      out.push_back(part);
-    }
-    start = end + 1;
-  }
-  return out;
+  return ribparse::expand_search_path(text, old, {"@"});
 }
 }  // namespace
 
@@ -427,6 +417,16 @@ void SceneBuilder::option(const ribparse::SourceLoc& loc, std::string_view name,
   for (const auto& p : params) p.looked_up = true;
   o.user[std::string(name)] = params;
   (void)loc;
+}
+
+void SceneBuilder::extension_request(const ribparse::SourceLoc& loc, std::string_view request,
+                                     std::span<const std::string> args,
+                                     const ribparse::ParamList& params) {
+  for (const auto& p : params) p.looked_up = true;
+  // "primitive" is the representation every primitive has here.
+  if (request == "GeometricRepresentation" && !args.empty() && args[0] == "primitive") return;
+  warn_once(loc, std::string(request),
+            request == "System" ? "the command is not run" : "the request is ignored");
 }
 
 // ---------------------------------------------------------------- attributes

@@ -8,7 +8,9 @@
 // and types, that it is legal in the current block (WorldBegin/AttributeBegin/... nesting),
 // the parameter list typed (standard tokens, Declare, inline declarations) and its value
 // counts per storage class against the primitive's topology, and indices in range. A request
-// that fails any check is reported to the DiagnosticSink and never reaches the target.
+// that fails any check is reported to the DiagnosticSink and never reaches the target. Lenient
+// forms (a parameter given twice, extra values, PatchMesh "nowrap", degenerate
+// PointsGeneralPolygons loops) are reported as warnings and reach the target corrected.
 // Every method receives the SourceLoc of its request keyword. Every default does nothing, so a
 // target overrides only what it needs.
 //
@@ -246,6 +248,13 @@ class RiTarget {
                         const ParamList& params) {}
   virtual void resource_begin(const SourceLoc& loc) {}
   virtual void resource_end(const SourceLoc& loc) {}
+
+  // ---- requests known by name but outside RISpec 3.2 ----
+  // GeometricRepresentation, Camera, PixelSampleImager, Shader, System, ScopedCoordinateSystem,
+  // Bxdf, Pattern, Light, Integrator, DisplayFilter, SampleFilter (PRMan, BMRT and later
+  // RISpec versions): the request's name, its string arguments in order and its parameter list.
+  virtual void extension_request(const SourceLoc& loc, std::string_view request,
+                                 std::span<const std::string> args, const ParamList& params) {}
 
   // ---- archives ----
   // Only when not expanding (ParseOptions::expand_archives == false).
