@@ -35,7 +35,8 @@ if(BUFFY_BUILD_VIEWER)
     PRIVATE buffy_warnings PkgConfig::IMGUI glfw OpenGL::GL PkgConfig::OIIO fmt::fmt)
 endif()
 
-set(BUFFY_COMMAND_SOURCES cmd_catrib.cpp cmd_disasm.cpp cmd_shade.cpp cmd_render.cpp cmd_compare.cpp)
+set(BUFFY_COMMAND_SOURCES cmd_catrib.cpp cmd_disasm.cpp cmd_shade.cpp cmd_render.cpp cmd_compare.cpp
+                          cmd_maketx.cpp)
 if(BUFFY_BUILD_VIEWER)
   list(APPEND BUFFY_COMMAND_SOURCES cmd_view.cpp)
 endif()

@@ -406,6 +406,13 @@ bool Renderer::prepare() {
     tp += std::string(tp.empty() ? "" : ":") + ".";
     m.textures->set_search_path(tp);
   }
+  // Option "limits" "texturememory" (kilobytes, as in PRMan, Aqsis and Pixie).
+  if (auto lim = o.user.find("limits"); lim != o.user.end()) {
+    if (auto kb = lim->second.get_floats("texturememory"); !kb.empty())
+      m.textures->set_memory_limit_mb(kb[0] / 1024.0f);
+    else if (auto kbi = lim->second.get_ints("texturememory"); !kbi.empty())
+      m.textures->set_memory_limit_mb(float(kbi[0]) / 1024.0f);
+  }
   m.services = std::make_unique<detail::Services>(scene_, m.textures.get());
   auto load = [&](const ShaderUse& use, slander::ShaderType want)
       -> std::unique_ptr<slander::ShaderInstance> {

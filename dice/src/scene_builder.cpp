@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 
+#include "dice/output/maps.h"
 #include "surface.h"
 
 namespace dice {
@@ -195,6 +196,13 @@ void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
                               o.camera.crop[2], o.camera.crop[3]);
   h.near_clip = o.camera.near_clip;
   h.far_clip = o.camera.far_clip;
+  {  // for depth-map displays: world → camera and world → screen with the window at [-1,1]²
+    const M44 ndc_to_unit(2, 0, 0, 0, 0, -2, 0, 0, 0, 0, 1, 0, -1, 1, 0, 1);
+    const M44 w2c = scene.camera.world_to_camera();
+    const M44 w2s = w2c * scene.camera.camera_to_ndc() * ndc_to_unit;
+    std::copy(&w2c[0][0], &w2c[0][0] + 16, h.world_to_camera);
+    std::copy(&w2s[0][0], &w2s[0][0] + 16, h.world_to_screen);
+  }
   scene.lights = st_->lights;
   scene.objects = std::move(st_->objects);
   scene.coordinate_systems = st_->coordsys;
@@ -903,25 +911,62 @@ void SceneBuilder::motion_end(const ribparse::SourceLoc&) {
   st_->in_motion = false;
   st_->motion_count = 0;
 }
-void SceneBuilder::make_texture(const ribparse::SourceLoc& loc, std::string_view, std::string_view,
-                                std::string_view, std::string_view, std::string_view, float, float,
-                                const ribparse::ParamList&) {
-  warn_once(loc, "MakeTexture", "render textures with buffy's texture tools");
+// Maps are made when the request is read (RISpec §7.1), so a later frame can use them.
+namespace {
+MapRequest map_request(MapKind kind, const Options& o, const std::string& rib_path,
+                       const ribparse::ParamList& params) {
+  MapRequest r;
+  r.kind = kind;
+  r.search.push_back("");
+  for (const auto& d : o.texture_path) r.search.push_back(d);
+  const size_t slash = rib_path.find_last_of('/');
+  if (slash != std::string::npos) r.search.push_back(rib_path.substr(0, slash));
+  r.compression = params.get_string("compression", "zip");
+  r.format = params.get_string("format", "");
+  return r;
 }
-void SceneBuilder::make_lat_long_environment(const ribparse::SourceLoc& loc, std::string_view,
-                                             std::string_view, std::string_view, float, float,
-                                             const ribparse::ParamList&) {
-  warn_once(loc, "MakeLatLongEnvironment", "render textures with buffy's texture tools");
+}  // namespace
+void SceneBuilder::make_map_now(const ribparse::SourceLoc& loc, const MapRequest& r) {
+  std::string err;
+  if (!make_map(r, err)) error(loc, fmt::format("{}: {}", r.output, err));
+}
+void SceneBuilder::make_texture(const ribparse::SourceLoc& loc, std::string_view picture,
+                                std::string_view texture, std::string_view swrap,
+                                std::string_view twrap, std::string_view filter, float swidth,
+                                float twidth, const ribparse::ParamList& params) {
+  MapRequest r = map_request(MapKind::texture, st_->options, rib_path_, params);
+  r.inputs = {std::string(picture)};
+  r.output = texture;
+  r.swrap = swrap, r.twrap = twrap, r.filter = filter, r.swidth = swidth, r.twidth = twidth;
+  make_map_now(loc, r);
+}
+void SceneBuilder::make_lat_long_environment(const ribparse::SourceLoc& loc,
+                                             std::string_view picture, std::string_view texture,
+                                             std::string_view filter, float swidth, float twidth,
+                                             const ribparse::ParamList& params) {
+  MapRequest r = map_request(MapKind::latlong, st_->options, rib_path_, params);
+  r.inputs = {std::string(picture)};
+  r.output = texture;
+  r.filter = filter, r.swidth = swidth, r.twidth = twidth;
+  make_map_now(loc, r);
 }
 void SceneBuilder::make_cube_face_environment(const ribparse::SourceLoc& loc,
-                                              std::span<const std::string>, std::string_view,
-                                              float, std::string_view, float, float,
-                                              const ribparse::ParamList&) {
-  warn_once(loc, "MakeCubeFaceEnvironment", "render textures with buffy's texture tools");
+                                              std::span<const std::string> faces,
+                                              std::string_view texture, float fov,
+                                              std::string_view filter, float swidth, float twidth,
+                                              const ribparse::ParamList& params) {
+  MapRequest r = map_request(MapKind::cubeface, st_->options, rib_path_, params);
+  r.inputs.assign(faces.begin(), faces.end());
+  r.output = texture;
+  r.fov = fov, r.filter = filter, r.swidth = swidth, r.twidth = twidth;
+  make_map_now(loc, r);
 }
-void SceneBuilder::make_shadow(const ribparse::SourceLoc& loc, std::string_view, std::string_view,
-                               const ribparse::ParamList&) {
-  warn_once(loc, "MakeShadow", "render textures with buffy's texture tools");
+void SceneBuilder::make_shadow(const ribparse::SourceLoc& loc, std::string_view picture,
+                               std::string_view texture, const ribparse::ParamList& params) {
+  MapRequest r = map_request(MapKind::shadow, st_->options, rib_path_, params);
+  r.inputs = {std::string(picture)};
+  r.output = texture;
+  make_map_now(loc, r);
 }
 
 }  // namespace dice

@@ -75,6 +75,7 @@ Textures::~Textures() = default;
 void Textures::set_search_path(std::string_view path) {
   access_->set_search_path(path);
 }
+void Textures::set_memory_limit_mb(float mb) { access_->set_memory_limit_mb(mb); }
 lib::TextureAccess& Textures::access() { return *access_; }
 
 namespace detail {

@@ -22,6 +22,8 @@
 
 namespace dice {
 
+struct MapRequest;
+
 class SceneBuilder : public ribparse::RiTarget {
  public:
   // Called at each WorldEnd with the finished scene (the builder keeps nothing of it).
@@ -224,6 +226,7 @@ class SceneBuilder : public ribparse::RiTarget {
                        const ribparse::ParamList& params);
   void quadric(const ribparse::SourceLoc& loc, std::string_view request, const void* q,
                const ribparse::ParamList& params);
+  void make_map_now(const ribparse::SourceLoc& loc, const MapRequest& request);  // Make*
 
   ribparse::DiagnosticSink& sink_;
   FrameCallback on_frame_;

@@ -48,6 +48,8 @@ const char* default_extension(DisplayDriver d) {
     case DisplayDriver::openexr: return ".exr";
     case DisplayDriver::png: return ".png";
     case DisplayDriver::jpeg: return ".jpg";
+    case DisplayDriver::zfile: return ".z";
+    case DisplayDriver::shadow: return ".shad";
     case DisplayDriver::tiff:
     case DisplayDriver::framebuffer: return ".tif";
   }
@@ -92,9 +94,13 @@ bool resolve_display(DisplayRequest& d, const AovLookup& lookup, std::string& er
     d.driver = DisplayDriver::png;
   } else if (type == "jpeg" || type == "jpg") {
     d.driver = DisplayDriver::jpeg;
+  } else if (type == "zfile") {
+    d.driver = DisplayDriver::zfile;
+  } else if (type == "shadow") {
+    d.driver = DisplayDriver::shadow;
   } else {
     error = "unknown display type \"" + d.type +
-            "\" (known: file, tiff, openexr, exr, png, jpeg, framebuffer)";
+            "\" (known: file, tiff, openexr, exr, png, jpeg, framebuffer, zfile, shadow)";
     return false;
   }
   d.file_name = d.name;
@@ -169,6 +175,18 @@ bool resolve_display(DisplayRequest& d, const AovLookup& lookup, std::string& er
       else ch.name = part + (is_geometric(part) ? std::string(".") + "xyz"[c] : std::string(".") + "rgb"[c]);
       d.channels.push_back(ch);
     }
+  }
+  if (d.driver == DisplayDriver::zfile || d.driver == DisplayDriver::shadow) {
+    // Depth maps hold the depth only.
+    auto z = std::find_if(d.channels.begin(), d.channels.end(),
+                          [](const DisplayChannel& c) { return c.kind == DisplayChannel::Kind::z; });
+    if (z == d.channels.end()) {
+      error = "a \"" + type + "\" display writes depth: its mode needs \"z\", not \"" + d.mode + "\"";
+      return false;
+    }
+    DisplayChannel only = *z;
+    d.channels = {only};
+    d.aovs.clear();
   }
   return true;
 }

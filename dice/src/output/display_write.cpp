@@ -1,15 +1,18 @@
 // Writes a finished Framebuffer through OpenImageIO's ImageOutput, one display at a time:
 // gather the display's channels per pixel, quantize (with deterministic dither) to the data type
 // the Quantize settings imply, then create/open/write_image/close. See dice/output/display.h.
+#include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 
 #include "dice/output/display.h"
 #include "dice/output/framebuffer.h"
+#include "dice/output/maps.h"
 
 namespace dice {
 
@@ -41,9 +44,62 @@ const char* oiio_format(DisplayDriver d) {
     case DisplayDriver::png: return "png";
     case DisplayDriver::jpeg: return "jpeg";
     case DisplayDriver::tiff:
+    case DisplayDriver::zfile:
+    case DisplayDriver::shadow:
     case DisplayDriver::framebuffer: return "tiff";
   }
   return "tiff";
+}
+
+// zfile / shadow: the depth plane with the camera's matrices (dice/output/display.h).
+bool write_depth_map(const Framebuffer& fb, const DisplayRequest& d, const std::string& path,
+                     const OutputErrorFn& error) {
+  auto fail = [&](const std::string& msg) {
+    if (error) error(msg);
+    return false;
+  };
+  const PixelRect win = fb.data_window();
+  const int w = win.width(), h = win.height();
+  if (w <= 0 || h <= 0) return fail("display \"" + d.name + "\": the image is empty (crop window)");
+  OIIO::ImageSpec spec(w, h, 1, OIIO::TypeFloat);
+  spec.x = win.x0;
+  spec.y = win.y0;
+  spec.full_x = spec.full_y = 0;
+  spec.full_width = fb.full_width();
+  spec.full_height = fb.full_height();
+  spec.channelnames = {"z"};
+  spec.z_channel = 0;
+  spec.attribute("worldtocamera", OIIO::TypeMatrix, fb.options().world_to_camera);
+  spec.attribute("worldtoscreen", OIIO::TypeMatrix, fb.options().world_to_screen);
+  spec.attribute("Software", "buffy");
+  spec.attribute("compression", "zip");
+  OIIO::ImageBuf buf(spec);
+  std::vector<float> z(size_t(w) * size_t(h));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float v = fb.z_at(win.x0 + x, win.y0 + y);
+      z[size_t(y) * size_t(w) + size_t(x)] = std::isfinite(v) ? v : std::numeric_limits<float>::max();
+    }
+  buf.set_pixels(buf.roi(), OIIO::TypeFloat, z.data());
+  if (d.driver == DisplayDriver::zfile) {
+    auto out = OIIO::ImageOutput::create("tiff");
+    if (!out) return fail("cannot write " + path + ": " + OIIO::geterror());
+    if (!out->open(path, spec) || !out->write_image(OIIO::TypeFloat, z.data()) || !out->close())
+      return fail("cannot write " + path + ": " + out->geterror());
+    return true;
+  }
+  const std::string tmp = path + ".buffy-tmp.tif";
+  if (!buf.write(tmp, OIIO::TypeFloat, "tiff")) return fail("cannot write " + path + ": " + buf.geterror());
+  MapRequest r;
+  r.kind = MapKind::shadow;
+  r.inputs = {tmp};
+  r.output = path;
+  r.search = {""};
+  std::string err;
+  const bool ok = make_map(r, err);
+  std::error_code ec;
+  std::filesystem::remove(tmp, ec);
+  return ok || fail("display \"" + d.name + "\": " + err);
 }
 
 DisplayDriver driver_for_file(const DisplayRequest& d, const std::string& path) {
@@ -66,6 +122,8 @@ bool write_display_file(const Framebuffer& fb, const DisplayRequest& d, const st
     return false;
   };
   if (d.channels.empty()) return fail("display \"" + d.name + "\" has no channels");
+  if (d.driver == DisplayDriver::zfile || d.driver == DisplayDriver::shadow)
+    return write_depth_map(fb, d, path, error);
   const DisplayDriver driver = driver_for_file(d, path);
   const HiderOptions& opt = fb.options();
   const bool z_only = std::all_of(d.channels.begin(), d.channels.end(), [](const DisplayChannel& c) {

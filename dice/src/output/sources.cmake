@@ -8,6 +8,7 @@ set(DICE_OUTPUT_SOURCES
   src/output/framebuffer.cpp
   src/output/hider_options.cpp
   src/output/image_compare.cpp
+  src/output/make_maps.cpp
   src/output/pixel_filter.cpp
   src/output/resolve.cpp
   src/output/sample_buffer.cpp

@@ -68,6 +68,8 @@ class Textures {
   Textures(const Textures&) = delete;
   Textures& operator=(const Textures&) = delete;
   void set_search_path(std::string_view path);  // RenderMan "texture" searchpath
+  // Bound on the texture cache's memory (Option "limits" "texturememory"); <= 0 keeps OIIO's.
+  void set_memory_limit_mb(float mb);
   lib::TextureAccess& access();
 
  private:

@@ -74,6 +74,7 @@ struct TextureAccess::Impl {
   std::mutex mutex;  // guards the maps below
   std::map<std::string, std::string, std::less<>> resolved;  // name → file found
   std::set<std::string, std::less<>> reported;
+  std::set<std::string, std::less<>> mip_checked;  // files checked by check_mipmapped
   std::map<std::string, std::shared_ptr<const detail::DepthMap>, std::less<>> depth_maps;
 
   void report_once(std::string_view name, const std::string& message) {
@@ -119,6 +120,25 @@ struct TextureAccess::Impl {
                             "; its lookups return 0");
     }
     return file;
+  }
+
+  // A plain (scanline, single-level) image used as a texture works, MIP-mapped in memory by
+  // OIIO's automip; say so once per file, as the maps should be made with MakeTexture.
+  void check_mipmapped(std::string_view name, const std::string& file, const char* what) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!mip_checked.emplace(file).second) return;
+    }
+    const OIIO::ImageSpec* spec = cache->imagespec(ustring(file), 0, 0, true);  // the file's own
+    if (!spec) {
+      cache->geterror();
+      return;  // unreadable: the lookup reports it
+    }
+    if (spec->tile_width == 0)
+      report_once("mip:" + file, std::string(what) + ": \"" + std::string(name) +
+                                     "\" is a plain image, not a MIP-mapped texture; it is "
+                                     "MIP-mapped in memory (make it with MakeTexture or "
+                                     "`buffy maketx` for speed and filtering quality)");
   }
 
   void report_oiio(std::string_view name, const char* what) {
@@ -262,6 +282,10 @@ void TextureAccess::set_search_path(std::string_view path) {
   impl_->reported.clear();
 }
 
+void TextureAccess::set_memory_limit_mb(float mb) {
+  if (mb > 0.0f) impl_->cache->attribute("max_memory_MB", std::max(mb, 1.0f));
+}
+
 std::string TextureAccess::resolve(std::string_view name) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->find(name);
@@ -276,6 +300,7 @@ bool TextureAccess::texture(std::string_view name, const TextureOptions& opt, Fl
     zero_outputs(out, nchannels, n, mask);
     return false;
   }
+  impl_->check_mipmapped(name, file, "texture");
   const ustring uf(file);
   OIIO::TextureSystem::Perthread* thread = impl_->ts->get_perthread_info();
   OIIO::TextureSystem::TextureHandle* handle = impl_->ts->get_texture_handle(uf, thread);
@@ -340,6 +365,7 @@ bool TextureAccess::environment(std::string_view name, const TextureOptions& opt
     zero_outputs(out, nchannels, n, mask);
     return false;
   }
+  impl_->check_mipmapped(name, file, "environment");
   const ustring uf(file);
   OIIO::TextureSystem::Perthread* thread = impl_->ts->get_perthread_info();
   OIIO::TextureSystem::TextureHandle* handle = impl_->ts->get_texture_handle(uf, thread);
@@ -547,6 +573,7 @@ void TextureAccess::invalidate_all() {
   impl_->depth_maps.clear();
   impl_->resolved.clear();
   impl_->reported.clear();
+  impl_->mip_checked.clear();
 }
 
 }  // namespace slander::lib

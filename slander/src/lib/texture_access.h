@@ -78,6 +78,9 @@ class TextureAccess {
   // Accepts a RenderMan searchpath string: entries separated by ':' (and ';'); an empty path
   // means the current directory only.
   void set_search_path(std::string_view path);
+  // Bound on the memory OIIO's cache holds for texture tiles, in MB (<= 0: OIIO's default).
+  // Depth maps for shadow() are held apart (read whole, once per map).
+  void set_memory_limit_mb(float mb);
   // The file a name resolves to, or "" if none exists.
   std::string resolve(std::string_view name) const;
 

@@ -22,6 +22,15 @@ if(TARGET dice)
     add_dependencies(dice_render_tests standard_shaders)
   endif()
   gtest_discover_tests(dice_render_tests DISCOVERY_TIMEOUT 60)
+
+  # Maps made from RIB and depth-map displays (each test in its own scratch folder).
+  add_executable(dice_maps_tests maps_test.cpp)
+  target_link_libraries(dice_maps_tests PRIVATE dice buffy_warnings GTest::gtest_main)
+  target_compile_definitions(dice_maps_tests PRIVATE BUFFY_SHADER_DIR="${CMAKE_BINARY_DIR}/shaders")
+  if(TARGET standard_shaders)
+    add_dependencies(dice_maps_tests standard_shaders)
+  endif()
+  gtest_discover_tests(dice_maps_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/output/CMakeLists.txt)

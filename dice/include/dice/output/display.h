@@ -1,7 +1,8 @@
 // Displays: `Display "name" "type" "mode" ...params` turned into image files (through
 // OpenImageIO's ImageOutput) or handed to the viewer (type "framebuffer").
 //   type   "file" (by the name's extension; no known extension: tiff), "tiff"/"tif",
-//          "openexr"/"exr", "png", "jpeg"/"jpg", "framebuffer". Other names: an error.
+//          "openexr"/"exr", "png", "jpeg"/"jpg", "framebuffer", "zfile", "shadow" (depth maps
+//          for shadow(), see DisplayDriver). Other names: an error.
 //   mode   comma-separated parts, each one of rgb, rgba, a, z, rgbz, rgbaz, az, "id" (the
 //          picked object id), or an AOV name ("N", "s", a shader output variable) whose type
 //          comes from the caller's lookup (Declare / shader outputs) or the standard globals.
@@ -32,7 +33,11 @@ namespace dice {
 
 class Framebuffer;
 
-enum class DisplayDriver { framebuffer, tiff, openexr, png, jpeg };
+// zfile: the depth (one float channel "z", camera-space z of this frame's camera) with the
+// frame's "worldtocamera" and "worldtoscreen" matrices, a scanline TIFF whatever the name says
+// (MakeShadow's input). shadow: the same depths written directly as a tiled shadow map
+// (dice/output/maps.h). Both need a "z" in the mode and write only the depth.
+enum class DisplayDriver { framebuffer, tiff, openexr, png, jpeg, zfile, shadow };
 
 // One channel (or group of channels) of a display, in file order.
 struct DisplayChannel {

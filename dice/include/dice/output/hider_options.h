@@ -74,6 +74,11 @@ struct HiderOptions {
   // mean opacity is >= pick_threshold.
   float pick_threshold = 0.1f;
 
+  // The frame camera's matrices (row vectors), written into depth maps (zfile / shadow
+  // displays): world → camera, and world → screen with the screen window mapped to [-1,1]².
+  float world_to_camera[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  float world_to_screen[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+
   // The crop rect actually used: `crop` clamped to the image, or the whole image if empty.
   PixelRect crop_or_full() const;
 };

@@ -1,0 +1,243 @@
+// Maps made from RIB (MakeTexture, MakeLatLongEnvironment, MakeCubeFaceEnvironment, MakeShadow)
+// and depth maps written by the "zfile" / "shadow" displays, checked against known answers:
+// the made files are tiled MIP maps holding the source texels; each cube face lands where the
+// RISpec orientation table puts it; a shadow cast by a half-plane ends at its analytic edge.
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/texture.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "dice/output/display.h"
+#include "dice/output/framebuffer.h"
+#include "dice/output/maps.h"
+#include "dice/renderer.h"
+#include "dice/scene_builder.h"
+#include "ribparse/parser.h"
+
+namespace fs = std::filesystem;
+using namespace dice;
+
+namespace {
+
+// Each test runs in its own scratch folder (relative map names resolve there).
+class DiceMaps : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    old_ = fs::current_path();
+    dir_ = fs::temp_directory_path() /
+           ("buffy_maps_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    fs::current_path(dir_);
+  }
+  void TearDown() override {
+    fs::current_path(old_);
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+
+  // Parses the RIB, renders every frame and writes its displays (as `buffy render` does).
+  // Returns the diagnostics' text; the last frame's framebuffer stays in fb_.
+  std::string run(const std::string& rib, int* errors = nullptr) {
+    ribparse::CollectingSink sink;
+    ShaderLibrary lib(sink, std::vector<std::string>{BUFFY_SHADER_DIR, dir_.string()});
+    SceneBuilder builder(sink, [&](Scene& s) {
+      std::vector<DisplayRequest> displays;
+      for (DisplayRequest d : s.options.displays) {
+        std::string err;
+        EXPECT_TRUE(resolve_display(d, {}, err)) << err;
+        displays.push_back(d);
+      }
+      Renderer r(s, lib, sink);
+      EXPECT_TRUE(r.prepare());
+      fb_ = std::make_unique<Framebuffer>(s.options.hider, std::vector<AovSpec>{});
+      EXPECT_TRUE(r.render(*fb_, RenderOptions{}));
+      for (const DisplayRequest& d : displays)
+        EXPECT_TRUE(write_display(*fb_, d, {}, [&](const std::string& m) { ADD_FAILURE() << m; }));
+    });
+    builder.set_rib_path((dir_ / "test.rib").string());
+    ribparse::parse_string(rib, "test.rib", builder, sink);
+    if (errors) *errors = builder.errors();
+    return sink.text();
+  }
+
+  static void write_constant(const std::string& name, int w, int h, const float* rgb) {
+    OIIO::ImageBuf b(OIIO::ImageSpec(w, h, 3, OIIO::TypeFloat));
+    OIIO::ImageBufAlgo::fill(b, {rgb[0], rgb[1], rgb[2]});
+    ASSERT_TRUE(b.write(name, OIIO::TypeUInt8));
+  }
+
+  fs::path old_, dir_;
+  std::unique_ptr<Framebuffer> fb_;
+};
+
+const float kFaceColours[6][3] = {{1, 0, 0}, {0, 1, 1}, {0, 1, 0}, {1, 0, 1}, {0, 0, 1}, {1, 1, 0}};
+const char* kFaceNames[6] = {"px.tif", "nx.tif", "py.tif", "ny.tif", "pz.tif", "nz.tif"};
+
+}  // namespace
+
+TEST_F(DiceMaps, MakeTextureWritesATiledMipMapWithTheWrapModes) {
+  OIIO::ImageBuf checker(OIIO::ImageSpec(64, 64, 3, OIIO::TypeFloat));
+  const float white[] = {1, 1, 1}, blue[] = {0, 0, 1};
+  OIIO::ImageBufAlgo::checker(checker, 8, 8, 1, white, blue);
+  ASSERT_TRUE(checker.write("c.tif", OIIO::TypeUInt8));
+  int errors = -1;
+  const std::string log = run(R"(MakeTexture "c.tif" "c.tex" "periodic" "clamp" "gaussian" 2 2)", &errors);
+  EXPECT_EQ(errors, 0) << log;
+  OIIO::ImageBuf tex("c.tex");
+  ASSERT_TRUE(tex.init_spec("c.tex", 0, 0)) << tex.geterror();
+  EXPECT_EQ(tex.spec().tile_width, 64);
+  EXPECT_EQ(tex.nmiplevels(), 7);  // 64 → 1
+  EXPECT_EQ(tex.spec().get_string_attribute("wrapmodes"), "periodic,clamp");
+  // The top level holds the source texels.
+  ASSERT_TRUE(tex.read(0, 0, true, OIIO::TypeFloat));
+  float px[3];
+  tex.getpixel(3, 3, px);
+  EXPECT_NEAR(px[2], 1.0f, 1e-3f);
+  EXPECT_NEAR(px[0], 1.0f, 1e-3f);
+  tex.getpixel(11, 3, px);
+  EXPECT_NEAR(px[0], 0.0f, 1e-3f);
+}
+
+TEST_F(DiceMaps, BadRequestsAreErrorsOfThatRequestOnly) {
+  const float grey[] = {0.5f, 0.5f, 0.5f};
+  write_constant("g.tif", 8, 8, grey);
+  int errors = -1;
+  const std::string log = run(R"(MakeTexture "missing.tif" "a.tex" "black" "black" "box" 1 1
+MakeTexture "g.tif" "b.tex" "repeat" "black" "box" 1 1
+MakeTexture "g.tif" "c.tex" "black" "black" "lanczos99" 1 1
+MakeShadow "g.tif" "d.shad"
+MakeCubeFaceEnvironment "g.tif" "g.tif" "g.tif" "g.tif" "g.tif" "missing.tif" "e.env" 90 "box" 1 1
+MakeTexture "g.tif" "ok.tex" "black" "black" "box" 1 1
+)",
+                              &errors);
+  EXPECT_EQ(errors, 5) << log;
+  EXPECT_NE(log.find("test.rib:1:"), std::string::npos) << log;
+  EXPECT_NE(log.find("cannot find picture \"missing.tif\""), std::string::npos) << log;
+  EXPECT_NE(log.find("unknown wrap mode \"repeat\""), std::string::npos) << log;
+  EXPECT_NE(log.find("unknown filter \"lanczos99\""), std::string::npos) << log;
+  EXPECT_NE(log.find("no worldtocamera/worldtoscreen"), std::string::npos) << log;
+  for (const char* f : {"a.tex", "b.tex", "c.tex", "d.shad", "e.env"}) EXPECT_FALSE(fs::exists(f)) << f;
+  EXPECT_TRUE(fs::exists("ok.tex"));
+}
+
+TEST_F(DiceMaps, CubeFacesLandWhereTheOrientationTableSaysAndLatLongIsZUp) {
+  for (int f = 0; f < 6; ++f) write_constant(kFaceNames[f], 16, 16, kFaceColours[f]);
+  // The px face: its left half (towards +z, the face's "right" axis being -z) black.
+  {
+    OIIO::ImageBuf b(OIIO::ImageSpec(16, 16, 3, OIIO::TypeFloat));
+    OIIO::ImageBufAlgo::fill(b, {1.0f, 0.0f, 0.0f});
+    OIIO::ImageBufAlgo::fill(b, {0.0f, 0.0f, 0.0f}, OIIO::ROI(0, 8, 0, 16));
+    ASSERT_TRUE(b.write("px.tif", OIIO::TypeUInt8));
+  }
+  // A lat-long map: top half (north, +z) white, bottom black.
+  {
+    OIIO::ImageBuf b(OIIO::ImageSpec(64, 32, 3, OIIO::TypeFloat));
+    OIIO::ImageBufAlgo::fill(b, {1.0f, 1.0f, 1.0f}, OIIO::ROI(0, 64, 0, 16));
+    ASSERT_TRUE(b.write("ll.tif", OIIO::TypeUInt8));
+  }
+  int errors = -1;
+  const std::string log = run(R"(MakeCubeFaceEnvironment "px.tif" "nx.tif" "py.tif" "ny.tif" "pz.tif" "nz.tif" "cube.env" 90 "box" 1 1
+MakeLatLongEnvironment "ll.tif" "ll.env" "box" 1 1
+)",
+                              &errors);
+  ASSERT_EQ(errors, 0) << log;
+  OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
+  OIIO::TextureOpt opt;
+  auto look = [&](const char* file, Imath::V3f d, float* rgb) {
+    const Imath::V3f zero(0.0f);
+    EXPECT_TRUE(ts->environment(OIIO::ustring(file), opt, d, zero, zero, 3, rgb)) << ts->geterror();
+  };
+  float c[3];
+  const Imath::V3f axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int f = 1; f < 6; ++f) {
+    SCOPED_TRACE(kFaceNames[f]);
+    look("cube.env", axes[f], c);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], kFaceColours[f][k], 0.02f);
+  }
+  look("cube.env", Imath::V3f(1, 0, -0.5f), c);  // right half of px: red
+  EXPECT_NEAR(c[0], 1.0f, 0.02f);
+  look("cube.env", Imath::V3f(1, 0, 0.5f), c);  // left half of px: black
+  EXPECT_NEAR(c[0], 0.0f, 0.02f);
+  // Seams: directions just either side of the +x/+y edge see their own faces.
+  look("cube.env", Imath::V3f(1, 0.95f, -0.5f), c);
+  EXPECT_NEAR(c[0], 1.0f, 0.05f);
+  look("cube.env", Imath::V3f(0.95f, 1, 0.0f), c);
+  EXPECT_NEAR(c[1], 1.0f, 0.05f);
+  look("ll.env", Imath::V3f(0.3f, 0.2f, 1), c);
+  EXPECT_NEAR(c[0], 1.0f, 0.02f);
+  look("ll.env", Imath::V3f(0.3f, 0.2f, -1), c);
+  EXPECT_NEAR(c[0], 0.0f, 0.02f);
+  OIIO::TextureSystem::destroy(ts);
+}
+
+namespace {
+
+// A light looking straight down (world -y) over the floor y = 0 (x, z in [-2, 2]); in the map
+// frame a half plane at y = 1 covers x < 0.5. The beauty frame sees only the floor from the
+// same place, lit by a shadowed solar light: lit where x > 0.5, i.e. 24 of 64 columns.
+const char* kShadowLight = R"(
+light sunshadow(string shadowname = ""; float bias = 0.01;) {
+  solar(vector "world" (0, -1, 0), 0) {
+    Cl = 1 - shadow(shadowname, Ps, "bias", bias, "samples", 16);
+  }
+}
+)";
+
+std::string shadow_scene(const std::string& map_display, const std::string& make, const std::string& map) {
+  const std::string camera = R"(
+  Projection "orthographic"
+  ScreenWindow -2 2 -2 2
+  Translate 0 0 5
+  Rotate -90 1 0 0
+)";
+  const std::string floor = R"(Polygon "P" [-2 0 -2  2 0 -2  2 0 2  -2 0 2]
+)";
+  return "FrameBegin 1\n  Format 128 128 1\n  PixelSamples 1 1\n  PixelFilter \"box\" 1 1\n" +
+         map_display + camera + "  WorldBegin\n" + floor +
+         "  Polygon \"P\" [-3 1 -3  0.5 1 -3  0.5 1 3  -3 1 3]\n  WorldEnd\nFrameEnd\n" + make +
+         "FrameBegin 2\n  Format 64 64 1\n  PixelSamples 4 4\n  PixelFilter \"box\" 1 1\n" + camera +
+         "  WorldBegin\n  LightSource \"sunshadow\" 1 \"string shadowname\" \"" + map + "\"\n" +
+         "  Surface \"matte\" \"Ka\" 0 \"Kd\" 1\n" + floor + "  WorldEnd\nFrameEnd\n";
+}
+
+}  // namespace
+
+TEST_F(DiceMaps, ShadowEdgeIsAtTheOccludersEdge) {
+  { std::ofstream("sunshadow.sl") << kShadowLight; }
+  struct Case {
+    const char* name;
+    std::string display, make, map;
+  };
+  const Case cases[] = {
+      {"zfile + MakeShadow", "  Display \"light.z\" \"zfile\" \"z\"\n",
+       "MakeShadow \"light.z\" \"light.shad\"\n", "light.shad"},
+      {"shadow display", "  Display \"direct.shad\" \"shadow\" \"z\"\n", "", "direct.shad"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    int errors = -1;
+    const std::string log = run(shadow_scene(c.display, c.make, c.map), &errors);
+    ASSERT_EQ(errors, 0) << log;
+    ASSERT_TRUE(fb_);
+    ASSERT_EQ(fb_->width(), 64);
+    // Depth map header: the light camera's matrices.
+    OIIO::ImageBuf map(c.map);
+    ASSERT_TRUE(map.init_spec(c.map, 0, 0)) << map.geterror();
+    EXPECT_NE(map.spec().find_attribute("worldtocamera", OIIO::TypeMatrix), nullptr);
+    EXPECT_NE(map.spec().find_attribute("worldtoscreen", OIIO::TypeMatrix), nullptr);
+    for (int y : {5, 32, 60}) {
+      double lit = 0;
+      for (int x = 0; x < 64; ++x) lit += fb_->rgba_at(x, y)[0];
+      EXPECT_NEAR(lit, 24.0, 0.75) << "row " << y;  // (2 - 0.5) / 4 of 64 columns
+      EXPECT_NEAR(fb_->rgba_at(38, y)[0], 0.0f, 0.02f);
+      EXPECT_NEAR(fb_->rgba_at(42, y)[0], 1.0f, 0.02f);
+    }
+  }
+}
