@@ -2,6 +2,7 @@
 #include "dice/output/maps.h"
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/filter.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
@@ -97,7 +98,7 @@ bool cube_to_latlong(const std::vector<std::string>& files, float fov, OIIO::Ima
   out.reset(spec);
   const float k = 1.0f / std::tan(0.5f * fov * float(M_PI) / 180.0f);
   constexpr int kSuper = 3;
-  std::vector<float> px(size_t(nch)), acc(size_t(nch));
+  std::vector<float> px(static_cast<size_t>(nch)), acc(static_cast<size_t>(nch));
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       std::fill(acc.begin(), acc.end(), 0.0f);
@@ -187,7 +188,6 @@ bool make_map(const MapRequest& r, std::string& error) {
   config.attribute("maketx:fileformatname", "tiff");
   config.attribute("compression", r.compression.empty() ? "zip" : r.compression);
   config.attribute("maketx:filtername", filter);
-  config.attribute("buffy:filterwidth", std::to_string(r.swidth) + " " + std::to_string(r.twidth));
   if (!r.format.empty()) {
     const OIIO::TypeDesc t(r.format);
     if (t == OIIO::TypeUnknown) {
@@ -234,8 +234,11 @@ bool make_map(const MapRequest& r, std::string& error) {
       if (!read_image(files[0], src, error)) return false;
       break;
   }
-  if (r.kind == MapKind::latlong || r.kind == MapKind::cubeface)
-    config.attribute("oiio:updirection", "z");
+  // Keep the pictures' data type unless told otherwise (they were read as float).
+  if (r.format.empty() && r.kind != MapKind::shadow) {
+    OIIO::ImageBuf first(files[0]);
+    if (first.init_spec(files[0], 0, 0)) config.format = first.nativespec().format;
+  }
 
   // Write next to the final name, then rename: a lookup never sees a half-written map.
   const std::string tmp = r.output + ".buffy-tmp";

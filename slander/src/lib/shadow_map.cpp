@@ -40,13 +40,18 @@ float weight(PcfFilter f, float a) {
 }  // namespace
 
 float pcf(const DepthMap& map, float s, float t, float ds1, float dt1, float ds2, float dt2,
-          float depth, float bias, int samples, std::uint32_t jitter_seed, PcfFilter filter) {
+          float depth, float bias, int samples, std::uint32_t jitter_seed, PcfFilter filter,
+          float dzds, float dzdt) {
   if (samples < 1) samples = 1;
   if (samples > 1024) samples = 1024;
   int side = static_cast<int>(std::sqrt(static_cast<float>(samples)));
   if (side < 1) side = 1;
   const float w = static_cast<float>(map.width), h = static_cast<float>(map.height);
-  const float test = depth - bias;
+  if (!std::isfinite(dzds)) dzds = 0.0f;
+  if (!std::isfinite(dzdt)) dzdt = 0.0f;
+  // A texel holds the depth of one point somewhere in it (a jittered sample), so allow one
+  // texel's worth of the receiver's slope.
+  const float test = depth - bias - (std::fabs(dzds) / w + std::fabs(dzdt) / h);
   float shadowed = 0.0f, total_weight = 0.0f;
   std::uint32_t hseed = mix32(jitter_seed ^ 0x2545F491U);
   for (int j = 0; j < side; ++j) {
@@ -65,7 +70,7 @@ float pcf(const DepthMap& map, float s, float t, float ds1, float dt1, float ds2
       int x = static_cast<int>(ss * w), y = static_cast<int>(tt * h);
       if (x >= map.width) x = map.width - 1;
       if (y >= map.height) y = map.height - 1;
-      if (test > map.depth(x, y)) shadowed += wt;
+      if (test + (ss - s) * dzds + (tt - t) * dzdt > map.depth(x, y)) shadowed += wt;
     }
   }
   if (!(total_weight > 0.0f)) return 0.0f;

@@ -33,9 +33,15 @@ enum class PcfFilter : std::uint8_t { Box, Triangle, Gaussian, CatmullRom };
 
 // Weighted fraction of `samples` stratified, jittered samples over the footprint (centre (s,t),
 // edge vectors (ds1,dt1) and (ds2,dt2) spanning the parallelogram) whose stored depth is nearer
-// than depth - bias. Samples outside the map count as lit. jitter_seed makes it deterministic.
+// than the receiver's depth there minus bias. Samples outside the map count as lit. jitter_seed
+// makes it deterministic.
+// The receiver is the plane through the lookup point with depth gradient (dzds, dzdt) in map
+// coordinates (0, 0: a constant depth): each sample compares the receiver's own depth at its
+// position, and one texel's worth of that slope is added to the bias (a texel holds the depth of
+// some point inside it, a jittered sample), so a surface does not shadow itself however wide the
+// footprint.
 float pcf(const DepthMap& map, float s, float t, float ds1, float dt1, float ds2, float dt2,
           float depth, float bias, int samples, std::uint32_t jitter_seed,
-          PcfFilter filter = PcfFilter::Box);
+          PcfFilter filter = PcfFilter::Box, float dzds = 0.0f, float dzdt = 0.0f);
 
 }  // namespace slander::lib::detail

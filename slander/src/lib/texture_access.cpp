@@ -193,6 +193,22 @@ void zero_outputs(float* const* out, int nchannels, int n, Mask mask) {
       if (active(mask, i)) out[c][i] = 0.0f;
 }
 
+// Minimum shadow footprint edge, in map texels.
+constexpr float kMinTexels = 2.0f;
+
+void widen_to_texels(float& ds, float& dt, int w, int h, bool along_s) {
+  const float len = std::hypot(ds * static_cast<float>(w), dt * static_cast<float>(h));
+  if (len >= kMinTexels) return;
+  if (len > 1e-6f) {
+    ds *= kMinTexels / len;
+    dt *= kMinTexels / len;
+  } else if (along_s) {
+    ds = kMinTexels / static_cast<float>(w), dt = 0.0f;
+  } else {
+    ds = 0.0f, dt = kMinTexels / static_cast<float>(h);
+  }
+}
+
 int clamp_channels(int nchannels) { return nchannels < 1 ? 1 : (nchannels > 4 ? 4 : nchannels); }
 
 Imath::M44f matrix_from(const float* m) {
@@ -258,6 +274,10 @@ TextureAccess::TextureAccess(FaultSink fault) : impl_(std::make_unique<Impl>()) 
   impl_->ts->attribute("gray_to_rgb", 1);
   impl_->cache->attribute("automip", 1);  // plain (non-mipmapped) images still filter properly
   impl_->cache->attribute("forcefloat", 1);
+  // Lat-long environments are z-up (RenderMan; Aqsis and Pixie agree): s = ½ + atan2(y,x)/2π,
+  // t = acos(z)/π. OIIO's default is y-up.
+  impl_->cache->attribute("latlong_up", "z");
+  impl_->ts->attribute("latlong_up", "z");
 }
 
 TextureAccess::~TextureAccess() {
@@ -454,12 +474,27 @@ bool TextureAccess::shadow(std::string_view name, const TextureOptions& opt, con
     const detail::MapPoint b = detail::project(*map, transform_point(current_to_world, p + dy));
     float ds1 = (a.s - c.s) * opt.swidth, dt1 = (a.t - c.t) * opt.twidth;
     float ds2 = (b.s - c.s) * opt.swidth, dt2 = (b.t - c.t) * opt.twidth;
+    // The receiver's depth gradient in map coordinates, from its depths at P + dPdx, P + dPdy.
+    float dzds = 0.0f, dzdt = 0.0f;
+    {
+      const float es1 = a.s - c.s, et1 = a.t - c.t, es2 = b.s - c.s, et2 = b.t - c.t;
+      const float dz1 = a.depth - c.depth, dz2 = b.depth - c.depth;
+      const float det = es1 * et2 - es2 * et1;
+      if (a.in_front && b.in_front && std::fabs(det) > 1e-12f) {
+        dzds = (dz1 * et2 - dz2 * et1) / det;
+        dzdt = (es1 * dz2 - es2 * dz1) / det;
+      }
+    }
+    // At least kMinTexels texels along each edge: a smaller footprint would alias the map's
+    // texels into stair steps (and a zero one would compare a single texel).
+    widen_to_texels(ds1, dt1, map->width, map->height, true);
+    widen_to_texels(ds2, dt2, map->width, map->height, false);
     // Blur widens the footprint along s and t by the given fraction of the map.
     const float sb = blur_at(opt.sblur, i), tb = blur_at(opt.tblur, i);
     ds1 += sb;
     dt2 += tb;
     out[i] = detail::pcf(*map, c.s, c.t, ds1, dt1, ds2, dt2, c.depth, blur_at(opt.bias, i), samples,
-                         static_cast<std::uint32_t>(i), pcf_filter(opt.filter));
+                         static_cast<std::uint32_t>(i), pcf_filter(opt.filter), dzds, dzdt);
   }
   return true;
 }
@@ -493,8 +528,11 @@ bool TextureAccess::shadow_quad(std::string_view name, const TextureOptions& opt
       out[i] = 0.0f;
       continue;
     }
-    const float ds = (smax - smin) * opt.swidth + blur_at(opt.sblur, i);
-    const float dt = (tmax - tmin) * opt.twidth + blur_at(opt.tblur, i);
+    float ds = (smax - smin) * opt.swidth, dt = (tmax - tmin) * opt.twidth, zero_s = 0, zero_t = 0;
+    widen_to_texels(ds, zero_t, map->width, map->height, true);
+    widen_to_texels(zero_s, dt, map->width, map->height, false);
+    ds += blur_at(opt.sblur, i);
+    dt += blur_at(opt.tblur, i);
     out[i] = detail::pcf(*map, 0.5f * (smin + smax), 0.5f * (tmin + tmax), ds, 0.0f, 0.0f, dt,
                          depth, blur_at(opt.bias, i), samples, static_cast<std::uint32_t>(i),
                          pcf_filter(opt.filter));

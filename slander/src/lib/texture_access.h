@@ -13,7 +13,8 @@
 //  * texture(): s to the right, t down, [0,1]² covers the image; wrap modes come from the file
 //    (maketx / RiMakeTexture); a 1-channel map read as a colour replicates its channel
 //    (OIIO "gray_to_rgb"); channels missing beyond that get "fill".
-//  * environment(): lat-long maps in OIIO's convention (+y up unless the file says z-up).
+//  * environment(): lat-long maps z-up (RenderMan's convention, OIIO's "latlong_up" "z"):
+//    s = ½ + atan2(y, x)/2π, t = acos(z)/π.
 //  * shadow(): a float depth map whose header holds the matrices "worldtocamera" and
 //    "worldtoscreen" (16 floats each, row-vector convention, as OIIO's maketx --shadow and our
 //    renderer write them); depth is camera-space z. Lookup is percentage-closer filtering done

@@ -2,6 +2,7 @@
 // and depth maps written by the "zfile" / "shadow" displays, checked against known answers:
 // the made files are tiled MIP maps holding the source texels; each cube face lands where the
 // RISpec orientation table puts it; a shadow cast by a half-plane ends at its analytic edge.
+#include <Imath/ImathVec.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/texture.h>
@@ -149,6 +150,7 @@ MakeLatLongEnvironment "ll.tif" "ll.env" "box" 1 1
                               &errors);
   ASSERT_EQ(errors, 0) << log;
   OIIO::TextureSystem* ts = OIIO::TextureSystem::create(false);
+  ts->attribute("latlong_up", "z");  // as slander's TextureAccess reads them
   OIIO::TextureOpt opt;
   auto look = [&](const char* file, Imath::V3f d, float* rgb) {
     const Imath::V3f zero(0.0f);
@@ -165,10 +167,11 @@ MakeLatLongEnvironment "ll.tif" "ll.env" "box" 1 1
   EXPECT_NEAR(c[0], 1.0f, 0.02f);
   look("cube.env", Imath::V3f(1, 0, 0.5f), c);  // left half of px: black
   EXPECT_NEAR(c[0], 0.0f, 0.02f);
-  // Seams: directions just either side of the +x/+y edge see their own faces.
-  look("cube.env", Imath::V3f(1, 0.95f, -0.5f), c);
+  // Seams: directions either side of the +x/+y edge (6° off it, a face texel is 5.6°) see
+  // their own faces.
+  look("cube.env", Imath::V3f(1, 0.8f, -0.5f), c);
   EXPECT_NEAR(c[0], 1.0f, 0.05f);
-  look("cube.env", Imath::V3f(0.95f, 1, 0.0f), c);
+  look("cube.env", Imath::V3f(0.8f, 1, 0.0f), c);
   EXPECT_NEAR(c[1], 1.0f, 0.05f);
   look("ll.env", Imath::V3f(0.3f, 0.2f, 1), c);
   EXPECT_NEAR(c[0], 1.0f, 0.02f);

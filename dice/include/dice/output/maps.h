@@ -5,10 +5,11 @@
 //
 //   texture    wrap modes "black" | "periodic" | "clamp" (stored as the file's "wrapmodes");
 //              the filter ("box", "triangle", "catmull-rom", "b-spline", "gaussian", "sinc",
-//              also OIIO's own names) is the one that resamples each MIP level. swidth/twidth
-//              are recorded in the file ("buffy:filterwidth"); OIIO sizes its filters per level.
+//              also OIIO's own names) is the one that resamples each MIP level (OIIO sizes it
+//              per level, so swidth/twidth do not change the file).
 //   latlong    a lat-long image → environment map: +z up, s = 0.5 + atan2(y, x) / 2π,
-//              t = acos(z) / π (OIIO's z-up convention, which is also Aqsis' and Pixie's).
+//              t = acos(z) / π (OIIO's "latlong_up" "z" convention, which TextureAccess sets;
+//              it is also Aqsis' and Pixie's).
 //   cubeface   six images (px nx py ny pz nz, RISpec's orientation table, `fov` the full field
 //              of view of each face) → resampled here into a lat-long environment map (face
 //              selection by the major axis and the seams are done once, at make time; lookups

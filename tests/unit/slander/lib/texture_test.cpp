@@ -251,17 +251,17 @@ TEST_F(SlanderLibTextureTest, FourCornerFormFiltersOverTheQuad) {
 TEST_F(SlanderLibTextureTest, EnvironmentLooksUpDirections) {
   float out[3] = {-1, -1, -1};
   float* outs[] = {out};
-  const float dirs_x[3] = {0, 0, 1}, dirs_y[3] = {1, -1, 0.001f}, dirs_z[3] = {0, 0, 0};
+  const float dirs_x[3] = {0, 0, 1}, dirs_y[3] = {0, 0, 0}, dirs_z[3] = {1, -1, 0.001f};
   const float zero[3] = {0, 0, 0};
   const auto R = sl::TripleArg::varying(dirs_x, dirs_y, dirs_z);
   const auto D = sl::TripleArg::uniform(zero);
   ASSERT_TRUE(tex_->environment("sky.tx", {}, R, D, D, 1, outs, 3));
-  EXPECT_NEAR(out[0], 1.0f, 1e-3f);  // +y is up
+  EXPECT_NEAR(out[0], 1.0f, 1e-3f);  // +z is up (RenderMan's lat-long convention)
   EXPECT_NEAR(out[1], 0.0f, 1e-3f);
   EXPECT_GT(out[2], 0.2f);  // at the horizon: between the halves
   EXPECT_LT(out[2], 0.8f);
   // Four-direction form around straight up.
-  const float up1[3] = {0.1f, 1, 0}, up2[3] = {-0.1f, 1, 0}, up3[3] = {0, 1, 0.1f}, up4[3] = {0, 1, -0.1f};
+  const float up1[3] = {0.1f, 0, 1}, up2[3] = {-0.1f, 0, 1}, up3[3] = {0, 0.1f, 1}, up4[3] = {0, -0.1f, 1};
   const sl::TripleArg r4[4] = {sl::TripleArg::uniform(up1), sl::TripleArg::uniform(up2), sl::TripleArg::uniform(up3),
                                sl::TripleArg::uniform(up4)};
   ASSERT_TRUE(tex_->environment_quad("sky.tx", {}, r4, 1, outs, 1));
