@@ -273,7 +273,8 @@ TextureAccess::TextureAccess(FaultSink fault) : impl_(std::make_unique<Impl>()) 
   impl_->ts = OIIO::TextureSystem::create(false, impl_->cache);
   impl_->ts->attribute("gray_to_rgb", 1);
   impl_->cache->attribute("automip", 1);  // plain (non-mipmapped) images still filter properly
-  impl_->cache->attribute("forcefloat", 1);
+  // No "forcefloat": OIIO 2.4.7 aborts (sample_bilinear: offset < tile_bytes) on 8-bit tiled
+  // textures when it is set. get_pixels() converts depth maps to float anyway.
   // Lat-long environments are z-up (RenderMan; Aqsis and Pixie agree): s = ½ + atan2(y,x)/2π,
   // t = acos(z)/π. OIIO's default is y-up.
   impl_->cache->attribute("latlong_up", "z");
