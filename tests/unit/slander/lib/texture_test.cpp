@@ -396,3 +396,36 @@ TEST_F(SlanderLibTextureTest, ConcurrentLookupsAgreeWithSerialOnes) {
     EXPECT_EQ(shad[k], shad_ref);
   }
 }
+
+TEST_F(SlanderLibTextureTest, PlainScanlineImagesWorkWithOneWarning) {
+  // An 8-bit scanline TIFF (no MIP levels, no tiles): OIIO MIP-maps it in memory.
+  OIIO::ImageBuf plain(OIIO::ImageSpec(64, 64, 1, OIIO::TypeFloat));
+  const float white[] = {1.0f}, black[] = {0.0f};
+  OIIO::ImageBufAlgo::checker(plain, 8, 8, 1, white, black);
+  ASSERT_TRUE(plain.write((dir_ / "plain.tif").string(), OIIO::TypeUInt8));
+  EXPECT_NEAR(lookup("plain.tif", 4.5f / 64, 4.5f / 64, 1e-4f), 1.0f, 1e-3f);
+  EXPECT_NEAR(lookup("plain.tif", 12.5f / 64, 4.5f / 64, 1e-4f), 0.0f, 1e-3f);
+  EXPECT_NEAR(lookup("plain.tif", 0.5f, 0.5f, 1.0f), 0.5f, 0.05f);
+  ASSERT_EQ(faults_.size(), 1u);
+  EXPECT_NE(faults_[0].find("plain image"), std::string::npos) << faults_[0];
+}
+
+TEST_F(SlanderLibTextureTest, EightBitTiledTexturesAndFootprintAverages) {
+  // 8-bit tiled MIP map (OIIO 2.4.7 aborted on these with "forcefloat"). A footprint two
+  // squares wide covers two white and two black squares' worth wherever it is: mean 0.5.
+  OIIO::ImageBuf checker(OIIO::ImageSpec(64, 64, 1, OIIO::TypeFloat));
+  const float white[] = {1.0f}, black[] = {0.0f};
+  OIIO::ImageBufAlgo::checker(checker, 8, 8, 1, white, black);
+  OIIO::ImageSpec config;
+  config.format = OIIO::TypeUInt8;
+  config.attribute("wrapmodes", "periodic");
+  config.attribute("maketx:filtername", "box");
+  ASSERT_TRUE(OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxTexture, checker,
+                                               (dir_ / "checker8.tx").string(), config));
+  EXPECT_NEAR(lookup("checker8.tx", 4.5f / 64, 4.5f / 64, 1e-4f), 1.0f, 1e-3f);
+  for (int i = 0; i < 16; ++i) {
+    const float s = (static_cast<float>(i) + 0.5f) / 16.0f;
+    EXPECT_NEAR(lookup("checker8.tx", s, 0.37f, 16.0f / 64), 0.5f, 0.1f) << "s " << s;
+  }
+  EXPECT_TRUE(faults_.empty());
+}
