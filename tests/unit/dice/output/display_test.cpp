@@ -116,6 +116,25 @@ TEST(DiceOutput, DisplayDriverComesFromTypeOrExtension) {
   EXPECT_NE(err.find("unknown display type \"gif\""), std::string::npos) << err;
 }
 
+TEST(DiceOutput, DepthMapDisplaysKeepOnlyTheDepth) {
+  std::string err;
+  DisplayRequest d = request("light.z", "zfile", "rgbz");
+  ASSERT_TRUE(dice::resolve_display(d, nullptr, err)) << err;
+  EXPECT_EQ(d.driver, dice::DisplayDriver::zfile);
+  EXPECT_EQ(d.file_name, "light.z");
+  ASSERT_EQ(d.channels.size(), 1u);
+  EXPECT_EQ(d.channels[0].kind, dice::DisplayChannel::Kind::z);
+
+  d = request("sun", "shadow", "z");
+  ASSERT_TRUE(dice::resolve_display(d, nullptr, err)) << err;
+  EXPECT_EQ(d.driver, dice::DisplayDriver::shadow);
+  EXPECT_EQ(d.file_name, "sun.shad");
+
+  d = request("light.z", "zfile", "rgba");
+  EXPECT_FALSE(dice::resolve_display(d, nullptr, err));
+  EXPECT_NE(err.find("its mode needs \"z\""), std::string::npos) << err;
+}
+
 TEST(DiceOutput, DisplayModesNameChannelsAndAovs) {
   std::string err;
   auto lookup = [](std::string_view name) { return name == "Cdiff" ? 3 : (name == "mask" ? 1 : 0); };
