@@ -33,6 +33,19 @@ if(TARGET dice)
   gtest_discover_tests(dice_maps_tests DISCOVERY_TIMEOUT 60)
 endif()
 
+# `buffy maketx`: the same make_map() as the RIB requests (tested in maps_test.cpp); here the
+# command line: a texture is made, a bad filter name fails with a message.
+if(TARGET buffy)
+  set(_check_tif ${PROJECT_SOURCE_DIR}/tests/suite/scenes/maps_texture/check.tif)
+  add_test(NAME DiceCli.MaketxMakesATexture
+           COMMAND buffy maketx ${_check_tif} -o ${CMAKE_CURRENT_BINARY_DIR}/check.tx --wrap periodic
+                   --filter gaussian)
+  add_test(NAME DiceCli.MaketxRejectsAnUnknownFilter
+           COMMAND buffy maketx ${_check_tif} -o ${CMAKE_CURRENT_BINARY_DIR}/bad.tx --filter nosuch)
+  set_tests_properties(DiceCli.MaketxRejectsAnUnknownFilter PROPERTIES
+                       PASS_REGULAR_EXPRESSION "error: .*bad.tx: unknown filter \"nosuch\"")
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/output/CMakeLists.txt)
   add_subdirectory(output)
 endif()
