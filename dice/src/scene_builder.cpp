@@ -928,7 +928,7 @@ MapRequest map_request(MapKind kind, const Options& o, const std::string& rib_pa
 }  // namespace
 void SceneBuilder::make_map_now(const ribparse::SourceLoc& loc, const MapRequest& r) {
   std::string err;
-  if (!make_map(r, err)) error(loc, fmt::format("{}: {}", r.output, err));
+  if (!make_map(r, err)) error(loc, r.output.empty() ? err : fmt::format("{}: {}", r.output, err));
 }
 void SceneBuilder::make_texture(const ribparse::SourceLoc& loc, std::string_view picture,
                                 std::string_view texture, std::string_view swrap,

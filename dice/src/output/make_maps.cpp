@@ -247,6 +247,9 @@ bool make_map(const MapRequest& r, std::string& error) {
     std::string msg = OIIO::geterror();
     if (msg.empty()) msg = log.str();
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+    // OIIO repeats some messages as "X : X".
+    if (const size_t mid = msg.find(" : "); mid != std::string::npos && msg.substr(0, mid) == msg.substr(mid + 3))
+      msg.resize(mid);
     error = "cannot make \"" + r.output + "\": " + (msg.empty() ? "OpenImageIO failed" : msg);
     std::error_code ec;
     fs::remove(tmp, ec);
