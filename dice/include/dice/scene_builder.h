@@ -27,6 +27,7 @@ struct ProceduralState;  // dice/src/procedural.h
 namespace detail {
 struct PrimitiveInfo;
 }
+struct MapRequest;
 
 class SceneBuilder : public ribparse::RiTarget {
  public:
@@ -248,6 +249,7 @@ class SceneBuilder : public ribparse::RiTarget {
                        const ribparse::ParamList& params);
   void quadric(const ribparse::SourceLoc& loc, std::string_view request, const void* q,
                const ribparse::ParamList& params);
+  void make_map_now(const ribparse::SourceLoc& loc, const MapRequest& request);  // Make*
 
   ribparse::DiagnosticSink& sink_;
   FrameCallback on_frame_;

@@ -74,6 +74,7 @@ struct TextureAccess::Impl {
   std::mutex mutex;  // guards the maps below
   std::map<std::string, std::string, std::less<>> resolved;  // name → file found
   std::set<std::string, std::less<>> reported;
+  std::set<std::string, std::less<>> mip_checked;  // files checked by check_mipmapped
   std::map<std::string, std::shared_ptr<const detail::DepthMap>, std::less<>> depth_maps;
 
   void report_once(std::string_view name, const std::string& message) {
@@ -119,6 +120,25 @@ struct TextureAccess::Impl {
                             "; its lookups return 0");
     }
     return file;
+  }
+
+  // A plain (scanline, single-level) image used as a texture works, MIP-mapped in memory by
+  // OIIO's automip; say so once per file, as the maps should be made with MakeTexture.
+  void check_mipmapped(std::string_view name, const std::string& file, const char* what) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!mip_checked.emplace(file).second) return;
+    }
+    const OIIO::ImageSpec* spec = cache->imagespec(ustring(file), 0, 0, true);  // the file's own
+    if (!spec) {
+      cache->geterror();
+      return;  // unreadable: the lookup reports it
+    }
+    if (spec->tile_width == 0)
+      report_once("mip:" + file, std::string(what) + ": \"" + std::string(name) +
+                                     "\" is a plain image, not a MIP-mapped texture; it is "
+                                     "MIP-mapped in memory (make it with MakeTexture or "
+                                     "`buffy maketx` for speed and filtering quality)");
   }
 
   void report_oiio(std::string_view name, const char* what) {
@@ -171,6 +191,22 @@ void zero_outputs(float* const* out, int nchannels, int n, Mask mask) {
   for (int c = 0; c < nchannels; ++c)
     for (int i = 0; i < n; ++i)
       if (active(mask, i)) out[c][i] = 0.0f;
+}
+
+// Minimum shadow footprint edge, in map texels.
+constexpr float kMinTexels = 2.0f;
+
+void widen_to_texels(float& ds, float& dt, int w, int h, bool along_s) {
+  const float len = std::hypot(ds * static_cast<float>(w), dt * static_cast<float>(h));
+  if (len >= kMinTexels) return;
+  if (len > 1e-6f) {
+    ds *= kMinTexels / len;
+    dt *= kMinTexels / len;
+  } else if (along_s) {
+    ds = kMinTexels / static_cast<float>(w), dt = 0.0f;
+  } else {
+    ds = 0.0f, dt = kMinTexels / static_cast<float>(h);
+  }
 }
 
 int clamp_channels(int nchannels) { return nchannels < 1 ? 1 : (nchannels > 4 ? 4 : nchannels); }
@@ -237,7 +273,12 @@ TextureAccess::TextureAccess(FaultSink fault) : impl_(std::make_unique<Impl>()) 
   impl_->ts = OIIO::TextureSystem::create(false, impl_->cache);
   impl_->ts->attribute("gray_to_rgb", 1);
   impl_->cache->attribute("automip", 1);  // plain (non-mipmapped) images still filter properly
-  impl_->cache->attribute("forcefloat", 1);
+  // No "forcefloat": OIIO 2.4.7 aborts (sample_bilinear: offset < tile_bytes) on 8-bit tiled
+  // textures when it is set. get_pixels() converts depth maps to float anyway.
+  // Lat-long environments are z-up (RenderMan; Aqsis and Pixie agree): s = ½ + atan2(y,x)/2π,
+  // t = acos(z)/π. OIIO's default is y-up.
+  impl_->cache->attribute("latlong_up", "z");
+  impl_->ts->attribute("latlong_up", "z");
 }
 
 TextureAccess::~TextureAccess() {
@@ -262,6 +303,10 @@ void TextureAccess::set_search_path(std::string_view path) {
   impl_->reported.clear();
 }
 
+void TextureAccess::set_memory_limit_mb(float mb) {
+  if (mb > 0.0f) impl_->cache->attribute("max_memory_MB", std::max(mb, 1.0f));
+}
+
 std::string TextureAccess::resolve(std::string_view name) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->find(name);
@@ -276,6 +321,7 @@ bool TextureAccess::texture(std::string_view name, const TextureOptions& opt, Fl
     zero_outputs(out, nchannels, n, mask);
     return false;
   }
+  impl_->check_mipmapped(name, file, "texture");
   const ustring uf(file);
   OIIO::TextureSystem::Perthread* thread = impl_->ts->get_perthread_info();
   OIIO::TextureSystem::TextureHandle* handle = impl_->ts->get_texture_handle(uf, thread);
@@ -340,6 +386,7 @@ bool TextureAccess::environment(std::string_view name, const TextureOptions& opt
     zero_outputs(out, nchannels, n, mask);
     return false;
   }
+  impl_->check_mipmapped(name, file, "environment");
   const ustring uf(file);
   OIIO::TextureSystem::Perthread* thread = impl_->ts->get_perthread_info();
   OIIO::TextureSystem::TextureHandle* handle = impl_->ts->get_texture_handle(uf, thread);
@@ -428,12 +475,27 @@ bool TextureAccess::shadow(std::string_view name, const TextureOptions& opt, con
     const detail::MapPoint b = detail::project(*map, transform_point(current_to_world, p + dy));
     float ds1 = (a.s - c.s) * opt.swidth, dt1 = (a.t - c.t) * opt.twidth;
     float ds2 = (b.s - c.s) * opt.swidth, dt2 = (b.t - c.t) * opt.twidth;
+    // The receiver's depth gradient in map coordinates, from its depths at P + dPdx, P + dPdy.
+    float dzds = 0.0f, dzdt = 0.0f;
+    {
+      const float es1 = a.s - c.s, et1 = a.t - c.t, es2 = b.s - c.s, et2 = b.t - c.t;
+      const float dz1 = a.depth - c.depth, dz2 = b.depth - c.depth;
+      const float det = es1 * et2 - es2 * et1;
+      if (a.in_front && b.in_front && std::fabs(det) > 1e-12f) {
+        dzds = (dz1 * et2 - dz2 * et1) / det;
+        dzdt = (es1 * dz2 - es2 * dz1) / det;
+      }
+    }
+    // At least kMinTexels texels along each edge: a smaller footprint would alias the map's
+    // texels into stair steps (and a zero one would compare a single texel).
+    widen_to_texels(ds1, dt1, map->width, map->height, true);
+    widen_to_texels(ds2, dt2, map->width, map->height, false);
     // Blur widens the footprint along s and t by the given fraction of the map.
     const float sb = blur_at(opt.sblur, i), tb = blur_at(opt.tblur, i);
     ds1 += sb;
     dt2 += tb;
     out[i] = detail::pcf(*map, c.s, c.t, ds1, dt1, ds2, dt2, c.depth, blur_at(opt.bias, i), samples,
-                         static_cast<std::uint32_t>(i), pcf_filter(opt.filter));
+                         static_cast<std::uint32_t>(i), pcf_filter(opt.filter), dzds, dzdt);
   }
   return true;
 }
@@ -467,8 +529,11 @@ bool TextureAccess::shadow_quad(std::string_view name, const TextureOptions& opt
       out[i] = 0.0f;
       continue;
     }
-    const float ds = (smax - smin) * opt.swidth + blur_at(opt.sblur, i);
-    const float dt = (tmax - tmin) * opt.twidth + blur_at(opt.tblur, i);
+    float ds = (smax - smin) * opt.swidth, dt = (tmax - tmin) * opt.twidth, zero_s = 0, zero_t = 0;
+    widen_to_texels(ds, zero_t, map->width, map->height, true);
+    widen_to_texels(zero_s, dt, map->width, map->height, false);
+    ds += blur_at(opt.sblur, i);
+    dt += blur_at(opt.tblur, i);
     out[i] = detail::pcf(*map, 0.5f * (smin + smax), 0.5f * (tmin + tmax), ds, 0.0f, 0.0f, dt,
                          depth, blur_at(opt.bias, i), samples, static_cast<std::uint32_t>(i),
                          pcf_filter(opt.filter));
@@ -547,6 +612,7 @@ void TextureAccess::invalidate_all() {
   impl_->depth_maps.clear();
   impl_->resolved.clear();
   impl_->reported.clear();
+  impl_->mip_checked.clear();
 }
 
 }  // namespace slander::lib

@@ -13,7 +13,8 @@
 //  * texture(): s to the right, t down, [0,1]² covers the image; wrap modes come from the file
 //    (maketx / RiMakeTexture); a 1-channel map read as a colour replicates its channel
 //    (OIIO "gray_to_rgb"); channels missing beyond that get "fill".
-//  * environment(): lat-long maps in OIIO's convention (+y up unless the file says z-up).
+//  * environment(): lat-long maps z-up (RenderMan's convention, OIIO's "latlong_up" "z"):
+//    s = ½ + atan2(y, x)/2π, t = acos(z)/π.
 //  * shadow(): a float depth map whose header holds the matrices "worldtocamera" and
 //    "worldtoscreen" (16 floats each, row-vector convention, as OIIO's maketx --shadow and our
 //    renderer write them); depth is camera-space z. Lookup is percentage-closer filtering done
@@ -78,6 +79,9 @@ class TextureAccess {
   // Accepts a RenderMan searchpath string: entries separated by ':' (and ';'); an empty path
   // means the current directory only.
   void set_search_path(std::string_view path);
+  // Bound on the memory OIIO's cache holds for texture tiles, in MB (<= 0: OIIO's default).
+  // Depth maps for shadow() are held apart (read whole, once per map).
+  void set_memory_limit_mb(float mb);
   // The file a name resolves to, or "" if none exists.
   std::string resolve(std::string_view name) const;
 

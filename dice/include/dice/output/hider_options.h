@@ -102,6 +102,10 @@ struct HiderOptions {
   std::vector<RasterClipPlane> clip_planes;
   // Solid (CSG) tree: grids with MicroGrid::csg_node >= 0 are resolved per sample through it.
   std::shared_ptr<const CsgTree> csg;
+  // The frame camera's matrices (row vectors), written into depth maps (zfile / shadow
+  // displays): world → camera, and world → screen with the screen window mapped to [-1,1]².
+  float world_to_camera[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  float world_to_screen[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
 
   // The crop rect actually used: `crop` clamped to the image, or the whole image if empty.
   PixelRect crop_or_full() const;
