@@ -220,6 +220,8 @@ void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
   h.near_clip = o.camera.near_clip;
   h.far_clip = o.camera.far_clip;
   scene.camera.fill_hider_options(h);
+  if (o.camera.fstop < 1e30f && !scene.camera.perspective())
+    warn_once(loc, "DepthOfField with an orthographic projection", "a pinhole camera is used");
   if (st_->csg && !st_->csg->empty()) scene.csg = h.csg = st_->csg;
   scene.lights = st_->lights;
   scene.objects = std::move(st_->objects);
@@ -241,7 +243,6 @@ void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
                     st_->lights.end());
   ++frames_;
   if (on_frame_) on_frame_(scene);
-  (void)loc;
 }
 
 // ---------------------------------------------------------------- camera options
