@@ -217,6 +217,8 @@ void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
   h.near_clip = o.camera.near_clip;
   h.far_clip = o.camera.far_clip;
   scene.camera.fill_hider_options(h);
+  if (o.camera.fstop < 1e30f && !scene.camera.perspective())
+    warn_once(loc, "DepthOfField with an orthographic projection", "a pinhole camera is used");
   if (st_->csg && !st_->csg->empty()) scene.csg = h.csg = st_->csg;
   {  // for depth-map displays: world → camera and world → screen with the window at [-1,1]²
     const M44 ndc_to_unit(2, 0, 0, 0, 0, -2, 0, 0, 0, 0, 1, 0, -1, 1, 0, 1);
@@ -245,7 +247,6 @@ void SceneBuilder::world_end(const ribparse::SourceLoc& loc) {
                     st_->lights.end());
   ++frames_;
   if (on_frame_) on_frame_(scene);
-  (void)loc;
 }
 
 // ---------------------------------------------------------------- camera options
