@@ -45,7 +45,7 @@ struct SegmentData {
   std::array<V3, 4> G;        // control points (linear: G[0], G[1])
   float w[4] = {1, 1, 1, 1};  // width: varying (w[0], w[1] at the ends) or vertex (4)
   bool width_vertex = false;
-  std::array<V3, 4> N;        // normals, same layout (ribbons only)
+  std::array<V3, 4> N;  // normals, same layout (ribbons only)
   bool n_vertex = false;
   std::array<int, 4> vertex_items{};  // control point items (vertex variables)
 };
@@ -61,8 +61,8 @@ class Ribbon : public Surface {
         bez_[size_t(i)] = acc;
       }
     } else {
-      bez_ = {d_.G[0], d_.G[0] + (d_.G[1] - d_.G[0]) / 3.0f, d_.G[0] + (d_.G[1] - d_.G[0]) * (2.0f / 3.0f),
-              d_.G[1]};
+      bez_ = {d_.G[0], d_.G[0] + (d_.G[1] - d_.G[0]) / 3.0f,
+              d_.G[0] + (d_.G[1] - d_.G[0]) * (2.0f / 3.0f), d_.G[1]};
     }
     float wmax = 0;
     for (int i = 0; i < (d_.width_vertex ? 4 : 2); ++i) wmax = std::max(wmax, std::abs(d_.w[i]));
@@ -249,7 +249,8 @@ class CurveSource : public ItemSource {
         bool end = (k >> 1) != 0;
         b.varying[size_t(k)].idx[0] = end ? vb : va;
         b.facevarying[size_t(k)] = b.varying[size_t(k)];
-        b.vertex4[size_t(k)].idx[0] = d.vertex_items[end ? (sh->cubic ? 2 : 1) : (sh->cubic ? 1 : 0)];
+        b.vertex4[size_t(k)].idx[0] =
+            d.vertex_items[end ? (sh->cubic ? 2 : 1) : (sh->cubic ? 1 : 0)];
       }
       root->surface = std::make_unique<Ribbon>(sh, d);
       root->gv0 = float(s) / float(c.nsegs), root->gv1 = float(s + 1) / float(c.nsegs);
@@ -328,7 +329,8 @@ bool build_curves(const CurvesInput& in, const std::shared_ptr<PrimitiveInfo>& i
         src->width_vertex = s.cls == SC::Vertex;
         std::copy(s.values.begin(), s.values.begin() + long(need), src->width_v.begin());
       }
-    } else if (s.name == "N" && s.components == 3 && s.cls != SC::Constant && s.cls != SC::Uniform) {
+    } else if (s.name == "N" && s.components == 3 && s.cls != SC::Constant &&
+               s.cls != SC::Uniform) {
       size_t need = s.cls == SC::Vertex ? size_t(first) : size_t(first_var);
       if (s.values.size() < need * 3) return fail("\"N\" has fewer values than needed");
       src->N = &s;

@@ -20,7 +20,8 @@ Box3 ItemGroup::bound() const {
   Box3 out;
   if (obj_bound_.isEmpty()) return out;
   for (int i = 0; i < 8; ++i) {
-    V3 c((i & 1) ? obj_bound_.max.x : obj_bound_.min.x, (i & 2) ? obj_bound_.max.y : obj_bound_.min.y,
+    V3 c((i & 1) ? obj_bound_.max.x : obj_bound_.min.x,
+         (i & 2) ? obj_bound_.max.y : obj_bound_.min.y,
          (i & 4) ? obj_bound_.max.z : obj_bound_.min.z);
     V3 r;
     src_->to_camera.multVecMatrix(c, r);

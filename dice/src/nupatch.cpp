@@ -38,7 +38,8 @@ std::vector<double> extraction(const std::vector<float>& t, int p, int s, double
         double lo = t[size_t(i)], hi = t[size_t(i + p + 1 - r)];
         double alpha = hi > lo ? (x - lo) / (hi - lo) : 0.0;
         for (int m = 0; m < n; ++m)
-          d[size_t(j * n + m)] = (1 - alpha) * d[size_t((j - 1) * n + m)] + alpha * d[size_t(j * n + m)];
+          d[size_t(j * n + m)] =
+              (1 - alpha) * d[size_t((j - 1) * n + m)] + alpha * d[size_t(j * n + m)];
       }
     }
     for (int m = 0; m < n; ++m) E[size_t(k * n + m)] = d[size_t(p * n + m)];
@@ -82,7 +83,8 @@ V4d blossom(const V4d* pts, int stride, int p, const double* args) {
   for (int r = 1; r <= p; ++r) {
     double x = args[r - 1];
     for (int i = 0; i <= p - r; ++i)
-      for (int c = 0; c < 4; ++c) q[size_t(i)][size_t(c)] += x * (q[size_t(i + 1)][size_t(c)] - q[size_t(i)][size_t(c)]);
+      for (int c = 0; c < 4; ++c)
+        q[size_t(i)][size_t(c)] += x * (q[size_t(i + 1)][size_t(c)] - q[size_t(i)][size_t(c)]);
   }
   return q[0];
 }
@@ -91,8 +93,15 @@ class NurbsSpan : public Surface {
  public:
   NurbsSpan(int pu, int pv, std::vector<V4d> bez, std::vector<double> Eu, std::vector<double> Ev,
             int cu0, int cv0, int nu_ctrl, std::shared_ptr<const std::vector<float>> weights)
-      : pu_(pu), pv_(pv), bez_(std::move(bez)), Eu_(std::move(Eu)), Ev_(std::move(Ev)),
-        cu0_(cu0), cv0_(cv0), nctrl_u_(nu_ctrl), w_(std::move(weights)) {}
+      : pu_(pu),
+        pv_(pv),
+        bez_(std::move(bez)),
+        Eu_(std::move(Eu)),
+        Ev_(std::move(Ev)),
+        cu0_(cu0),
+        cv0_(cv0),
+        nctrl_u_(nu_ctrl),
+        w_(std::move(weights)) {}
 
   void eval_row(const float* us, int n, float v, Grid& g, size_t off) const override {
     double bv[32], dbv[32], bu[32], dbu[32];
@@ -149,8 +158,8 @@ class NurbsSpan : public Surface {
     return b;
   }
 
-  bool fill_var(const PrimvarSource& src, int c, const float* us, int nu, const float* vs,
-                int nv, float* dst) const override {
+  bool fill_var(const PrimvarSource& src, int c, const float* us, int nu, const float* vs, int nv,
+                float* dst) const override {
     if (src.cls != ribparse::StorageClass::Vertex) return false;
     int mu = pu_ + 1, mv = pv_ + 1;
     // Bezier coefficients of w·x and of w over this span.
@@ -177,7 +186,8 @@ class NurbsSpan : public Surface {
       for (int i = 0; i < mu; ++i) {
         rx[size_t(i)] = rw[size_t(i)] = 0;
         for (int b = 0; b < mv; ++b)
-          rx[size_t(i)] += bv[b] * cx[size_t(b * mu + i)], rw[size_t(i)] += bv[b] * cw[size_t(b * mu + i)];
+          rx[size_t(i)] += bv[b] * cx[size_t(b * mu + i)],
+              rw[size_t(i)] += bv[b] * cw[size_t(b * mu + i)];
       }
       for (int k = 0; k < nu; ++k) {
         bernstein(pu_, us[k], bu, nullptr);
@@ -197,8 +207,8 @@ class NurbsSpan : public Surface {
   std::shared_ptr<const std::vector<float>> w_;  // control point weights (null: all 1)
 };
 
-bool check_knots(const char* dir, int n, int order, const std::vector<float>& k, float lo,
-                 float hi, std::string* error) {
+bool check_knots(const char* dir, int n, int order, const std::vector<float>& k, float lo, float hi,
+                 std::string* error) {
   auto fail = [&](const std::string& m) {
     if (error) *error = std::string(dir) + ": " + m;
     return false;
@@ -243,8 +253,10 @@ bool build_nupatch(const NuPatchParams& np, const std::shared_ptr<const Primitiv
   int pu = np.uorder - 1, pv = np.vorder - 1;
   int nsegu = np.nu - np.uorder + 1, nsegv = np.nv - np.vorder + 1;
   // Parameter range actually covered: [knot[p], knot[n]] ∩ [min, max].
-  float ulo = std::max(np.umin, np.uknot[size_t(pu)]), uhi = std::min(np.umax, np.uknot[size_t(np.nu)]);
-  float vlo = std::max(np.vmin, np.vknot[size_t(pv)]), vhi = std::min(np.vmax, np.vknot[size_t(np.nv)]);
+  float ulo = std::max(np.umin, np.uknot[size_t(pu)]),
+        uhi = std::min(np.umax, np.uknot[size_t(np.nu)]);
+  float vlo = std::max(np.vmin, np.vknot[size_t(pv)]),
+        vhi = std::min(np.vmax, np.vknot[size_t(np.nv)]);
   if (!(ulo < uhi) || !(vlo < vhi)) {
     if (error) *error = "the parametric range [min, max] misses the knot vector's range";
     return false;
@@ -300,6 +312,7 @@ bool build_nupatch(const NuPatchParams& np, const std::shared_ptr<const Primitiv
                                                   cv0, np.nu, weights);
       root->gu0 = float(ua), root->gu1 = float(ub);
       root->gv0 = float(va), root->gv1 = float(vb);
+      root->su0 = np.umin, root->su1 = np.umax, root->sv0 = np.vmin, root->sv1 = np.vmax;
       auto piece = make_trimmed_piece(std::move(root), np.trim);
       piece->object = object;
       piece->key.root = seq++;

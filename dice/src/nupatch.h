@@ -45,9 +45,9 @@ bool build_nupatch(const NuPatchParams& np, const std::shared_ptr<const Primitiv
 // Flattens the trim curves of one TrimCurve request; false with a message on bad input.
 bool build_trim_loops(std::span<const int> ncurves, std::span<const int> order,
                       std::span<const float> knot, std::span<const float> min,
-                      std::span<const float> max, std::span<const int> n,
-                      std::span<const float> u, std::span<const float> v,
-                      std::span<const float> w, TrimLoops& out, std::string* error);
+                      std::span<const float> max, std::span<const int> n, std::span<const float> u,
+                      std::span<const float> v, std::span<const float> w, TrimLoops& out,
+                      std::string* error);
 
 // A SurfacePiece, or (when `trim` is set) a piece that honours the trim loops.
 PrimitivePtr make_trimmed_piece(std::shared_ptr<const SurfaceRoot> root,

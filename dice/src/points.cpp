@@ -35,7 +35,8 @@ class DiscSurface : public Surface {
     float b = 2 * v - 1;
     for (int k = 0; k < n; ++k) {
       float a = 2 * us[k] - 1;
-      float sa = std::sqrt(std::max(0.0f, 1 - 0.5f * a * a)), sb = std::sqrt(std::max(0.0f, 1 - 0.5f * b * b));
+      float sa = std::sqrt(std::max(0.0f, 1 - 0.5f * a * a)),
+            sb = std::sqrt(std::max(0.0f, 1 - 0.5f * b * b));
       float x = a * sb, y = b * sa;
       // d/du = 2 d/da, d/dv = 2 d/db.
       float dxa = sb, dya = sa > 0 ? -0.5f * a * b / sa : 0;
@@ -72,8 +73,8 @@ class DiscSurface : public Surface {
 class PointSource : public ItemSource {
  public:
   std::shared_ptr<const PrimitiveInfo> info;
-  std::vector<V3> P;          // object space
-  std::vector<float> width;   // per point, object space
+  std::vector<V3> P;         // object space
+  std::vector<float> width;  // per point, object space
   bool perspective = true;
   M44 to_obj;
   float scale = 1;  // object → camera length scale

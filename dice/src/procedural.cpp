@@ -138,14 +138,16 @@ class ProceduralPrimitive : public Primitive {
     M44 to_cam = st_->ctm * st_->world_to_camera;
     for (int i = 0; i < 8; ++i) {
       V3 c((i & 1) ? bound.max.x : bound.min.x, (i & 2) ? bound.max.y : bound.min.y,
-           (i & 4) ? bound.max.z : bound.min.z), r;
+           (i & 4) ? bound.max.z : bound.min.z),
+          r;
       to_cam.multVecMatrix(c, r);
       bound_.extendBy(r);
     }
   }
   Box3 bound() const override { return bound_; }
   DiceEstimate estimate(const DiceSettings& s) const override {
-    if (s.camera && !bound_.isEmpty() && !(s.camera->perspective() && bound_.min.z < s.camera->near_clip())) {
+    if (s.camera && !bound_.isEmpty() &&
+        !(s.camera->perspective() && bound_.min.z < s.camera->near_clip())) {
       Box2 r = s.camera->raster_bound(bound_);
       detail_.store((r.max.x - r.min.x) * (r.max.y - r.min.y));
     }
@@ -213,14 +215,17 @@ PrimitivePtr make_procedural(std::string name, std::vector<std::string> args, co
   } else if (name == "RunProgram") {
     if (args.empty() || args[0].empty()) return fail("expects a program and its data");
     if (!state->allow_programs)
-      return fail("running programs is not allowed (buffy render --allow-programs, or "
-                  "Option \"user\" \"allowrunprogram\" [1])");
+      return fail(
+          "running programs is not allowed (buffy render --allow-programs, or "
+          "Option \"user\" \"allowrunprogram\" [1])");
   } else if (name == "DynamicLoad") {
     if (!state->allow_programs)
-      return fail("loading plug-ins is not allowed (buffy render --allow-programs, or "
-                  "Option \"user\" \"allowrunprogram\" [1])");
-    return fail("DynamicLoad plug-ins call the RenderMan C API, which buffy does not provide; "
-                "use RunProgram");
+      return fail(
+          "loading plug-ins is not allowed (buffy render --allow-programs, or "
+          "Option \"user\" \"allowrunprogram\" [1])");
+    return fail(
+        "DynamicLoad plug-ins call the RenderMan C API, which buffy does not provide; "
+        "use RunProgram");
   } else {
     return fail("unknown procedural (DelayedReadArchive, RunProgram or DynamicLoad)");
   }

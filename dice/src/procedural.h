@@ -19,12 +19,12 @@ namespace dice {
 struct ProceduralState {
   Options options;
   std::shared_ptr<const Attributes> attrs;
-  M44 ctm;              // object → world
+  M44 ctm;  // object → world
   M44 world_to_camera;
   std::map<std::string, M44> coordsys;
   std::vector<Light> lights;
   std::string rib_path;
-  int depth = 0;        // nesting of procedurals
+  int depth = 0;  // nesting of procedurals
   bool allow_programs = false;
 };
 

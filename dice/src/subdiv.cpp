@@ -42,11 +42,11 @@ struct SubdivMesh {
   uint64_t id = 0;
   std::unique_ptr<Refiner> refiner;
   std::unique_ptr<Factory> factory;
-  std::vector<float> P;                  // xyz per vertex
-  std::vector<int> fv_start;             // first face-vertex of each face
-  std::vector<int> channel_of_var;       // facevarying channel per PrimitiveInfo var (-1: none)
+  std::vector<float> P;             // xyz per vertex
+  std::vector<int> fv_start;        // first face-vertex of each face
+  std::vector<int> channel_of_var;  // facevarying channel per PrimitiveInfo var (-1: none)
   std::vector<std::vector<int>> channel_source;  // per channel: value index -> face-vertex
-  std::vector<Box3> face_bound;          // object space, empty box: no limit surface
+  std::vector<Box3> face_bound;                  // object space, empty box: no limit surface
   std::shared_ptr<const PrimitiveInfo> info;
   int nsub(int face) const {
     int n = int(fv_start[size_t(face) + 1] - fv_start[size_t(face)]);
@@ -135,9 +135,7 @@ class SubdivFace : public Surface {
     }
   }
 
-  Box3 bound(float, float, float, float) const override {
-    return mesh_->face_bound[size_t(face_)];
-  }
+  Box3 bound(float, float, float, float) const override { return mesh_->face_bound[size_t(face_)]; }
 
   bool fill_var(const PrimvarSource& src, int comp, const float* us, int nu, const float* vs,
                 int nv, float* dst) const override {
@@ -191,7 +189,8 @@ class SubdivFace : public Surface {
       for (int i = 0; i < nu; ++i) {
         float uv[2], J[2][2];
         face_coord(param, sub_, nsub_, us[i], vs[j], uv, J);
-        surf.EvaluateStencil(uv, &c.weights[(size_t(j) * size_t(nu) + size_t(i)) * size_t(c.ncontrol)]);
+        surf.EvaluateStencil(uv,
+                             &c.weights[(size_t(j) * size_t(nu) + size_t(i)) * size_t(c.ncontrol)]);
       }
     c.st_mesh = m.id, c.st_face = face_, c.st_sub = sub_, c.st_kind = kind;
     c.st_nu = nu, c.st_nv = nv;
@@ -214,7 +213,8 @@ class SubdivGroup : public Primitive {
     if (obj_bound_.isEmpty()) return out;
     const M44& m = mesh_->info->to_camera;
     for (int i = 0; i < 8; ++i) {
-      V3 c((i & 1) ? obj_bound_.max.x : obj_bound_.min.x, (i & 2) ? obj_bound_.max.y : obj_bound_.min.y,
+      V3 c((i & 1) ? obj_bound_.max.x : obj_bound_.min.x,
+           (i & 2) ? obj_bound_.max.y : obj_bound_.min.y,
            (i & 4) ? obj_bound_.max.z : obj_bound_.min.z);
       V3 r;
       m.multVecMatrix(c, r);
@@ -277,10 +277,14 @@ bool build_subdivision_mesh(const SubdivInput& in, const std::shared_ptr<const P
   };
   using Osd::Sdc::Options;
   Osd::Sdc::SchemeType scheme;
-  if (in.scheme == "catmull-clark") scheme = Osd::Sdc::SCHEME_CATMARK;
-  else if (in.scheme == "loop") scheme = Osd::Sdc::SCHEME_LOOP;
-  else if (in.scheme == "bilinear") scheme = Osd::Sdc::SCHEME_BILINEAR;
-  else return fail("unknown scheme \"" + in.scheme + "\" (catmull-clark, loop or bilinear)");
+  if (in.scheme == "catmull-clark")
+    scheme = Osd::Sdc::SCHEME_CATMARK;
+  else if (in.scheme == "loop")
+    scheme = Osd::Sdc::SCHEME_LOOP;
+  else if (in.scheme == "bilinear")
+    scheme = Osd::Sdc::SCHEME_BILINEAR;
+  else
+    return fail("unknown scheme \"" + in.scheme + "\" (catmull-clark, loop or bilinear)");
 
   int nvtx = int(in.P.size());
   size_t total = 0;
@@ -318,7 +322,8 @@ bool build_subdivision_mesh(const SubdivInput& in, const std::shared_ptr<const P
   for (size_t t = 0; t < in.tags.size(); ++t) {
     int ni = 2 * t < in.nargs.size() ? in.nargs[2 * t] : 0;
     int nf = 2 * t + 1 < in.nargs.size() ? in.nargs[2 * t + 1] : 0;
-    if (ni < 0 || nf < 0 || ia + size_t(ni) > in.intargs.size() || fa + size_t(nf) > in.floatargs.size())
+    if (ni < 0 || nf < 0 || ia + size_t(ni) > in.intargs.size() ||
+        fa + size_t(nf) > in.floatargs.size())
       return fail("tag \"" + in.tags[t] + "\" needs more arguments than given");
     const int* iv = in.intargs.data() + ia;
     const float* fv = in.floatargs.data() + fa;
@@ -366,8 +371,8 @@ bool build_subdivision_mesh(const SubdivInput& in, const std::shared_ptr<const P
     opts.SetFVarLinearInterpolation(fvar_boundary == 0   ? Options::FVAR_LINEAR_ALL
                                     : fvar_boundary == 2 ? Options::FVAR_LINEAR_NONE
                                     : fvar_boundary == 3 ? Options::FVAR_LINEAR_BOUNDARIES
-                                    : propagate        ? Options::FVAR_LINEAR_CORNERS_PLUS2
-                                                       : Options::FVAR_LINEAR_CORNERS_PLUS1);
+                                    : propagate          ? Options::FVAR_LINEAR_CORNERS_PLUS2
+                                                         : Options::FVAR_LINEAR_CORNERS_PLUS1);
   }
 
   auto mesh = std::make_shared<SubdivMesh>();
@@ -434,7 +439,8 @@ bool build_subdivision_mesh(const SubdivInput& in, const std::shared_ptr<const P
     const V3& p = in.P[size_t(v)];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       return fail("vertex " + std::to_string(v) + " is not finite");
-    mesh->P[size_t(v) * 3] = p.x, mesh->P[size_t(v) * 3 + 1] = p.y, mesh->P[size_t(v) * 3 + 2] = p.z;
+    mesh->P[size_t(v) * 3] = p.x, mesh->P[size_t(v) * 3 + 1] = p.y,
+                        mesh->P[size_t(v) * 3 + 2] = p.z;
   }
 
   // Per-face bound: the vertices of every face sharing a vertex with it.
@@ -455,7 +461,8 @@ bool build_subdivision_mesh(const SubdivInput& in, const std::shared_ptr<const P
     mesh->face_bound[f] = b;
   }
   if (degenerate) notes.push_back(std::to_string(degenerate) + " face(s) repeat a vertex");
-  if (without && holes.empty() && opts.GetVtxBoundaryInterpolation() == Options::VTX_BOUNDARY_NONE) {
+  if (without && holes.empty() &&
+      opts.GetVtxBoundaryInterpolation() == Options::VTX_BOUNDARY_NONE) {
     // Expected: boundary faces have no limit surface without "interpolateboundary".
   } else if (without > holes.size()) {
     notes.push_back(std::to_string(without - holes.size()) + " face(s) have no limit surface");

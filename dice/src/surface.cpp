@@ -192,8 +192,10 @@ bool SurfacePiece::dice(const DiceSettings& s, const DiceEstimate& e, Grid& g) c
     // s, t from the texture coordinates at the corners of the (global) parameter square.
     const auto& tc = info.attrs ? info.attrs->texture_coords
                                 : std::array<float, 8>{0, 0, 1, 0, 0, 1, 1, 1};
+    const SurfaceRoot& r = *root_;
+    float iu = 1.0f / (r.su1 - r.su0), iv = 1.0f / (r.sv1 - r.sv0);
     for (size_t k = 0; k < n; ++k) {
-      float a = g.u[k], b = g.v[k];
+      float a = (g.u[k] - r.su0) * iu, b = (g.v[k] - r.sv0) * iv;
       float w0 = (1 - a) * (1 - b), w1 = a * (1 - b), w2 = (1 - a) * b, w3 = a * b;
       if (info.is < 0) g.s[k] = w0 * tc[0] + w1 * tc[2] + w2 * tc[4] + w3 * tc[6];
       if (info.it < 0) g.t[k] = w0 * tc[1] + w1 * tc[3] + w2 * tc[5] + w3 * tc[7];

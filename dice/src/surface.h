@@ -85,6 +85,9 @@ struct SurfaceRoot {
   PrimvarBinding binding;
   // The root's (u, v) in the primitive's parameterisation: global = g0 + local * (g1 - g0).
   float gu0 = 0, gu1 = 1, gv0 = 0, gv1 = 1;
+  // The global (u, v) rectangle the texture coordinates' corners are assigned to (NuPatch:
+  // [umin, umax] × [vmin, vmax]); s, t default to the bilinear map of this rectangle.
+  float su0 = 0, su1 = 1, sv0 = 0, sv1 = 1;
 };
 
 class SurfacePiece : public Primitive {

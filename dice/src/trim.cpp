@@ -95,9 +95,9 @@ V2 curve_point(int order, const float* knot, int n, const float* cu, const float
 
 bool build_trim_loops(std::span<const int> ncurves, std::span<const int> order,
                       std::span<const float> knot, std::span<const float> min,
-                      std::span<const float> max, std::span<const int> n,
-                      std::span<const float> u, std::span<const float> v,
-                      std::span<const float> w, TrimLoops& out, std::string* error) {
+                      std::span<const float> max, std::span<const int> n, std::span<const float> u,
+                      std::span<const float> v, std::span<const float> w, TrimLoops& out,
+                      std::string* error) {
   auto fail = [&](const std::string& m) {
     if (error) *error = m;
     return false;

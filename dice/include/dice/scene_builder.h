@@ -6,7 +6,7 @@
 // FrameBegin/FrameEnd), the attribute stack (with the transform, the light list and the
 // shaders), the transform stack, named coordinate systems, retained objects
 // (ObjectBegin/End, ObjectInstance) and light handles. Valid requests it does not support
-// (motion blur, depth of field, level of detail, NuPatch until the later primitives land, ...)
+// (motion blur, depth of field, level of detail, Blobby, ...)
 // are reported once each, by name, as warnings, and otherwise ignored (the spec's fallbacks).
 #pragma once
 

@@ -22,7 +22,8 @@ namespace {
 class QuietSink : public ribparse::DiagnosticSink {
  public:
   void report(const ribparse::Diagnostic& d) override {
-    if (d.severity != ribparse::Severity::Warning) fmt::print(stderr, "{}", ribparse::format_diagnostic(d));
+    if (d.severity != ribparse::Severity::Warning)
+      fmt::print(stderr, "{}", ribparse::format_diagnostic(d));
   }
 };
 
@@ -89,7 +90,8 @@ void run(const char* what, dice::ShaderLibrary& lib, QuietSink& sink, bool subdi
           P.floats.insert(P.floats.end(), {x + dx * t * t, y + dy * t * t, 0.35f * t});
         }
       }
-    auto& w = add(pl, "constantwidth", ribparse::ParamType::Float, ribparse::StorageClass::Constant, 1);
+    auto& w =
+        add(pl, "constantwidth", ribparse::ParamType::Float, ribparse::StorageClass::Constant, 1);
     w.floats = {0.004f};
     ribparse::Basis bez;
     ribparse::standard_basis("bezier", &bez);
@@ -109,10 +111,11 @@ void run(const char* what, dice::ShaderLibrary& lib, QuietSink& sink, bool subdi
   r.render(fb, ro);
   double t3 = now();
   const auto& st = r.stats();
-  fmt::print("{:<28} build {:6.2f} s  render {:7.2f} s  grids {:>9}  micropolys {:>10}  "
-             "RSS after build {:7.1f} MB  peak RSS {:7.1f} MB  peak grid MB {:6.2f}\n",
-             what, t1 - t0, t3 - t2, st.grids, st.micropolygons, rss_built, rss_mb(),
-             double(st.peak_grid_bytes) / 1048576.0);
+  fmt::print(
+      "{:<28} build {:6.2f} s  render {:7.2f} s  grids {:>9}  micropolys {:>10}  "
+      "RSS after build {:7.1f} MB  peak RSS {:7.1f} MB  peak grid MB {:6.2f}\n",
+      what, t1 - t0, t3 - t2, st.grids, st.micropolygons, rss_built, rss_mb(),
+      double(st.peak_grid_bytes) / 1048576.0);
 }
 }  // namespace
 
@@ -121,8 +124,7 @@ int main(int argc, char** argv) {
   dice::ShaderLibrary lib(sink, {BUFFY_SHADER_DIR});
   std::string which = argc > 1 ? argv[1] : "all";
   fmt::print("prims_bench: 640x480, 2x2 samples, default surface, all cores\n");
-  if (which == "all" || which == "subdiv")
-    run("SubdivisionMesh 1M faces", lib, sink, true);
+  if (which == "all" || which == "subdiv") run("SubdivisionMesh 1M faces", lib, sink, true);
   if (which == "all" || which == "curves") run("Curves 1M (cubic bezier)", lib, sink, false);
   return 0;
 }

@@ -10,6 +10,7 @@ add_executable(dice_scene_tests
   nupatch_test.cpp
   subdiv_test.cpp
   points_curves_test.cpp
+  procedural_test.cpp
 )
 target_include_directories(dice_scene_tests PRIVATE ${PROJECT_SOURCE_DIR}/dice/src)
 target_link_libraries(dice_scene_tests PRIVATE dice_scene buffy_warnings GTest::gtest_main)

@@ -123,6 +123,11 @@ TEST(DiceNuPatch, MinMaxClipTheParameterRange) {
   }
   EXPECT_FLOAT_EQ(lo, 0.5f);
   EXPECT_FLOAT_EQ(hi, 1.5f);
+  // Texture coordinates run over [umin, umax] × [vmin, vmax] (RISpec): s from 0 to 1.
+  Grid a = test::dice_at(*pieces[0], 5, 2), b = test::dice_at(*pieces[1], 5, 2);
+  EXPECT_NEAR(a.s[0], 0.0f, 1e-6f);
+  EXPECT_NEAR(b.s[4], 1.0f, 1e-6f);
+  EXPECT_NEAR(a.s[4], 0.5f, 1e-6f);  // u = 1 is the middle of [0.5, 1.5]
 }
 
 TEST(DiceNuPatch, VertexVariablesFollowTheRationalBasis) {
@@ -175,16 +180,19 @@ namespace {
 // The conformance scene's loops: an outer square, a rational circle, a triangle.
 TrimLoops scene_loops() {
   std::vector<int> ncurves = {1, 1, 1}, order = {2, 3, 2}, n = {5, 9, 4};
-  std::vector<float> knot = {0, 0, 1, 2, 3, 4, 4, 0, 0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 4, 0, 0, 1, 2, 3, 3};
+  std::vector<float> knot = {0, 0, 1, 2, 3, 4, 4, 0, 0, 0, 1, 1, 2,
+                             2, 3, 3, 4, 4, 4, 0, 0, 1, 2, 3, 3};
   std::vector<float> mn = {0, 0, 0}, mx = {4, 4, 3};
-  std::vector<float> u = {0.04f, 0.96f, 0.96f, 0.04f, 0.04f, 0.53f, 0.37477f, 0.33f, 0.09192f,
-                          0.13f, 0.09192f, 0.33f, 0.37477f, 0.53f, 0.55f, 0.9f, 0.72f, 0.55f};
-  std::vector<float> v = {0.04f, 0.04f, 0.96f, 0.96f, 0.04f, 0.62f, 0.57983f, 0.82f, 0.57983f,
-                          0.62f, 0.29698f, 0.42f, 0.29698f, 0.62f, 0.2f, 0.2f, 0.5f, 0.2f};
-  std::vector<float> w = {1, 1, 1, 1, 1, 1, 0.70711f, 1, 0.70711f, 1, 0.70711f, 1, 0.70711f, 1, 1, 1, 1, 1};
+  std::vector<float> u = {0.04f, 0.96f,    0.96f, 0.04f,    0.04f, 0.53f, 0.37477f, 0.33f, 0.09192f,
+                          0.13f, 0.09192f, 0.33f, 0.37477f, 0.53f, 0.55f, 0.9f,     0.72f, 0.55f};
+  std::vector<float> v = {0.04f, 0.04f,    0.96f, 0.96f,    0.04f, 0.62f, 0.57983f, 0.82f, 0.57983f,
+                          0.62f, 0.29698f, 0.42f, 0.29698f, 0.62f, 0.2f,  0.2f,     0.5f,  0.2f};
+  std::vector<float> w = {1, 1,        1, 1,        1, 1, 0.70711f, 1, 0.70711f,
+                          1, 0.70711f, 1, 0.70711f, 1, 1, 1,        1, 1};
   TrimLoops loops;
   std::string err;
-  EXPECT_TRUE(detail::build_trim_loops(ncurves, order, knot, mn, mx, n, u, v, w, loops, &err)) << err;
+  EXPECT_TRUE(detail::build_trim_loops(ncurves, order, knot, mn, mx, n, u, v, w, loops, &err))
+      << err;
   return loops;
 }
 }  // namespace
@@ -205,7 +213,7 @@ TEST(DiceTrim, OddWindingKeepsInsideOuterAndOutsideHoles) {
 
 TEST(DiceTrim, RectanglesAreClassified) {
   TrimLoops t = scene_loops();
-  EXPECT_EQ(t.classify(0.7f, 0.9f, 0.6f, 0.9f), 1);     // kept
+  EXPECT_EQ(t.classify(0.7f, 0.9f, 0.6f, 0.9f), 1);      // kept
   EXPECT_EQ(t.classify(0.28f, 0.38f, 0.57f, 0.67f), 0);  // inside the hole
   EXPECT_EQ(t.classify(0.0f, 0.1f, 0.4f, 0.5f), -1);     // crossed by the outer loop
   EXPECT_EQ(t.classify(0.0f, 1.0f, 0.0f, 1.0f), -1);

@@ -64,7 +64,7 @@ TEST(DicePoints, CameraFacingDiscsOfTheirWidth) {
       V3 q = g.P.get(i), d = q - P[size_t(k)];
       rmax = std::max(rmax, d.length());
       EXPECT_NEAR(d ^ P[size_t(k)].normalized(), 0.0f, 1e-5f);  // in the plane facing the eye
-      EXPECT_GT(g.Ng.get(i) ^ (-q), 0.0f);                       // normal towards the eye
+      EXPECT_GT(g.Ng.get(i) ^ (-q), 0.0f);                      // normal towards the eye
       EXPECT_TRUE(b.intersects(q));
     }
     EXPECT_NEAR(rmax, r, 1e-4f);  // the boundary is the circle
@@ -77,7 +77,8 @@ TEST(DicePoints, BadWidthIsReported) {
   std::vector<PrimitivePtr> out;
   uint64_t seq = 0;
   std::string err;
-  EXPECT_FALSE(detail::build_points({V3(0, 0, 5), V3(1, 0, 5)}, info_with(pl), true, 0, seq, out, &err));
+  EXPECT_FALSE(
+      detail::build_points({V3(0, 0, 5), V3(1, 0, 5)}, info_with(pl), true, 0, seq, out, &err));
   EXPECT_FALSE(err.empty());
 }
 
@@ -151,7 +152,7 @@ TEST(DiceCurves, PeriodicBSplineClosesAndNRibbonsFollowN) {
     in.P.push_back(V3(std::cos(a), 0, 5 + std::sin(a)));
   }
   in.vbasis = {-1.0f / 6, 3.0f / 6, -3.0f / 6, 1.0f / 6, 3.0f / 6, -6.0f / 6, 3.0f / 6, 0,
-               -3.0f / 6, 0, 3.0f / 6, 0, 1.0f / 6, 4.0f / 6, 1.0f / 6, 0};
+               -3.0f / 6, 0,        3.0f / 6,  0,        1.0f / 6, 4.0f / 6,  1.0f / 6, 0};
   in.vstep = 1;
   std::vector<PrimitivePtr> out;
   uint64_t seq = 0;

@@ -175,8 +175,8 @@ TEST(DiceSceneBuilder, UnsupportedRequestsWarnOnceByName) {
       MotionBegin [0 1] Translate 0 0 1 Translate 0 0 2 MotionEnd
       MotionBegin [0 1] Translate 0 0 1 Translate 0 0 2 MotionEnd
       Sphere 1 -1 1 360
-      Points "P" [0 0 0]
-      Points "P" [0 0 0]
+      Blobby 1 [1001 0] [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1] []
+      Blobby 1 [1001 0] [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1] []
     WorldEnd)");
   ASSERT_EQ(b->scenes.size(), 1u);
   std::string text = b->sink.text();
@@ -186,7 +186,7 @@ TEST(DiceSceneBuilder, UnsupportedRequestsWarnOnceByName) {
     return n;
   };
   EXPECT_EQ(count("MotionBegin"), 1u) << text;
-  EXPECT_EQ(count("Points"), 1u) << text;
+  EXPECT_EQ(count("Blobby"), 1u) << text;
   // The first sample of each motion block is used: two Translate 0 0 1.
   EXPECT_EQ(origin_in_camera(b->scenes[0].objects[0]), V3(0, 0, 2));
 }

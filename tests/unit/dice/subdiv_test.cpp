@@ -89,7 +89,8 @@ TEST(DiceSubdiv, PolygonsSplitIntoSubFaces) {
   detail::SubdivInput in;
   in.scheme = "catmull-clark";
   in.nverts = {5, 5, 4, 4, 4, 4, 4};
-  in.verts = {4, 3, 2, 1, 0, 5, 6, 7, 8, 9, 0, 1, 6, 5, 1, 2, 7, 6, 2, 3, 8, 7, 3, 4, 9, 8, 4, 0, 5, 9};
+  in.verts = {4, 3, 2, 1, 0, 5, 6, 7, 8, 9, 0, 1, 6, 5, 1,
+              2, 7, 6, 2, 3, 8, 7, 3, 4, 9, 8, 4, 0, 5, 9};
   for (int k = 0; k < 2; ++k)
     for (int i = 0; i < 5; ++i) {
       float a = float(M_PI / 2 + 2 * M_PI * i / 5);
@@ -145,7 +146,8 @@ TEST(DiceSubdiv, InfinitelySharpCreaseIsACurveThroughItsEnds) {
       in.verts.insert(in.verts.end(), {a, a + 1, a + 5, a + 4});
     }
   for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 4; ++i) in.P.push_back(V3(float(i), float(j), (j == 1 && (i == 1 || i == 2)) ? 1.0f : 0.0f));
+    for (int i = 0; i < 4; ++i)
+      in.P.push_back(V3(float(i), float(j), (j == 1 && (i == 1 || i == 2)) ? 1.0f : 0.0f));
   auto soft = leaves([&] {
     auto s = in;
     s.tags = {"interpolateboundary"};
