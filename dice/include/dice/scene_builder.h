@@ -7,8 +7,8 @@
 // shaders), the transform stack, named coordinate systems, retained objects
 // (ObjectBegin/End, ObjectInstance), light handles, motion blocks (moving transforms and
 // deforming primitives), solids (the CSG tree) and level of detail. Valid requests it does not
-// support (NuPatch until the later primitives land, ...) are reported once each, by name, as
-// warnings, and otherwise ignored (the spec's fallbacks).
+// support (Blobby, ...) are reported once each, by name, as warnings, and otherwise ignored (the
+// spec's fallbacks).
 #pragma once
 
 #include <functional>

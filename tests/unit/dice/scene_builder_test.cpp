@@ -175,8 +175,8 @@ TEST(DiceSceneBuilder, UnsupportedRequestsWarnOnceByName) {
       MotionBegin [0 1] Translate 0 0 1 Translate 0 0 2 MotionEnd
       MotionBegin [0 1] Translate 0 0 1 Translate 0 0 2 MotionEnd
       Sphere 1 -1 1 360
-      Points "P" [0 0 0]
-      Points "P" [0 0 0]
+      Blobby 1 [1001 0] [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1] []
+      Blobby 1 [1001 0] [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1] []
     WorldEnd)");
   ASSERT_EQ(b->scenes.size(), 1u);
   std::string text = b->sink.text();
@@ -185,9 +185,9 @@ TEST(DiceSceneBuilder, UnsupportedRequestsWarnOnceByName) {
     for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
     return n;
   };
-  // Motion blocks are supported now (no warning); Points still warns once.
+  // Motion blocks are supported now (no warning); Blobby still warns once.
   EXPECT_EQ(count("MotionBegin"), 0u) << text;
-  EXPECT_EQ(count("Points"), 1u) << text;
+  EXPECT_EQ(count("Blobby"), 1u) << text;
   // Without a Shutter interval the first sample of each motion block is used: two Translate 0 0 1.
   EXPECT_EQ(origin_in_camera(b->scenes[0].objects[0]), V3(0, 0, 2));
 }
