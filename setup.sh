@@ -9,7 +9,7 @@ render=1
 [ "${1:-}" = "--no-render" ] && render=0
 
 packages=(
-  cmake g++ make pkg-config git zlib1g-dev
+  cmake g++ make pkg-config git zlib1g-dev python3
   libembree-dev libopenimageio-dev openimageio-tools libosd-dev libtbb-dev libimath-dev
   libfmt-dev libcli11-dev nlohmann-json3-dev
   libglfw3-dev libimgui-dev libgl-dev
