@@ -11,6 +11,7 @@ add_library(giles STATIC
   src/lower_symbols.cpp
   src/parser.cpp
   src/preprocessor.cpp
+  src/op_table.cpp
   src/slc_writer.cpp
   src/source.cpp
   src/storage.cpp)

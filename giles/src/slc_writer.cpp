@@ -8,36 +8,11 @@
 #include "builtins.h"
 #include "diag_engine.h"
 #include "ir.h"
+#include "op_table.h"
 
 namespace giles {
 
 namespace {
-
-struct OpRow {
-  const char* name;
-  const char* sig;
-  unsigned flags;
-};
-
-#define OP(name, sig, flags) {#name, sig, flags},
-const OpRow kOps[] = {
-#include "slander/opcodes.def"
-};
-#undef OP
-
-const std::map<std::string, std::string>& op_sigs() {
-  static const std::map<std::string, std::string> m = [] {
-    std::map<std::string, std::string> r;
-    for (const OpRow& o : kOps) {
-      std::string s;
-      for (const char* p = o.sig; *p; ++p)
-        if (*p != ' ') s += *p;
-      r[o.name] = s;
-    }
-    return r;
-  }();
-  return m;
-}
 
 const char* kind_word(SymKind k) {
   switch (k) {
@@ -64,8 +39,8 @@ std::string quote(const std::string& s) {
 
 // Empty if the instruction fits its opcode row; otherwise what is wrong.
 std::string check_instr(const Instr& in, const Program& p) {
-  auto it = op_sigs().find(in.op);
-  if (it == op_sigs().end()) return "unknown opcode '" + in.op + "'";
+  auto it = op_signatures().find(in.op);
+  if (it == op_signatures().end()) return "unknown opcode '" + in.op + "'";
   const std::string& sig = it->second;
   size_t k = 0;
   for (char c : sig) {

@@ -5,33 +5,23 @@
 #include <map>
 #include <string>
 
+#include "op_table.h"
+
 namespace giles {
 
 namespace {
-
-struct OpRow {
-  const char* name;
-  const char* sig;
-  unsigned flags;
-};
-
-#define OP(name, sig, flags) {#name, sig, flags},
-const OpRow kOps[] = {
-#include "slander/opcodes.def"
-};
-#undef OP
 
 // Operand roles per opcode: 'w' written, 'm' read and written in place, 'r' read, '-' other.
 const std::map<std::string, std::string>& roles() {
   static const std::map<std::string, std::string> m = [] {
     std::map<std::string, std::string> r;
-    for (const OpRow& o : kOps) {
+    for (const auto& [name, sig] : op_signatures()) {
       std::string s;
-      for (const char* p = o.sig; *p; ++p) {
-        if (*p == ' ' || *p == '*') continue;
-        s += (*p == 'w' || *p == 'r' || *p == 'm') ? *p : '-';
+      for (char c : sig) {
+        if (c == '*') continue;
+        s += (c == 'w' || c == 'r' || c == 'm') ? c : '-';
       }
-      r[o.name] = s;
+      r[name] = s;
     }
     return r;
   }();
