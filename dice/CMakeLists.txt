@@ -25,6 +25,7 @@ set(DICE_RENDER_SOURCES
   src/shading.cpp
   src/shader_search.cpp
   src/renderer.cpp
+  src/frame.cpp
 )
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/src/output/sources.cmake)  # defines dice_output

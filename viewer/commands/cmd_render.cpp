@@ -11,14 +11,11 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include "command.h"
-#include "dice/output/display.h"
-#include "dice/output/framebuffer.h"
-#include "dice/renderer.h"
+#include "dice/frame.h"
 #include "dice/scene_builder.h"
 #include "ribparse/parser.h"
 
@@ -87,42 +84,12 @@ int run_render(const Args& args) {
     ++frame_index;
     int number = scene.options.frame != 0 ? scene.options.frame : frame_index;
     if (number < first || number > last) return;
-    auto t0 = std::chrono::steady_clock::now();
-    // Displays: the RIB's, or one default file named after the RIB; -o renames the primary one.
-    std::vector<dice::DisplayRequest> displays = scene.options.displays;
-    if (displays.empty()) {
-      dice::DisplayRequest d;
-      d.name = std::filesystem::path(args.rib).stem().string() + ".tif";
-      d.type = "file";
-      d.mode = "rgba";
-      displays.push_back(d);
-    }
-    if (!args.output.empty()) {
-      displays[0].name = args.output;
-      if (displays[0].type == "framebuffer") displays[0].type = "file";
-    }
-    auto lookup = [&](std::string_view name) {
-      int c = builder_ptr ? builder_ptr->declared_components(name) : 0;
-      return c > 0 ? c : dice::standard_aov_components(name);
-    };
-    std::vector<dice::DisplayRequest> resolved;
-    for (auto& d : displays) {
-      std::string err;
-      if (!dice::resolve_display(d, lookup, err)) {
-        std::fprintf(stderr, "buffy render: display \"%s\": %s\n", d.name.c_str(), err.c_str());
-        failed = true;
-        continue;
-      }
-      resolved.push_back(d);
-    }
-    std::vector<dice::AovSpec> aovs = dice::aovs_for_displays(resolved);
-    dice::Framebuffer fb(scene.options.hider, aovs);
-    dice::Renderer renderer(scene, shaders, sink);
-    if (!renderer.prepare()) had_errors = true;
-    dice::RenderOptions ro;
-    ro.threads = args.threads;
+    dice::FrameSettings fs;
+    fs.default_display = std::filesystem::path(args.rib).stem().string() + ".tif";
+    fs.primary_output = args.output;
+    fs.render.threads = args.threads;
     if (tty) {
-      ro.progress = [&](int done, int total) {
+      fs.render.progress = [&](int done, int total) {
         int width = 40, filled = total > 0 ? done * width / total : width;
         std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(size_t(filled), '#').c_str(),
                      std::string(size_t(width - filled), ' ').c_str(),
@@ -130,20 +97,22 @@ int run_render(const Args& args) {
         std::fflush(stderr);
       };
     }
-    if (!renderer.render(fb, ro)) had_errors = true;
+    fs.declared_components = [&](std::string_view name) {
+      return builder_ptr ? builder_ptr->declared_components(name) : 0;
+    };
+    fs.message = [&](const std::string& message) {
+      if (tty) std::fputs("\r\033[K", stderr);
+      std::fprintf(stderr, "buffy render: %s\n", message.c_str());
+    };
+    dice::FrameResult r = dice::render_frame(scene, shaders, sink, fs);
     if (tty) std::fputs("\r\033[K", stderr);
-    for (const auto& d : resolved) {
-      bool ok = dice::write_display(fb, d, {}, [&](const std::string& message) {
-        std::fprintf(stderr, "buffy render: %s\n", message.c_str());
-      });
-      if (!ok) failed = true;
-    }
-    const dice::RenderStats& st = renderer.stats();
-    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!r.written) failed = true;
+    if (r.errors) had_errors = true;
+    const dice::RenderStats& st = r.stats;
     std::fprintf(stderr,
                  "frame %d: %dx%d in %.2fs, %llu grids, %llu micropolygons, peak memory %.1f MB "
                  "(grids %.1f MB)\n",
-                 number, scene.camera.xres(), scene.camera.yres(), secs,
+                 number, scene.camera.xres(), scene.camera.yres(), r.seconds,
                  (unsigned long long)st.grids, (unsigned long long)st.micropolygons,
                  double(peak_rss_bytes()) / (1024.0 * 1024.0),
                  double(st.peak_grid_bytes) / (1024.0 * 1024.0));
