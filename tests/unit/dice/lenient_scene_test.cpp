@@ -4,22 +4,12 @@
 
 #include "dice/scene_builder.h"
 #include "ribparse/parser.h"
+#include "test_util.h"
 
 using namespace dice;
 
 namespace {
-struct Built {
-  std::vector<Scene> scenes;
-  ribparse::CollectingSink sink;
-  bool ok = false;
-};
-
-std::unique_ptr<Built> build(const std::string& rib) {
-  auto b = std::make_unique<Built>();
-  SceneBuilder builder(b->sink, [&](Scene& s) { b->scenes.push_back(std::move(s)); });
-  b->ok = ribparse::parse_string(rib, "test.rib", builder, b->sink);
-  return b;
-}
+using test::build;
 
 size_t count(const std::string& text, const std::string& what) {
   size_t n = 0;

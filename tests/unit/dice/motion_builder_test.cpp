@@ -11,17 +11,7 @@
 using namespace dice;
 
 namespace {
-struct Built {
-  std::vector<Scene> scenes;
-  ribparse::CollectingSink sink;
-};
-
-std::unique_ptr<Built> build(const std::string& rib) {
-  auto b = std::make_unique<Built>();
-  SceneBuilder builder(b->sink, [&](Scene& s) { b->scenes.push_back(std::move(s)); });
-  ribparse::parse_string(rib, "test.rib", builder, b->sink);
-  return b;
-}
+using test::build;
 
 const detail::SurfacePiece& piece(const Scene& s, size_t object) {
   return dynamic_cast<const detail::SurfacePiece&>(*s.objects.at(object).primitives.at(0));

@@ -24,19 +24,7 @@ ribparse::Param& add(ribparse::ParamList& pl, const char* name, ribparse::Storag
   return p;
 }
 
-std::vector<PrimitivePtr> leaves(std::vector<PrimitivePtr> work) {
-  std::vector<PrimitivePtr> out;
-  while (!work.empty()) {
-    PrimitivePtr p = std::move(work.back());
-    work.pop_back();
-    if (dynamic_cast<const detail::SurfacePiece*>(p.get())) {
-      out.push_back(std::move(p));
-      continue;
-    }
-    p->split(DiceEstimate{}, work);
-  }
-  return out;
-}
+using test::leaves;
 
 }  // namespace
 

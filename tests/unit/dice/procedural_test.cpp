@@ -10,22 +10,14 @@
 
 #include "dice/scene_builder.h"
 #include "ribparse/parser.h"
+#include "test_util.h"
 #include "surface.h"
 
 using namespace dice;
 
 namespace {
-struct Built {
-  std::vector<Scene> scenes;
-  ribparse::CollectingSink sink;
-};
-
-std::unique_ptr<Built> build(const std::string& rib, bool allow = false) {
-  auto b = std::make_unique<Built>();
-  SceneBuilder builder(b->sink, [&](Scene& s) { b->scenes.push_back(std::move(s)); });
-  builder.allow_programs(allow);
-  ribparse::parse_string(rib, "test.rib", builder, b->sink);
-  return b;
+std::unique_ptr<test::Built> build(const std::string& rib, bool allow = false) {
+  return test::build(rib, [&](SceneBuilder& b) { b.allow_programs(allow); });
 }
 
 // Splits a primitive until only surface pieces remain.

@@ -26,22 +26,13 @@ detail::SubdivInput cube() {
 std::vector<PrimitivePtr> leaves(const detail::SubdivInput& in,
                                  std::shared_ptr<detail::PrimitiveInfo> info = nullptr,
                                  std::string* warning = nullptr) {
-  std::vector<PrimitivePtr> work, out;
+  std::vector<PrimitivePtr> work;
   uint64_t seq = 0;
   std::string err, warn;
   if (!info) info = test::info();
   EXPECT_TRUE(detail::build_subdivision_mesh(in, info, 0, seq, work, &err, &warn)) << err;
   if (warning) *warning = warn;
-  while (!work.empty()) {
-    PrimitivePtr p = std::move(work.back());
-    work.pop_back();
-    if (dynamic_cast<const detail::SurfacePiece*>(p.get())) {
-      out.push_back(std::move(p));
-      continue;
-    }
-    p->split(DiceEstimate{}, work);
-  }
-  return out;
+  return test::leaves(std::move(work));
 }
 
 }  // namespace

@@ -18,9 +18,11 @@ gtest_discover_tests(giles_tests DISCOVERY_TIMEOUT 60)
 # End-to-end with the VM's loader, when slander is part of the build (a separate executable so
 # that a broken VM build does not hide the compiler's own tests).
 if(TARGET slander)
-  add_executable(giles_slander_tests slander_load_test.cpp storage_values_test.cpp)
+  add_executable(giles_slander_tests slander_load_test.cpp storage_values_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/../slander/test_util.cpp)
   target_link_libraries(giles_slander_tests PRIVATE giles slander buffy_warnings GTest::gtest_main)
   target_compile_definitions(giles_slander_tests PRIVATE
+    SLANDER_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs"
     GILES_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     BUFFY_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../..")
   gtest_discover_tests(giles_slander_tests DISCOVERY_TIMEOUT 60)

@@ -12,34 +12,13 @@
 #include "slander/grid.h"
 #include "slander/program.h"
 #include "slander/shading_engine.h"
+#include "../slander/test_util.h"  // grids over [0,1]²
 
 namespace {
 
 using slander::Global;
 
-std::unique_ptr<slander::ShadingGrid> plane(int nu, int nv) {
-  auto g = std::make_unique<slander::ShadingGrid>(nu, nv);
-  float du = 1.0f / static_cast<float>(nu - 1), dv = 1.0f / static_cast<float>(nv - 1);
-  for (int j = 0; j < nv; ++j)
-    for (int i = 0; i < nu; ++i) {
-      int k = j * nu + i;
-      float u = static_cast<float>(i) * du, v = static_cast<float>(j) * dv;
-      g->set(Global::u, k, u);
-      g->set(Global::v, k, v);
-      g->set(Global::s, k, u);
-      g->set(Global::t, k, v);
-      g->set(Global::du, k, du);
-      g->set(Global::dv, k, dv);
-      g->set(Global::P, k, u, v, 0.0f);
-      g->set(Global::N, k, 0, 0, 1);
-      g->set(Global::Ng, k, 0, 0, 1);
-      g->set(Global::I, k, u, v, 1.0f);
-      g->set(Global::dPdu, k, 1, 0, 0);
-      g->set(Global::dPdv, k, 0, 1, 0);
-    }
-  g->fill(Global::E, 0, 0, -1);
-  return g;
-}
+using slander::test::plane_grid;
 
 struct Shaded {
   giles::Result compiled;
@@ -60,7 +39,7 @@ Shaded shade(const std::string& body, const std::string& functions = "") {
     ADD_FAILURE() << sink.text() << "\n" << out.compiled.slc;
     return out;
   }
-  auto g = plane(13, 11);
+  auto g = plane_grid(13, 11);
   slander::ShadingEngine eng(nullptr, &sink);
   slander::ShaderInstance inst(prog);
   slander::ShaderGroup grp;
@@ -281,7 +260,7 @@ TEST(GilesStorageValues, CorpusStepcountShadesCeilPerPoint) {
   slander::CollectingSink sink;
   auto prog = slander::load_slc_text(r.slc, "stepcount.slc", sink);
   ASSERT_TRUE(prog) << sink.text();
-  auto g = plane(21, 3);
+  auto g = plane_grid(21, 3);
   slander::ShadingEngine eng(nullptr, &sink);
   slander::ShaderInstance inst(prog);
   slander::ShaderGroup grp;
