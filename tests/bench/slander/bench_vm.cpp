@@ -1,9 +1,20 @@
 // slander benchmark: points shaded per second by the VM for plastic (with an ambient and a
-// distant light), a 6-octave turbulence and a marble, on 256- and 1024-point grids, beside the
-// same shaders written as plain C++ loops over the grid. Prints a table; never asserts on time.
-#include <chrono>
+// distant light), a 6-octave turbulence and a marble, on 64-, 256- and 1024-point grids, beside
+// the same shaders written as plain C++ loops over the grid. Prints a table; never asserts on
+// time. Times are the thread's CPU time (CLOCK_THREAD_CPUTIME_ID), not wall time, so that a
+// loaded machine disturbs the figures less.
+//
+//   bench_slander                      the table
+//   bench_slander SHADER POINTS REPS   REPS runs of the VM, then REPS of the C++ loop, untimed
+//                                      (for callgrind: --toggle-collect='*run_surface*' and
+//                                      --toggle-collect='*cpp_<shader>*' give the instruction counts)
+#include <time.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <string>
 
@@ -75,18 +86,28 @@ void fill(ShadingGrid& g) {
     }
 }
 
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// CPU seconds per call of f: the best of 5 batches of at least 0.05 s each (the minimum is the
+// least disturbed by other processes sharing the caches and cores).
 double measure(const std::function<void()>& f) {
-  using clk = std::chrono::steady_clock;
   f();  // warm up
-  int reps = 0;
-  auto t0 = clk::now();
-  double el = 0;
-  while (el < 0.25) {
-    f();
-    ++reps;
-    el = std::chrono::duration<double>(clk::now() - t0).count();
+  double best = 1e30;
+  for (int batch = 0; batch < 5; ++batch) {
+    int reps = 0;
+    double t0 = cpu_seconds(), el = 0;
+    while (el < 0.05) {
+      f();
+      ++reps;
+      el = cpu_seconds() - t0;
+    }
+    best = std::min(best, el / reps);
   }
-  return el / reps;
+  return best;
 }
 
 V3 normalize(const V3& v) {
@@ -153,7 +174,10 @@ void cpp_marble(ShadingGrid& g) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  // Fixed-repetition mode (for callgrind): one shader, one grid size, REPS runs of each side.
+  const char* only = argc > 3 ? argv[1] : nullptr;
+  int only_points = argc > 3 ? std::atoi(argv[2]) : 0, fixed_reps = argc > 3 ? std::atoi(argv[3]) : 0;
   CollectingSink sink;
   giles::Compiler comp;
   struct Case {
@@ -167,8 +191,9 @@ int main() {
     return 1;
   }
   ShaderInstance la(amb), ld(dist);
-  std::printf("%-12s %6s %16s %16s %8s\n", "shader", "points", "VM points/s", "C++ points/s", "VM/C++");
+  if (!only) std::printf("%-12s %6s %16s %16s %8s\n", "shader", "points", "VM points/s", "C++ points/s", "VM/C++");
   for (const auto& c : cases) {
+    if (only && std::strcmp(only, c.name) != 0) continue;
     giles::Result r = comp.compile_buffer(c.src, std::string(c.name) + ".sl");
     if (!r.ok) {
       std::fprintf(stderr, "%s", r.diagnostics_text().c_str());
@@ -183,10 +208,16 @@ int main() {
     ShaderGroup grp;
     grp.surface = &inst;
     grp.lights = {&la, &ld};
-    for (int side : {16, 32}) {
+    for (int side : {8, 16, 32}) {
+      if (only && side * side != only_points) continue;
       ShadingGrid g(side, side);
       fill(g);
       ShadingEngine e(nullptr, &sink);
+      if (only) {
+        for (int k = 0; k < fixed_reps; ++k) e.run_surface(g, grp);
+        for (int k = 0; k < fixed_reps; ++k) c.cpp(g);
+        continue;
+      }
       double tvm = measure([&] { e.run_surface(g, grp); });
       double tcpp = measure([&] { c.cpp(g); });
       int n = side * side;
