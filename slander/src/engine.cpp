@@ -4,6 +4,7 @@
 // Lights run lazily on the surface's grid (light_result) and are cached per light per grid.
 #include "engine.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include "lib/color_spaces.h"
@@ -285,28 +286,38 @@ LightResult* light_result(Exec& x, int li, const float* px, const float* py, con
   int n = x.n;
   const float* pp[3] = {px, py, pz};
   if (lr.valid && static_cast<int>(lr.pos.size()) == 3 * n) {
+    // The positions of the cached run? Bitwise equal arrays (memcmp, the common case: every
+    // call of a surface run passes P) are equal as floats but for NaNs, for which a rerun
+    // gives the same answer; otherwise the float comparison decides, as it always did.
     bool same = true;
-    for (int c = 0; c < 3 && same; ++c)
+    for (int c = 0; c < 3 && same; ++c) {
+      if (pv && std::memcmp(lr.pos.data() + c * n, pp[c], sizeof(float) * n) == 0) continue;
       for (int i = 0; i < n; ++i)
         if (lr.pos[c * n + i] != pp[c][pv ? i : 0]) {
           same = false;
           break;
         }
+    }
     if (same) return &lr;
   }
   if (!lr.light || (!lr.light->program && !lr.light->host_light)) return nullptr;
   ShadingGrid& grid = *x.ctx->grid;
   if (lr.stride != x.stride || !lr.buf) {
     lr.stride = x.stride;
-    lr.buf = make_aligned_floats(static_cast<std::size_t>(15) * x.stride);
+    lr.buf = make_aligned_floats(static_cast<std::size_t>(18) * x.stride);
   }
+  lr.unit_valid = false;
   lr.pos.resize(3 * n);
-  for (int c = 0; c < 3; ++c)
-    for (int i = 0; i < n; ++i) {
-      float v = pp[c][pv ? i : 0];
-      lr.pos[c * n + i] = v;
-      lr.L(0)[(9 + c) * lr.stride + i] = v;  // Ps
+  for (int c = 0; c < 3; ++c) {
+    float* ps = lr.L(0) + (9 + c) * lr.stride;
+    if (pv) {
+      std::memcpy(lr.pos.data() + c * n, pp[c], sizeof(float) * n);
+      std::memcpy(ps, pp[c], sizeof(float) * n);
+    } else {
+      std::fill(lr.pos.begin() + c * n, lr.pos.begin() + (c + 1) * n, pp[c][0]);
+      std::fill(ps, ps + n, pp[c][0]);
     }
+  }
   const Imath::M44f& s2c = lr.light->shader_to_current;
   for (int c = 0; c < 3; ++c) {
     std::fill(lr.L(c), lr.L(c) + lr.stride, 0.0f);

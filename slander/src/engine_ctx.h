@@ -23,13 +23,17 @@ struct LightResult {
   bool valid = false;
   bool ambient = false;  // no illuminate/solar: contributes to ambient() only
   std::vector<float> pos;  // the positions it was computed for (3 * n), for cache checks
-  AlignedFloats buf;       // L (light -> surface), Cl, Ol, Ps, P: 15 arrays of stride floats
+  // L (light -> surface), Cl, Ol, Ps, P, and the unit surface -> light vector: 18 arrays of
+  // stride floats.
+  AlignedFloats buf;
   int stride = 0;
   std::vector<std::uint8_t> lit;
   std::unique_ptr<Exec> exec;  // the finished light run (for lightsource())
+  bool unit_valid = false;     // Lunit holds normalize(-L) of this result (lighting.cpp)
   float* L(int c) { return buf.get() + c * stride; }
   float* Cl(int c) { return buf.get() + (3 + c) * stride; }
   float* Ol(int c) { return buf.get() + (6 + c) * stride; }
+  float* Lunit(int c) { return buf.get() + (15 + c) * stride; }
 };
 
 struct EngineCtx {

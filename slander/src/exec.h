@@ -66,6 +66,9 @@ enum Scratch : int {
   kScratchVisibility = 26,   // 26..28: visibility's transmission
   kScratchRayWork = 29,      // 29..40: occlusion/gather working arrays (dir, org, col, acc)
   kScratchJumpMask = 41,     // break/continue/return: the points leaving (bytes)
+  kScratchLightN = 42,       // 42..44: diffuse/specular: the unit normal (lighting.cpp)
+  kScratchLightV = 45,       // 45..47: specular: the unit view vector
+  kScratchLightWork = 48,    // 48..50: specular: N.H, the lobe, the points to sum (bytes)
   kScratchLightGlobals = 64, // 64 + symbol: a light's private copy of a global it writes
 };
 

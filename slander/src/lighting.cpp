@@ -3,6 +3,7 @@
 // over lights (ambient, diffuse, specular, specularbrdf, phong).
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "builtins_common.h"
 #include "lighting.h"
@@ -11,7 +12,9 @@ namespace slander::detail {
 
 namespace {
 
-V3 norm(const V3& v) {
+// A unit vector (0 for a zero vector), through Imath's length(). Inlined: lighting loops call it
+// per point and per light.
+[[gnu::always_inline]] inline V3 norm(const V3& v) {
   float l = v.length();
   return l > 0.0f ? v / l : V3(0.0f);
 }
@@ -142,46 +145,146 @@ void light_body_begin(Exec& x, Frame& f, const Instruction& in) {
 
 namespace {
 
-// Sums over the non-ambient lights: f(i, Ln (unit, surface -> light), Cl) -> contribution.
-template <class F>
-void sum_lights(Exec& x, const Instruction& in, F&& f) {
-  View d = view(x, in.args[0]);
-  ShadingGrid& g = *x.ctx->grid;
-  const float* P[3] = {g.comp(Global::P, 0), g.comp(Global::P, 1), g.comp(Global::P, 2)};
-  for_points(x, true, [&](int i) { d.set_t(i, V3(0.0f)); });
-  int nl = light_count(x);
-  for (int li = 0; li < nl; ++li) {
-    LightResult* lr = light_result(x, li, P[0], P[1], P[2], 1);
-    if (!lr || lr->ambient) continue;
-    for_points(x, true, [&](int i) {
-      if (!lr->lit[i]) return;
-      V3 Ln = norm(V3(-lr->L(0)[i], -lr->L(1)[i], -lr->L(2)[i]));
-      V3 Cl(lr->Cl(0)[i], lr->Cl(1)[i], lr->Cl(2)[i]);
-      V3 c = f(i, Ln, Cl);
-      d.set_t(i, d.t(i) + c);
-    });
+// ---- the light sums (ambient, diffuse, specular) as loops over arrays ----
+// They compute exactly what the point-by-point form (norm() of each vector, then the sum over
+// the lights) computes, but each step runs over the whole grid in a loop GCC vectorises: unit
+// N and V once per call, unit L once per light result (cached in it), N.L, H and N.H for all
+// points, then pow() for the points that need it, then the sums. docs/bytecode.md "Speed".
+
+constexpr float kTinyLength2 = 2.0f * std::numeric_limits<float>::min();
+
+// norm(a, b, c) for the vectorised loops: Imath's length() takes a careful path below
+// kTinyLength2, which these loops flag in `tiny` for a scalar pass to redo with norm().
+[[gnu::always_inline]] inline void unit_fast(float a, float b, float c, float& oa, float& ob, float& oc, int& tiny) {
+  float l2 = a * a + b * b + c * c;
+  tiny |= l2 < kTinyLength2;
+  float l = std::sqrt(l2);
+  float qa = a / l, qb = b / l, qc = c / l;  // unconditional: the loop has no branch
+  bool ok = l > 0.0f;
+  oa = ok ? qa : 0.0f;
+  ob = ok ? qb : 0.0f;
+  oc = ok ? qc : 0.0f;
+}
+
+// out[c][0..n) = norm(in) (NEG: of -in) at every point; in[c] with point step vs (0: uniform).
+template <bool NEG>
+void unit_soa(int n, const float* const in[3], int vs, float* const out[3]) {
+  if (!vs) {
+    V3 u = norm(NEG ? -V3(in[0][0], in[1][0], in[2][0]) : V3(in[0][0], in[1][0], in[2][0]));
+    for (int c = 0; c < 3; ++c) std::fill(out[c], out[c] + n, u[c]);
+    return;
+  }
+  const float *X = in[0], *Y = in[1], *Z = in[2];
+  float *ox = out[0], *oy = out[1], *oz = out[2];
+  int tiny = 0;
+  for (int i = 0; i < n; ++i) {
+    float a = NEG ? -X[i] : X[i], b = NEG ? -Y[i] : Y[i], c = NEG ? -Z[i] : Z[i];
+    unit_fast(a, b, c, ox[i], oy[i], oz[i], tiny);
+  }
+  if (!tiny) return;
+  for (int i = 0; i < n; ++i) {
+    V3 v = NEG ? -V3(X[i], Y[i], Z[i]) : V3(X[i], Y[i], Z[i]);
+    if (v.dot(v) >= kTinyLength2) continue;
+    V3 u = norm(v);
+    ox[i] = u.x;
+    oy[i] = u.y;
+    oz[i] = u.z;
   }
 }
 
-void k_ambient(Exec& x, const Instruction& in) {
-  View d = view(x, in.args[0]);
+// The unit surface -> light vectors of a light result (norm(-L)), computed once per result.
+void unit_L(const Exec& x, LightResult& lr, const float* out[3]) {
+  if (!lr.unit_valid) {
+    const float* L[3] = {lr.L(0), lr.L(1), lr.L(2)};
+    float* u[3] = {lr.Lunit(0), lr.Lunit(1), lr.Lunit(2)};
+    unit_soa<true>(x.n, L, 1, u);
+    lr.unit_valid = true;
+  }
+  for (int c = 0; c < 3; ++c) out[c] = lr.Lunit(c);
+}
+
+// A triple operand's unit vectors at every point, into three scratch arrays from `slot` on.
+void unit_operand(Exec& x, int sym, int slot, const float* out[3]) {
+  View v = view(x, sym);
+  const float* in[3] = {v.p, v.p + v.cs, v.p + 2 * v.cs};
+  float* o[3];
+  for (int c = 0; c < 3; ++c) o[c] = x.scratch(slot + c, x.stride);
+  unit_soa<false>(x.n, in, v.vs, o);
+  for (int c = 0; c < 3; ++c) out[c] = o[c];
+}
+
+// The points a light adds to: running (the mask) and lit by it.
+const std::uint8_t* summed_points(Exec& x, const LightResult& lr) {
+  auto* on = reinterpret_cast<std::uint8_t*>(x.scratch(kScratchLightWork + 2, x.stride / 4 + 16));
+  const std::uint8_t* lit = lr.lit.data();
+  if (x.all_on) {
+    for (int i = 0; i < x.n; ++i) on[i] = lit[i] != 0;
+  } else {
+    for (int i = 0; i < x.n; ++i) on[i] = (lit[i] != 0) & (x.mask[i] != 0);
+  }
+  return on;
+}
+
+// The destination colour of a light sum, set to 0 at the running points.
+struct SumDest {
+  float* d[3];
+  SumDest(Exec& x, int sym) {
+    View v = view(x, sym);  // varying: the built-ins' rows say so
+    for (int c = 0; c < 3; ++c) {
+      d[c] = v.p + c * v.cs;
+      if (x.all_on) std::fill(d[c], d[c] + x.n, 0.0f);
+      else
+        for (int i = 0; i < x.n; ++i) d[c][i] = x.mask[i] ? 0.0f : d[c][i];
+    }
+  }
+};
+
+LightResult* surface_light(Exec& x, int li) {
   ShadingGrid& g = *x.ctx->grid;
-  const float* P[3] = {g.comp(Global::P, 0), g.comp(Global::P, 1), g.comp(Global::P, 2)};
-  for_points(x, true, [&](int i) { d.set_t(i, V3(0.0f)); });
-  int nl = light_count(x);
+  return light_result(x, li, g.comp(Global::P, 0), g.comp(Global::P, 1), g.comp(Global::P, 2), 1);
+}
+
+void k_ambient(Exec& x, const Instruction& in) {
+  SumDest s(x, in.args[0]);
+  int nl = light_count(x), n = x.n;
   for (int li = 0; li < nl; ++li) {
-    LightResult* lr = light_result(x, li, P[0], P[1], P[2], 1);
+    LightResult* lr = surface_light(x, li);
     if (!lr || !lr->ambient) continue;
-    for_points(x, true, [&](int i) { d.set_t(i, d.t(i) + V3(lr->Cl(0)[i], lr->Cl(1)[i], lr->Cl(2)[i])); });
+    for (int c = 0; c < 3; ++c) {
+      float* d = s.d[c];
+      const float* cl = lr->Cl(c);
+      if (x.all_on) {
+        for (int i = 0; i < n; ++i) d[i] = d[i] + cl[i];
+      } else {
+        for (int i = 0; i < n; ++i) d[i] = x.mask[i] ? d[i] + cl[i] : d[i];
+      }
+    }
   }
 }
 
 void k_diffuse(Exec& x, const Instruction& in) {
-  View N = view(x, in.args[1]);
-  sum_lights(x, in, [&](int i, const V3& Ln, const V3& Cl) {
-    float nd = Ln.dot(norm(N.t(i)));
-    return nd > 0.0f ? Cl * nd : V3(0.0f);
-  });
+  SumDest s(x, in.args[0]);
+  const float* nn[3] = {nullptr, nullptr, nullptr};
+  int nl = light_count(x), n = x.n;
+  float *d0 = s.d[0], *d1 = s.d[1], *d2 = s.d[2];
+  for (int li = 0; li < nl; ++li) {
+    LightResult* lr = surface_light(x, li);
+    if (!lr || lr->ambient) continue;
+    if (!nn[0]) unit_operand(x, in.args[1], kScratchLightN, nn);
+    const float* u[3];
+    unit_L(x, *lr, u);
+    const std::uint8_t* on = summed_points(x, *lr);
+    const float *c0 = lr->Cl(0), *c1 = lr->Cl(1), *c2 = lr->Cl(2);
+    const float *n0 = nn[0], *n1 = nn[1], *n2 = nn[2], *u0 = u[0], *u1 = u[1], *u2 = u[2];
+    for (int i = 0; i < n; ++i) {
+      float nd = u0[i] * n0[i] + u1[i] * n1[i] + u2[i] * n2[i];
+      bool pos = nd > 0.0f, o = on[i] != 0;
+      float a0 = c0[i] * nd, a1 = c1[i] * nd, a2 = c2[i] * nd;
+      d0[i] = o ? d0[i] + (pos ? a0 : 0.0f) : d0[i];
+      d1[i] = o ? d1[i] + (pos ? a1 : 0.0f) : d1[i];
+      d2[i] = o ? d2[i] + (pos ? a2 : 0.0f) : d2[i];
+    }
+  }
 }
 
 // The specular lobe: (N.H)^(1/(roughness/8)). RISpec's illustration writes 1/roughness, but PRMan,
@@ -193,13 +296,75 @@ float brdf(const V3& Ln, const V3& N, const V3& V, float rough) {
   return rough > 0.0f ? std::pow(nh, 8.0f / rough) : (nh >= 1.0f ? 1.0f : 0.0f);
 }
 
+// Per light: brdf() at the points facing it (N.L > 0), as the loops of the light sums.
 void k_specular(Exec& x, const Instruction& in) {
-  View N = view(x, in.args[1]), V = view(x, in.args[2]), R = view(x, in.args[3]);
-  sum_lights(x, in, [&](int i, const V3& Ln, const V3& Cl) {
-    V3 n = N.t(i);
-    if (Ln.dot(norm(n)) <= 0.0f) return V3(0.0f);
-    return Cl * brdf(Ln, n, V.t(i), R.f(i));
-  });
+  SumDest s(x, in.args[0]);
+  View R = view(x, in.args[3]);
+  const float* nn[3] = {nullptr, nullptr, nullptr};
+  const float* vn[3] = {nullptr, nullptr, nullptr};
+  int nl = light_count(x), n = x.n;
+  float *d0 = s.d[0], *d1 = s.d[1], *d2 = s.d[2];
+  for (int li = 0; li < nl; ++li) {
+    LightResult* lr = surface_light(x, li);
+    if (!lr || lr->ambient) continue;
+    if (!nn[0]) {
+      unit_operand(x, in.args[1], kScratchLightN, nn);
+      unit_operand(x, in.args[2], kScratchLightV, vn);
+    }
+    const float* u[3];
+    unit_L(x, *lr, u);
+    std::uint8_t* on = const_cast<std::uint8_t*>(summed_points(x, *lr));
+    float* nh = x.scratch(kScratchLightWork, x.stride);
+    float* lobe = x.scratch(kScratchLightWork + 1, x.stride);
+    const float *n0 = nn[0], *n1 = nn[1], *n2 = nn[2], *u0 = u[0], *u1 = u[1], *u2 = u[2];
+    const float *v0 = vn[0], *v1 = vn[1], *v2 = vn[2];
+    int tiny = 0;
+    for (int i = 0; i < n; ++i) {
+      float ndl = u0[i] * n0[i] + u1[i] * n1[i] + u2[i] * n2[i];
+      float h0, h1, h2;
+      unit_fast(u0[i] + v0[i], u1[i] + v1[i], u2[i] + v2[i], h0, h1, h2, tiny);  // H = norm(Ln + norm(V))
+      nh[i] = std::max(0.0f, n0[i] * h0 + n1[i] * h1 + n2[i] * h2);
+      on[i] = on[i] & static_cast<std::uint8_t>(!(ndl <= 0.0f));  // points facing away add 0
+    }
+    if (tiny) {
+      for (int i = 0; i < n; ++i) {
+        V3 h(u0[i] + v0[i], u1[i] + v1[i], u2[i] + v2[i]);
+        if (h.dot(h) < kTinyLength2) nh[i] = std::max(0.0f, V3(n0[i], n1[i], n2[i]).dot(norm(h)));
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!on[i]) continue;
+      float rough = R.f(i);
+      lobe[i] = rough > 0.0f ? std::pow(nh[i], 8.0f / rough) : (nh[i] >= 1.0f ? 1.0f : 0.0f);
+    }
+    const float *c0 = lr->Cl(0), *c1 = lr->Cl(1), *c2 = lr->Cl(2);
+    for (int i = 0; i < n; ++i) {
+      bool o = on[i] != 0;
+      float b = lobe[i];
+      d0[i] = o ? d0[i] + c0[i] * b : d0[i];
+      d1[i] = o ? d1[i] + c1[i] * b : d1[i];
+      d2[i] = o ? d2[i] + c2[i] * b : d2[i];
+    }
+  }
+}
+
+// Sums f(i, Ln (unit, surface -> light), Cl) over the non-ambient lights, point by point (phong).
+template <class F>
+void sum_lights(Exec& x, const Instruction& in, F&& f) {
+  View d = view(x, in.args[0]);
+  for_points(x, true, [&](int i) { d.set_t(i, V3(0.0f)); });
+  int nl = light_count(x);
+  for (int li = 0; li < nl; ++li) {
+    LightResult* lr = surface_light(x, li);
+    if (!lr || lr->ambient) continue;
+    for_points(x, true, [&](int i) {
+      if (!lr->lit[i]) return;
+      V3 Ln = norm(V3(-lr->L(0)[i], -lr->L(1)[i], -lr->L(2)[i]));
+      V3 Cl(lr->Cl(0)[i], lr->Cl(1)[i], lr->Cl(2)[i]);
+      V3 c = f(i, Ln, Cl);
+      d.set_t(i, d.t(i) + c);
+    });
+  }
 }
 
 void k_specularbrdf(Exec& x, const Instruction& in) {
