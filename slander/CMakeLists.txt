@@ -30,9 +30,10 @@ target_include_directories(slander PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(slander PUBLIC Imath::Imath buffy_common PRIVATE buffy_warnings fmt::fmt buffy_oiio_loader Threads::Threads)
 # The kernels are loops over a grid's points. GCC's -O2 vectorises only loops of known trip count
 # (its "very-cheap" cost model); the VM's run over n points, so it gets the cost model of -O3.
-# Without -ffast-math this never reorders floating point operations: results stay bit-identical.
+# -fno-math-errno lets sqrt vectorise (nothing in the VM reads errno after a math function).
+# Neither reorders floating point operations (no -ffast-math): results stay bit-identical.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(slander PRIVATE $<$<NOT:$<CONFIG:Debug>>:-ftree-vectorize -fvect-cost-model=dynamic>)
+  target_compile_options(slander PRIVATE $<$<NOT:$<CONFIG:Debug>>:-ftree-vectorize -fvect-cost-model=dynamic -fno-math-errno>)
 endif()
 
 # slander_embed: the embeddable C/C++ API (include/slander/embed.h) for host programs; it

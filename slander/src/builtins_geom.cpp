@@ -7,6 +7,7 @@
 #include "builtins_common.h"
 #include "lib/color_spaces.h"
 #include "lib/matrix_ops.h"
+#include "unit_vectors.h"
 
 namespace slander::detail {
 
@@ -39,6 +40,13 @@ void k_length(Exec& x, const Instruction& in) {
   pointwise(x, in, [](int i, View* v) { v[0].fr(i) = v[1].t(i).length(); });
 }
 void k_normalize(Exec& x, const Instruction& in) {
+  View d = view(x, in.args[0]), a = view(x, in.args[1]);
+  if (d.vs && a.vs && x.all_on) {  // the whole grid: one vectorised loop, the same values
+    const float* src[3] = {a.p, a.p + a.cs, a.p + 2 * a.cs};
+    float* dst[3] = {d.p, d.p + d.cs, d.p + 2 * d.cs};
+    unit_soa<false>(x.n, src, 1, dst);
+    return;
+  }
   pointwise(x, in, [](int i, View* v) {
     V3 a = v[1].t(i);
     float l = a.length();
@@ -115,6 +123,20 @@ void k_faceforward(Exec& x, const Instruction& in) {
   View d = view(x, in.args[0]), n = view(x, in.args[1]), iv = view(x, in.args[2]);
   View ref = has_ref ? view(x, in.args[3]) : View{const_cast<float*>(g.comp(Global::Ng, 0)), g.stride(), 1};
   bool varying = d.vs != 0;
+  if (varying && n.vs && iv.vs && ref.vs && x.all_on) {  // the whole grid, as one vectorised loop
+    const float *n0 = n.p, *n1 = n.p + n.cs, *n2 = n.p + 2 * n.cs;
+    const float *i0 = iv.p, *i1 = iv.p + iv.cs, *i2 = iv.p + 2 * iv.cs;
+    const float *r0 = ref.p, *r1 = ref.p + ref.cs, *r2 = ref.p + 2 * ref.cs;
+    float *d0 = d.p, *d1 = d.p + d.cs, *d2 = d.p + 2 * d.cs;
+    for (int i = 0; i < x.n; ++i) {
+      bool flip = (-i0[i]) * r0[i] + (-i1[i]) * r1[i] + (-i2[i]) * r2[i] < 0.0f;
+      float a = n0[i], b = n1[i], c = n2[i];
+      d0[i] = flip ? -a : a;
+      d1[i] = flip ? -b : b;
+      d2[i] = flip ? -c : c;
+    }
+    return;
+  }
   for_points(x, varying, [&](int i) {
     V3 nn = n.t(i);
     d.set_t(i, (-iv.t(i)).dot(ref.t(i)) < 0.0f ? -nn : nn);

@@ -108,6 +108,10 @@ void exec_bind_storage(Exec& x, const Program& prog, int npoints, int stride, in
     float* p = x.arena.get() + off[s];
     x.data[s] = p;
     int comps = sy.type.ncomp() * sy.type.elements();
+    if (sy.values.empty() && sy.varying) {  // zeros (most locals and temporaries): one memset
+      std::memset(p, 0, sizeof(float) * static_cast<std::size_t>(comps) * x.cstep[s]);
+      continue;
+    }
     for (int c = 0; c < comps; ++c) {
       float val = c < static_cast<int>(sy.values.size()) ? sy.values[c] : 0.0f;
       float* q = p + static_cast<std::size_t>(c) * x.cstep[s];

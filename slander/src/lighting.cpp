@@ -3,21 +3,17 @@
 // over lights (ambient, diffuse, specular, specularbrdf, phong).
 #include <cmath>
 #include <cstring>
-#include <limits>
 
 #include "builtins_common.h"
 #include "lighting.h"
+#include "unit_vectors.h"
 
 namespace slander::detail {
 
 namespace {
 
-// A unit vector (0 for a zero vector), through Imath's length(). Inlined: lighting loops call it
-// per point and per light.
-[[gnu::always_inline]] inline V3 norm(const V3& v) {
-  float l = v.length();
-  return l > 0.0f ? v / l : V3(0.0f);
-}
+// A unit vector (0 for a zero vector), through Imath's length().
+[[gnu::always_inline]] inline V3 norm(const V3& v) { return unit_of(v); }
 
 std::string light_category(const ShaderInstance* inst) {
   if (!inst) return "";
@@ -116,25 +112,37 @@ void light_body_begin(Exec& x, Frame& f, const Instruction& in) {
   if (!lr) return;
   bool solar = in.op == Op::op_solar || in.op == Op::op_solar_cone;
   bool cone = in.op == Op::op_illuminate_cone;
+  if (solar) {  // L is the axis (solar_cone) or 0 at every running point: array loops
+    View ax = in.op == Op::op_solar_cone ? view(x, in.args[0]) : View{};
+    const std::uint8_t* m = f.mask;
+    for (int c = 0; c < 3; ++c) {
+      float* L = lr->L(c);
+      if (!ax.p) {
+        for (int i = 0; i < x.n; ++i) L[i] = m[i] ? 0.0f : L[i];
+      } else if (!ax.vs) {
+        float a = ax.p[c * ax.cs];
+        for (int i = 0; i < x.n; ++i) L[i] = m[i] ? a : L[i];
+      } else {
+        const float* a = ax.p + c * ax.cs;
+        for (int i = 0; i < x.n; ++i) L[i] = m[i] ? a[i] : L[i];
+      }
+    }
+    std::uint8_t* lit = x.lit.data();
+    for (int i = 0; i < x.n; ++i) lit[i] = m[i] ? std::uint8_t{1} : lit[i];
+    return;
+  }
   const float* ps[3] = {lr->L(0) + 9 * lr->stride, lr->L(0) + 10 * lr->stride, lr->L(0) + 11 * lr->stride};
-  View from, axis, angle;
-  if (!solar) from = view(x, in.args[0]);
+  View from = view(x, in.args[0]), axis, angle;
   if (cone) {
     axis = view(x, in.args[1]);
     angle = view(x, in.args[2]);
   }
-  if (in.op == Op::op_solar_cone) axis = view(x, in.args[0]);
   for (int i = 0; i < x.n; ++i) {
     if (!f.mask[i]) continue;
-    V3 L;
-    if (solar) {
-      L = in.op == Op::op_solar_cone ? axis.t(i) : V3(0.0f);
-    } else {
-      L = V3(ps[0][i], ps[1][i], ps[2][i]) - from.t(i);
-      if (cone && angle.f(i) < 3.14159f && norm(L).dot(norm(axis.t(i))) < std::cos(angle.f(i))) {
-        f.mask[i] = 0;
-        continue;
-      }
+    V3 L = V3(ps[0][i], ps[1][i], ps[2][i]) - from.t(i);
+    if (cone && angle.f(i) < 3.14159f && norm(L).dot(norm(axis.t(i))) < std::cos(angle.f(i))) {
+      f.mask[i] = 0;
+      continue;
     }
     lr->L(0)[i] = L.x;
     lr->L(1)[i] = L.y;
@@ -150,47 +158,6 @@ namespace {
 // the lights) computes, but each step runs over the whole grid in a loop GCC vectorises: unit
 // N and V once per call, unit L once per light result (cached in it), N.L, H and N.H for all
 // points, then pow() for the points that need it, then the sums. docs/bytecode.md "Speed".
-
-constexpr float kTinyLength2 = 2.0f * std::numeric_limits<float>::min();
-
-// norm(a, b, c) for the vectorised loops: Imath's length() takes a careful path below
-// kTinyLength2, which these loops flag in `tiny` for a scalar pass to redo with norm().
-[[gnu::always_inline]] inline void unit_fast(float a, float b, float c, float& oa, float& ob, float& oc, int& tiny) {
-  float l2 = a * a + b * b + c * c;
-  tiny |= l2 < kTinyLength2;
-  float l = std::sqrt(l2);
-  float qa = a / l, qb = b / l, qc = c / l;  // unconditional: the loop has no branch
-  bool ok = l > 0.0f;
-  oa = ok ? qa : 0.0f;
-  ob = ok ? qb : 0.0f;
-  oc = ok ? qc : 0.0f;
-}
-
-// out[c][0..n) = norm(in) (NEG: of -in) at every point; in[c] with point step vs (0: uniform).
-template <bool NEG>
-void unit_soa(int n, const float* const in[3], int vs, float* const out[3]) {
-  if (!vs) {
-    V3 u = norm(NEG ? -V3(in[0][0], in[1][0], in[2][0]) : V3(in[0][0], in[1][0], in[2][0]));
-    for (int c = 0; c < 3; ++c) std::fill(out[c], out[c] + n, u[c]);
-    return;
-  }
-  const float *X = in[0], *Y = in[1], *Z = in[2];
-  float *ox = out[0], *oy = out[1], *oz = out[2];
-  int tiny = 0;
-  for (int i = 0; i < n; ++i) {
-    float a = NEG ? -X[i] : X[i], b = NEG ? -Y[i] : Y[i], c = NEG ? -Z[i] : Z[i];
-    unit_fast(a, b, c, ox[i], oy[i], oz[i], tiny);
-  }
-  if (!tiny) return;
-  for (int i = 0; i < n; ++i) {
-    V3 v = NEG ? -V3(X[i], Y[i], Z[i]) : V3(X[i], Y[i], Z[i]);
-    if (v.dot(v) >= kTinyLength2) continue;
-    V3 u = norm(v);
-    ox[i] = u.x;
-    oy[i] = u.y;
-    oz[i] = u.z;
-  }
-}
 
 // The unit surface -> light vectors of a light result (norm(-L)), computed once per result.
 void unit_L(const Exec& x, LightResult& lr, const float* out[3]) {

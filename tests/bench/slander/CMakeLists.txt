@@ -5,6 +5,6 @@ if(TARGET giles)
   target_link_libraries(bench_slander PRIVATE slander giles buffy_warnings Imath::Imath)
   # The native loops get the same vectoriser settings as the VM's kernels (slander/CMakeLists.txt).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(bench_slander PRIVATE $<$<NOT:$<CONFIG:Debug>>:-ftree-vectorize -fvect-cost-model=dynamic>)
+    target_compile_options(bench_slander PRIVATE $<$<NOT:$<CONFIG:Debug>>:-ftree-vectorize -fvect-cost-model=dynamic -fno-math-errno>)
   endif()
 endif()

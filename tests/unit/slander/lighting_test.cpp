@@ -3,6 +3,7 @@
 // and a light's cached result reused across calls.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "test_util.h"
@@ -292,4 +293,116 @@ add Ci Ci $t
   ASSERT_TRUE(e.run_imager(g, ii));
   EXPECT_NEAR(g.comp(Global::Ci, 1)[0], 0.4f, 1e-6f);
   EXPECT_NEAR(g.comp(Global::Ci, 1)[5], 1.0f, 1e-6f);
+}
+
+namespace {
+const char* kArraySums = R"(SLC 1
+surface sums
+global varying normal N
+global varying vector I
+global varying float u
+local varying color df
+local varying color sf
+local varying vector nf
+local varying normal ff
+local varying color dm
+local varying color sm
+local varying vector nm
+local varying normal fm
+local varying vector V
+temp varying vector $t
+temp varying float $c
+const uniform float $r 0.2
+const uniform float $half 0.5
+.code
+.main
+call normalize_vv $t I
+neg V $t
+call diffuse_cn df N
+call specular_cnvf sf N V $r
+call normalize_vv nf N
+call faceforward_vvv ff N I
+lt $c u $half
+if $c 12 12
+call diffuse_cn dm N
+call specular_cnvf sm N V $r
+call normalize_vv nm N
+call faceforward_vvv fm N I
+)";
+
+using V3 = Imath::V3f;
+V3 unit(const V3& v) {
+  float l = v.length();
+  return l > 0.0f ? v / l : V3(0.0f);
+}
+}  // namespace
+
+TEST(SlanderLighting, ArrayLoopsEqualThePointByPointForm) {
+  // diffuse, specular, normalize and faceforward run as loops over the grid's arrays
+  // (docs/bytecode.md "Speed"). Their values must be bit for bit those of the point-by-point
+  // formulas, with every point running and under a varying if, for zero normals, normals so
+  // short that Imath's length() takes its careful path, and normals facing away.
+  auto amb = load(kAmbient, "amb.slc"), dist = load(kDistant, "dist.slc"), pt = load(kPoint, "pt.slc");
+  auto surf = load(kArraySums, "sums.slc");
+  ASSERT_TRUE(amb && dist && pt && surf);
+  ShaderInstance la(amb), ld(dist), lp(pt), s(surf);
+  lp.set_param(ParamValue::of_float("intensity", 2.0f));
+  ShaderGroup grp;
+  grp.surface = &s;
+  grp.lights = {&la, &ld, &lp};
+  auto g = plane_grid(8, 4);
+  const int n = g->npoints();
+  for (int i = 0; i < n; ++i) {
+    V3 nv(std::sin(1.7f * i), std::cos(0.9f * i), 0.6f + 0.1f * (i % 5));
+    if (i % 8 == 0) nv = V3(0.0f);
+    if (i % 8 == 1) nv = V3(1e-20f, -2e-20f, 1e-20f);  // length² below 2·FLT_MIN
+    if (i % 8 == 2) nv = V3(0.0f, 0.0f, -1.0f);         // facing away from both lights
+    if (i % 8 == 3) nv = V3(3.0f, -2.0f, 0.5f);         // not unit
+    g->set(Global::N, i, nv.x, nv.y, nv.z);
+    float u = g->comp(Global::u, 0)[i], v = g->comp(Global::v, 0)[i];
+    g->set(Global::I, i, u - 0.5f, v - 0.5f, 1.0f);            // from an eye at (0.5, 0.5, -1)
+    g->set(Global::Ng, i, 0.0f, 0.0f, i % 3 == 0 ? -1.0f : 1.0f);  // faceforward flips 2 of 3
+  }
+  ShadingEngine e;
+  Execution ex(e, *g, s, &grp);
+  ASSERT_EQ(ex.run(), StopReason::Finished);
+  auto df = *ex.values("df"), sf = *ex.values("sf"), nf = *ex.values("nf"), ff = *ex.values("ff");
+  auto dm = *ex.values("dm"), sm = *ex.values("sm"), nm = *ex.values("nm"), fm = *ex.values("fm");
+  for (int i = 0; i < n; ++i) {
+    V3 N(g->comp(Global::N, 0)[i], g->comp(Global::N, 1)[i], g->comp(Global::N, 2)[i]);
+    V3 I(g->comp(Global::I, 0)[i], g->comp(Global::I, 1)[i], g->comp(Global::I, 2)[i]);
+    V3 P(g->comp(Global::P, 0)[i], g->comp(Global::P, 1)[i], g->comp(Global::P, 2)[i]);
+    V3 Ng(g->comp(Global::Ng, 0)[i], g->comp(Global::Ng, 1)[i], g->comp(Global::Ng, 2)[i]);
+    V3 V = -unit(I);
+    // The two non-ambient lights: unit surface -> light vector and colour.
+    V3 Lp = P - V3(0.5f, 0.5f, 1.0f);  // pt.slc's L (light -> surface)
+    float d2 = Lp.x * Lp.x + Lp.y * Lp.y + Lp.z * Lp.z;
+    struct Light {
+      V3 Ln, Cl;
+    } lights[2] = {{unit(-V3(0.0f, 0.0f, -1.0f)), V3(1.0f)}, {unit(-Lp), V3(2.0f / d2)}};
+    V3 dif(0.0f), spec(0.0f);
+    for (const Light& l : lights) {
+      float nd = l.Ln.dot(unit(N));
+      dif = dif + (nd > 0.0f ? l.Cl * nd : V3(0.0f));
+      if (l.Ln.dot(unit(N)) <= 0.0f) continue;
+      V3 H = unit(l.Ln + unit(V));
+      float nh = std::max(0.0f, unit(N).dot(H));
+      spec = spec + l.Cl * std::pow(nh, 8.0f / 0.2f);
+    }
+    V3 ffw = (-I).dot(Ng) < 0.0f ? -N : N;
+    bool on = g->comp(Global::u, 0)[i] < 0.5f;
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(df.at(i, c), dif[c]) << "point " << i << " component " << c;
+      EXPECT_EQ(sf.at(i, c), spec[c]) << "point " << i << " component " << c;
+      EXPECT_EQ(nf.at(i, c), unit(N)[c]) << "point " << i << " component " << c;
+      EXPECT_EQ(ff.at(i, c), ffw[c]) << "point " << i << " component " << c;
+      EXPECT_EQ(dm.at(i, c), on ? dif[c] : 0.0f) << "point " << i << " component " << c;
+      EXPECT_EQ(sm.at(i, c), on ? spec[c] : 0.0f) << "point " << i << " component " << c;
+      EXPECT_EQ(nm.at(i, c), on ? unit(N)[c] : 0.0f) << "point " << i << " component " << c;
+      EXPECT_EQ(fm.at(i, c), on ? ffw[c] : 0.0f) << "point " << i << " component " << c;
+    }
+    if (i % 8 == 1) {
+      EXPECT_GT(nf.at(i, 0), 0.3f) << "a tiny normal still normalises";
+    }
+  }
 }
