@@ -36,6 +36,17 @@ bool read_output_variable(const slander::ShadingEngine& e, const slander::Shadin
     if (e.read_parameter(st, name, sg, components, out)) return true;
   return false;
 }
+
+// read_output_variable for the first n points of the grid (all of it, or a time twin's first half).
+bool read_output_first_half(const slander::ShadingEngine& e, const slander::ShadingGrid& sg,
+                            const std::string& name, int components, size_t n, std::vector<float>& out) {
+  const size_t np = size_t(sg.npoints());
+  if (np == n) return read_output_variable(e, sg, name, components, out.data());
+  std::vector<float> all(size_t(components) * np);
+  if (!read_output_variable(e, sg, name, components, all.data())) return false;
+  for (size_t c = 0; c < size_t(components); ++c) std::copy_n(all.begin() + std::ptrdiff_t(c * np), n, out.begin() + std::ptrdiff_t(c * n));
+  return true;
+}
 }  // namespace
 
 // A shaded grid in raster space, kept until every bucket it overlaps has sampled it.
@@ -230,12 +241,21 @@ struct Renderer::Impl {
     const float span = g.motion_times.back() - g.motion_times.front();
     if (!(span > 0)) return;
     const Vec3Array& last = g.motion_P.back();
+    const size_t n = g.size();
     for (int c = 0; c < 3; ++c) {
       const std::vector<float>& a = c == 0 ? g.P.x : c == 1 ? g.P.y : g.P.z;
       const std::vector<float>& b = c == 0 ? last.x : c == 1 ? last.y : last.z;
       float* out = sg.comp(Global::dPdtime, c);
-      for (size_t i = 0; i < g.size(); ++i) out[i] = (b[i] - a[i]) / span;
+      for (size_t i = 0; i < n; ++i) out[i] = (b[i] - a[i]) / span;
+      if (sg.twin_time > 0) std::memcpy(out + n, out, n * sizeof(float));
     }
+  }
+
+  // Does a shader of the set call Dtime (its moving grids are shaded as time twins)?
+  static bool uses_dtime(const slander::ShaderGroup& group) {
+    auto calls = [](const slander::ShaderInstance* s) { return s && s->program && s->program->uses_dtime(); };
+    if (calls(group.displacement) || calls(group.surface) || calls(group.atmosphere)) return true;
+    return std::any_of(group.lights.begin(), group.lights.end(), calls);
   }
 
   // Sides 1, per micropolygon: its geometric normal (the cross product of its mean u and v
@@ -288,12 +308,18 @@ struct Renderer::Impl {
     const Object& obj = scene.objects[p.object];
     const detail::ShaderSet& set = set_for(obj);
     const Attributes& a = *obj.attributes;
-    slander::ShadingGrid sg(g.nu, g.nv);
+    using slander::Global;
+    const bool moving = g.motion_times.size() >= 2 && g.motion_P.size() + 1 == g.motion_times.size();
+    // A shader calling Dtime sees a moving grid twice: at shutter open, then (rows nv..2nv) with P
+    // at shutter close; what the renderer keeps comes from the first half.
+    const float span = moving ? g.motion_times.back() - g.motion_times.front() : 0.0f;
+    const bool twin = span > 0 && uses_dtime(set.group);
+    slander::ShadingGrid sg(g.nu, twin ? 2 * g.nv : g.nv);
+    if (twin) sg.twin_time = span;
     uint32_t id = p.object + 1;
     detail::fill_shading_grid(g, obj, scene.camera.perspective(), id, p.key, sg);
     size_t n = g.size();
-    using slander::Global;
-    const bool moving = g.motion_times.size() >= 2 && g.motion_P.size() + 1 == g.motion_times.size();
+    if (twin) detail::set_positions(g.motion_P.back(), scene.camera.perspective(), n, sg);
     if (moving) fill_motion_globals(g, sg);
     Vec3Array undisplaced;
     if (moving && set.group.displacement) undisplaced = g.P;
@@ -323,6 +349,7 @@ struct Renderer::Impl {
             pk.y[i] += g.P.y[i] - undisplaced.y[i];
             pk.z[i] += g.P.z[i] - undisplaced.z[i];
           }
+      if (twin) detail::set_positions(g.motion_P.back(), scene.camera.perspective(), n, sg);
     }
     std::vector<std::uint8_t> hidden;
     if (a.sides == 1 && !sides_cull(g, hidden)) {
@@ -382,13 +409,14 @@ struct Renderer::Impl {
         for (int c = 0; c < spec.components && c < nc; ++c)
           std::memcpy(data.data() + size_t(c) * n, sg.comp(*gl, c), n * sizeof(float));
         found = true;
-      } else if (read_output_variable(*w.engine, sg, spec.name, spec.components, data.data())) {
+      } else if (read_output_first_half(*w.engine, sg, spec.name, spec.components, n, data)) {
         found = true;
       } else if (const slander::PrimVar* pv = sg.find_primvar(spec.name)) {
         int nc = std::max(1, pv->type.ncomp());
+        const size_t np = size_t(sg.npoints());
         for (int c = 0; c < spec.components && c < nc; ++c)
           for (size_t i = 0; i < n; ++i)
-            data[size_t(c) * n + i] = pv->varying ? pv->data[size_t(c) * n + i] : pv->data[size_t(c)];
+            data[size_t(c) * n + i] = pv->varying ? pv->data[size_t(c) * np + i] : pv->data[size_t(c)];
         found = true;
       }
       if (!found) continue;

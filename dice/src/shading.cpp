@@ -122,13 +122,17 @@ std::unique_ptr<slander::ShaderInstance> make_instance(std::shared_ptr<const sla
 }
 
 namespace {
+// n values of `a` into every copy of the grid in `sg` (one, or two for a time twin).
+void copy1(slander::ShadingGrid& sg, slander::Global gl, int c, const float* a, size_t n) {
+  for (size_t at = 0; at + n <= size_t(sg.npoints()); at += n) std::memcpy(sg.comp(gl, c) + at, a, n * sizeof(float));
+}
 void copy3(slander::ShadingGrid& sg, slander::Global gl, const Vec3Array& a, size_t n) {
-  std::memcpy(sg.comp(gl, 0), a.x.data(), n * sizeof(float));
-  std::memcpy(sg.comp(gl, 1), a.y.data(), n * sizeof(float));
-  std::memcpy(sg.comp(gl, 2), a.z.data(), n * sizeof(float));
+  copy1(sg, gl, 0, a.x.data(), n);
+  copy1(sg, gl, 1, a.y.data(), n);
+  copy1(sg, gl, 2, a.z.data(), n);
 }
 void copy1(slander::ShadingGrid& sg, slander::Global gl, const std::vector<float>& a, size_t n) {
-  std::memcpy(sg.comp(gl, 0), a.data(), n * sizeof(float));
+  copy1(sg, gl, 0, a.data(), n);
 }
 slander::BaseType base_of(VarType t) {
   switch (t) {
@@ -142,6 +146,17 @@ slander::BaseType base_of(VarType t) {
   }
 }
 }  // namespace
+
+void set_positions(const Vec3Array& P, bool perspective, size_t at, slander::ShadingGrid& sg) {
+  using slander::Global;
+  const size_t n = P.x.size();
+  for (int c = 0; c < 3; ++c) {
+    const float* src = c == 0 ? P.x.data() : c == 1 ? P.y.data() : P.z.data();
+    std::memcpy(sg.comp(Global::P, c) + at, src, n * sizeof(float));
+    if (perspective || c == 2) std::memcpy(sg.comp(Global::I, c) + at, src, n * sizeof(float));
+    else std::memset(sg.comp(Global::I, c) + at, 0, n * sizeof(float));
+  }
+}
 
 void fill_shading_grid(const Grid& g, const Object& obj, bool perspective, uint32_t object_id,
                        const PieceKey& key, slander::ShadingGrid& sg) {
@@ -161,14 +176,8 @@ void fill_shading_grid(const Grid& g, const Object& obj, bool perspective, uint3
   sg.fill(Global::du, g.du);
   sg.fill(Global::dv, g.dv);
   // I: from the eye to the point (orthographic: along +z).
-  std::memcpy(sg.comp(Global::I, 2), g.P.z.data(), n * sizeof(float));
-  if (perspective) {
-    std::memcpy(sg.comp(Global::I, 0), g.P.x.data(), n * sizeof(float));
-    std::memcpy(sg.comp(Global::I, 1), g.P.y.data(), n * sizeof(float));
-  } else {
-    std::memset(sg.comp(Global::I, 0), 0, n * sizeof(float));
-    std::memset(sg.comp(Global::I, 1), 0, n * sizeof(float));
-  }
+  set_positions(g.P, perspective, 0, sg);
+  if (sg.npoints() > int(n)) set_positions(g.P, perspective, n, sg);
   sg.fill(Global::E, 0, 0, 0);
   sg.fill(Global::Ci, 0, 0, 0);
   sg.fill(Global::Oi, 0, 0, 0);
@@ -183,7 +192,15 @@ void fill_shading_grid(const Grid& g, const Object& obj, bool perspective, uint3
     pv.name = v.name;
     pv.type = slander::TypeSpec{base_of(v.type), v.array_size > 1 ? v.array_size : 0};
     pv.varying = !v.uniform;
-    pv.data = v.data;
+    if (pv.varying && sg.npoints() > int(n)) {  // a time twin: each element/component block twice
+      pv.data.reserve(v.data.size() * 2);
+      for (size_t b = 0; b + n <= v.data.size(); b += n) {
+        pv.data.insert(pv.data.end(), v.data.begin() + std::ptrdiff_t(b), v.data.begin() + std::ptrdiff_t(b + n));
+        pv.data.insert(pv.data.end(), v.data.begin() + std::ptrdiff_t(b), v.data.begin() + std::ptrdiff_t(b + n));
+      }
+    } else {
+      pv.data = v.data;
+    }
     pv.strings = v.strings;
     sg.primvars.push_back(std::move(pv));
   }

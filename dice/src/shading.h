@@ -60,9 +60,14 @@ class Services : public slander::RendererServices {
 std::unique_ptr<slander::ShaderInstance> make_instance(std::shared_ptr<const slander::Program> p,
                                                        const ShaderUse& use);
 
-// Copies the diced grid's globals and primitive variables into `sg` (sized nu × nv).
+// Copies the diced grid's globals and primitive variables into `sg`: sized nu × nv, or nu × 2nv
+// for a time twin (slander::ShadingGrid::twin_time; both halves get the grid as diced, the caller
+// then sets the second half's P with set_positions).
 void fill_shading_grid(const Grid& g, const Object& obj, bool perspective, uint32_t object_id,
                        const PieceKey& key, slander::ShadingGrid& sg);
+
+// P and I (from the eye to P; orthographic: along +z) of the points [at, at + P.size()) of `sg`.
+void set_positions(const Vec3Array& P, bool perspective, size_t at, slander::ShadingGrid& sg);
 
 // Ci = Os·Cs·(0.2 + 0.8·|N̂·Î|), Oi = Os: the surface used when none is given or found.
 void default_surface(slander::ShadingGrid& sg);

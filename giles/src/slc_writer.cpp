@@ -10,6 +10,7 @@
 #include "diag_engine.h"
 #include "ir.h"
 #include "op_table.h"
+#include "slander/slc_text.h"
 
 namespace giles {
 
@@ -24,18 +25,6 @@ const char* kind_word(SymKind k) {
     case SymKind::Const: return "const";
   }
   return "temp";
-}
-
-std::string quote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"') o += "\\\"";
-    else if (c == '\\') o += "\\\\";
-    else if (c == '\n') o += "\\n";
-    else if (c == '\t') o += "\\t";
-    else o += c;
-  }
-  return o + "\"";
 }
 
 // Empty if the instruction fits its opcode row; otherwise what is wrong.
@@ -82,7 +71,12 @@ std::string check_instr(const Instr& in, const Program& p) {
 bool write_slc(const Program& prog, const SourceManager& sm, DiagEngine& diags, std::string& out) {
   out.clear();
   out += "SLC 1\n";
-  out += prog.shader_kind + " " + prog.shader_name + "\n";
+  // The shader line; `dtime` when the code calls Dtime (the renderer then shades its moving grids
+  // at both shutter times, docs/bytecode.md).
+  const bool dtime = std::any_of(prog.code.begin(), prog.code.end(), [](const Instr& in) {
+    return in.op == "call" && !in.ops.empty() && in.ops[0].text.starts_with("Dtime_");
+  });
+  out += prog.shader_kind + " " + prog.shader_name + (dtime ? " dtime" : "") + "\n";
   // Symbols: params, globals (canonical order), locals, temps, consts.
   std::vector<size_t> order;
   for (size_t i = 0; i < prog.syms.size(); ++i) order.push_back(i);
@@ -147,7 +141,7 @@ bool write_slc(const Program& prog, const SourceManager& sm, DiagEngine& diags, 
     }
     if (in.loc.valid()) {
       PresumedLoc p = sm.presumed(in.loc);
-      std::string l = ".loc " + quote(std::string(p.file)) + " " + std::to_string(p.line) + " " +
+      std::string l = ".loc " + slander::slc_quote(p.file) + " " + std::to_string(p.line) + " " +
                       std::to_string(p.col);
       if (l != last_loc) {
         out += l + "\n";
@@ -161,7 +155,7 @@ bool write_slc(const Program& prog, const SourceManager& sm, DiagEngine& diags, 
         case Operand::Sym: out += prog.syms[static_cast<size_t>(o.value)].name; break;
         case Operand::Label:
         case Operand::Int: out += std::to_string(o.value); break;
-        case Operand::Str: out += quote(o.text); break;
+        case Operand::Str: out += slander::slc_quote(o.text); break;
         case Operand::Builtin: out += o.text; break;
       }
     }

@@ -32,12 +32,15 @@ void deriv_u(const Exec& x, const float* src, float* out) {
 void deriv_v(const Exec& x, const float* src, float* out) {
   const float* dv = grid_dv(x);
   int nu = x.nu, nv = x.nv;
-  if (nv < 2) {
-    for (int i = 0; i < nu; ++i) out[i] = 0.0f;
+  // A time twin is two grids of nv / 2 rows: no difference across the seam.
+  const int rows = x.ctx->grid->twin_time > 0.0f && nv % 2 == 0 ? nv / 2 : nv;
+  if (rows < 2) {
+    for (int i = 0; i < nu * nv; ++i) out[i] = 0.0f;
     return;
   }
   for (int j = 0; j < nv; ++j) {
-    int j0 = j + 1 < nv ? j : j - 1;
+    const int jr = j % rows;
+    int j0 = j - jr + (jr + 1 < rows ? jr : jr - 1);
     for (int i = 0; i < nu; ++i) {
       int k = j * nu + i;
       float d = dv[k];
@@ -159,6 +162,29 @@ void k_deriv(Exec& x, const Instruction& in) {
       }
     }
     for_points(x, true, [&](int i) { dv.fr(i, c) = tmp[i]; });
+  }
+}
+
+// Dtime: on a time twin (ShadingGrid::twin_time) point i < n/2 and point i + n/2 are one surface
+// point twin_time apart, so both get (x[i + n/2] - x[i]) / twin_time. An ordinary grid or a
+// uniform operand give 0.
+void k_dtime(Exec& x, const Instruction& in) {
+  int d = in.args[0], a = in.args[1];
+  int nc = x.sym(d).type.ncomp();
+  View dv = view(x, d);
+  const float dt = x.ctx->grid->twin_time;
+  const int h = x.n / 2;
+  const bool twin = dt > 0.0f && 2 * h == x.n && x.v(a) && dv.vs;
+  for (int c = 0; c < nc; ++c) {
+    if (!twin) {
+      for_points(x, dv.vs != 0, [&](int i) { dv.fr(i, c) = 0.0f; });
+      continue;
+    }
+    const float* src = x.d(a) + c * x.cs(a);
+    for_points(x, true, [&](int i) {
+      const int j = i < h ? i : i - h;
+      dv.fr(i, c) = (src[j + h] - src[j]) / dt;
+    });
   }
 }
 
@@ -389,6 +415,7 @@ void register_math_builtins() {
     register_builtin("Du_" + s, &k_deriv<0>);
     register_builtin("Dv_" + s, &k_deriv<1>);
     register_builtin("Deriv_" + s + "f", &k_deriv<2>);
+    register_builtin("Dtime_" + s, &k_dtime);
   }
   register_builtin("random_f", &k_random);
   register_builtin("random_c", &k_random);

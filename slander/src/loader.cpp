@@ -34,6 +34,7 @@ struct Loader {
   std::string_view name;
   DiagnosticSink& sink;
   int errors = 0;
+  int shader_line = 0;  // .slc line of the shader line
   std::vector<std::string_view> lines;
   Program prog;
   std::unordered_map<std::string, int> sym_index;
@@ -361,12 +362,18 @@ struct Loader {
           break;
         case Stage::Shader: {
           auto st = tk[0].is_string ? std::nullopt : shader_type_from_name(tk[0].text);
-          if (!st || tk.size() != 2 || tk[1].is_string) {
-            error(ln, tk[0].col, "expected the shader line '<surface|displacement|light|volume|imager> <name>'");
+          if (!st || tk.size() < 2 || tk.size() > 3 || tk[1].is_string) {
+            error(ln, tk[0].col, "expected the shader line '<surface|displacement|light|volume|imager> <name> [dtime]'");
+            return false;
+          }
+          if (tk.size() == 3 && (tk[2].is_string || tk[2].text != "dtime")) {
+            error(ln, tk[2].col, "unknown shader-line flag '" + tk[2].text + "' (expected 'dtime')");
             return false;
           }
           prog.type_ = *st;
           prog.name_ = tk[1].text;
+          prog.uses_dtime_ = tk.size() == 3;
+          shader_line = ln;
           stage = Stage::Symbols;
           break;
         }
@@ -520,6 +527,9 @@ struct Loader {
         if (!detail::choose_builtin_kernel(prog, in, err)) error(in.slc_line, 1, err);
         const auto& row = detail::builtin_rows()[in.builtin];
         if (row.flags & detail::BF_LIGHTS) prog.uses_lighting_ = true;
+        if (row.name == "Dtime" && !prog.uses_dtime_)
+          error(in.slc_line, 1, "Dtime is called but the shader line (line " + std::to_string(shader_line) +
+                                    ") does not carry the 'dtime' flag");
       } else if (!(fl & (OPF_CONTROL | OPF_JUMP)) && in.op != Op::op_nop && in.op != Op::op_fnexit) {
         if (!detail::choose_kernel(prog, in, err)) error(in.slc_line, operand_cols[pc].empty() ? 1 : operand_cols[pc][0], err);
       } else {

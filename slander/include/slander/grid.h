@@ -87,6 +87,11 @@ class ShadingGrid {
   std::uint64_t id = 0;
   // The primitive's "object" space to "current" (camera) space.
   Imath::M44f object_to_current;
+  // 0 for an ordinary grid. > 0: the grid holds its points twice (a time twin, for Dtime; see
+  // docs/dice.md): rows [nv/2, nv) are the surface points of rows [0, nv/2) this much time later
+  // (point i and i + npoints/2 are one point at the two times). Du/Dv/Deriv do not difference
+  // across the two halves.
+  float twin_time = 0.0f;
 
  private:
   int gstride(Global g) const { return global_varying(g) ? stride_ : 1; }

@@ -89,6 +89,9 @@ class Program {
   std::vector<int> pcs_for_line(std::string_view file, int line) const;
 
   const std::vector<VarScope>& var_scopes() const { return var_scopes_; }
+  // The shader calls Dtime (the shader line's `dtime` flag): a renderer shades its moving grids
+  // at their first and last motion times (ShadingGrid::twin_time).
+  bool uses_dtime() const { return uses_dtime_; }
 
   // Readable listing (buffy disasm).
   std::string disassemble() const;
@@ -109,6 +112,7 @@ class Program {
   std::vector<LineEntry> lines_;  // sorted by pc
   std::vector<VarScope> var_scopes_;
   bool uses_lighting_ = false;    // has an illuminate/solar (light) or light built-ins
+  bool uses_dtime_ = false;       // the shader line's `dtime` flag: it calls Dtime
 };
 
 // Loads and validates .slc text. `name` is used in diagnostics (the file name). Returns null

@@ -158,3 +158,22 @@ TEST(GilesApi, BakeCompilesForEachValueType) {
 }
 
 }  // namespace
+
+namespace {
+TEST(GilesApi, DtimeMarksTheShaderLine) {
+  // Every overload (float, color, point, vector) compiles; the shader line carries `dtime` only
+  // when the code calls it (here inside an inlined function).
+  giles::Result r = giles::Compiler().compile_buffer(
+      "float speed(point p) { return length(Dtime(p)); }\n"
+      "surface m() { color c = Dtime(Cs); vector w = Dtime(vector N); float f = Dtime(s * s);\n"
+      "  Ci = c + w + f + speed(P); }",
+      "m.sl");
+  ASSERT_TRUE(r.ok) << r.diagnostics_text();
+  EXPECT_EQ(r.slc.rfind("SLC 1\nsurface m dtime\n", 0), 0u) << r.slc;
+  for (const char* id : {"call Dtime_ff ", "call Dtime_cc ", "call Dtime_vv ", "call Dtime_vp "})
+    EXPECT_NE(r.slc.find(id), std::string::npos) << id << "\n" << r.slc;
+  giles::Result plain = giles::Compiler().compile_buffer("surface p() { Ci = Du(s); }", "p.sl");
+  ASSERT_TRUE(plain.ok) << plain.diagnostics_text();
+  EXPECT_EQ(plain.slc.rfind("SLC 1\nsurface p\n", 0), 0u) << plain.slc;
+}
+}  // namespace

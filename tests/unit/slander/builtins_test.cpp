@@ -389,3 +389,60 @@ TEST(SlanderBuiltins, MoreRowsAgainstScalarReference) {
         [](int i) { float t = i / 15.0f; return V3(t, 1 + t, 2 + t); });
   check("Du_cc", 'c', {{'c', va}}, [](int) { return V3(0.3f * 15.0f); }, 1e-3f);  // d(0.3 i)/du with du = 1/15
 }
+
+TEST(SlanderBuiltins, DtimeDifferencesTheTwoTimesOfATwinGrid) {
+  // x = u*u + P.y: on a 5 x 8 grid holding a 5 x 4 grid twice (twin_time 0.5) whose second half
+  // has P.y raised by t(u) = u, Dtime(x) = t(u) / 0.5 at both copies of a point; Dv does not
+  // difference across the seam; an ordinary grid gives Dtime 0.
+  auto p = load(R"(SLC 1
+surface dt dtime
+global varying float u
+global varying float v
+global varying point P
+local varying float x
+local varying float d
+local varying vector dp
+local varying float b
+temp varying float $t
+const uniform float $1 1
+.code
+.main
+mul x u u
+compget $t P $1
+add x x $t
+call Dtime_ff d x
+call Dtime_vp dp P
+call Dv_ff b v
+)");
+  ASSERT_TRUE(p);
+  EXPECT_TRUE(p->uses_dtime());
+  const int nu = 5, nv = 4, n = nu * nv;
+  auto twin = [&](float twin_time) {
+    auto g = std::make_unique<ShadingGrid>(nu, 2 * nv);
+    auto half = plane_grid(nu, nv);
+    for (Global gl : {Global::u, Global::v, Global::du, Global::dv})
+      for (int i = 0; i < 2 * n; ++i) g->comp(gl, 0)[i] = half->comp(gl, 0)[i % n];
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < 2 * n; ++i)
+        g->comp(Global::P, c)[i] = half->comp(Global::P, c)[i % n] + (c == 1 && i >= n ? half->comp(Global::u, 0)[i % n] : 0.0f);
+    g->twin_time = twin_time;
+    return g;
+  };
+  for (float tt : {0.5f, 0.0f}) {
+    auto g = twin(tt);
+    ShadingEngine e;
+    ShaderInstance inst(p);
+    Execution ex(e, *g, inst);
+    ASSERT_EQ(ex.run(), StopReason::Finished);
+    auto d = *ex.values("d"), dp = *ex.values("dp"), b = *ex.values("b");
+    for (int i = 0; i < 2 * n; ++i) {
+      const float u = g->comp(Global::u, 0)[i];
+      EXPECT_NEAR(d.at(i), tt > 0 ? u / tt : 0.0f, 1e-5f) << i;
+      EXPECT_NEAR(dp.at(i, 1), tt > 0 ? u / tt : 0.0f, 1e-5f) << i;
+      EXPECT_EQ(dp.at(i, 0), 0.0f);
+      if (tt > 0) {
+        EXPECT_NEAR(b.at(i), 1.0f, 1e-4f) << i;  // Dv(v) = 1 in both halves
+      }
+    }
+  }
+}

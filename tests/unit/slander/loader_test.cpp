@@ -225,3 +225,18 @@ TEST(SlanderLoader, VariableScopesAreLoadedAndChecked) {
   EXPECT_NE(load_errors(with(".var k Kd 1 0")).find("outside the code"), std::string::npos);
   EXPECT_NE(load_errors(with(".var k Kd")).find("expected '.var NAME SYMBOL BEGIN END'"), std::string::npos);
 }
+
+TEST(SlanderLoader, DtimeNeedsTheShaderLineFlag) {
+  const std::string body = R"(global varying point P
+local varying vector d
+.code
+.main
+call Dtime_vp d P
+)";
+  auto p = load("SLC 1\nsurface ok dtime\n" + body);
+  ASSERT_TRUE(p);
+  EXPECT_TRUE(p->uses_dtime());
+  EXPECT_FALSE(load(kSmall)->uses_dtime());
+  EXPECT_NE(load_errors("SLC 1\nsurface bad\n" + body).find("test.slc:7:1: error: Dtime is called but the shader line (line 2) does not carry the 'dtime' flag"), std::string::npos);
+  EXPECT_NE(load_errors("SLC 1\nsurface bad dtim\n" + body).find("test.slc:2:13: error: unknown shader-line flag 'dtim'"), std::string::npos);
+}
