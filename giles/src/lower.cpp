@@ -132,7 +132,7 @@ void Lowerer::run_shader(const TranslationUnit& tu, const FuncDef& shader) {
       } else {
         auto& vals = prog_.syms[static_cast<size_t>(sym)].values;
         if (t.base == Base::String)
-          for (const auto& s : c.strs) vals.push_back(quote(s));
+          for (const auto& s : c.strs) vals.push_back(slander::slc_quote(s));
         else
           for (double d : c.nums) vals.push_back(fmt_num(d));
       }

@@ -42,7 +42,7 @@ int Lowerer::konst(const ConstVal& c) {
   std::string key = type_name(c.type) + ":";
   std::vector<std::string> vals;
   if (c.type.base == Base::String)
-    for (const auto& s : c.strs) vals.push_back(quote(s));
+    for (const auto& s : c.strs) vals.push_back(slander::slc_quote(s));
   else
     for (double d : c.nums) vals.push_back(fmt_num(d));
   for (const auto& v : vals) key += v + " ";

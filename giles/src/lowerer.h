@@ -17,6 +17,7 @@
 
 #include "builtins.h"
 #include "lower.h"
+#include "slander/slc_text.h"
 #include "storage.h"
 
 namespace giles::lowering {
@@ -31,18 +32,6 @@ inline std::string fmt_num(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.9g", v);
   return buf;
-}
-
-inline std::string quote(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"') o += "\\\"";
-    else if (c == '\\') o += "\\\\";
-    else if (c == '\n') o += "\\n";
-    else if (c == '\t') o += "\\t";
-    else o += c;
-  }
-  return o + "\"";
 }
 
 inline int ncomp(Base b) {

@@ -4,6 +4,7 @@
 #include <charconv>
 
 #include "slander/program.h"
+#include "slander/slc_text.h"
 
 namespace giles_cli {
 
@@ -17,22 +18,10 @@ std::string number(float v) {
   return std::string(buf, r.ptr);
 }
 
-std::string quoted(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"') o += "\\\"";
-    else if (c == '\\') o += "\\\\";
-    else if (c == '\n') o += "\\n";
-    else if (c == '\t') o += "\\t";
-    else o += c;
-  }
-  return o + "\"";
-}
-
 std::string default_text(const slander::Symbol& s) {
   if (s.init_begin >= 0) return "<expr>";
   std::vector<std::string> parts;
-  for (const auto& x : s.strings) parts.push_back(quoted(x));
+  for (const auto& x : s.strings) parts.push_back(slander::slc_quote(x));
   for (float v : s.values) parts.push_back(number(v));
   std::string v;
   for (const auto& p : parts) v += (v.empty() ? "" : " ") + p;

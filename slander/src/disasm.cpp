@@ -4,6 +4,7 @@
 
 #include "builtin_table.h"
 #include "slander/program.h"
+#include "slander/slc_text.h"
 
 namespace slander {
 
@@ -12,16 +13,6 @@ std::string fmt_float(float f) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", f);
   return buf;
-}
-std::string quote(const std::string& s) {
-  std::string r = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') r += '\\';
-    if (c == '\n') { r += "\\n"; continue; }
-    if (c == '\t') { r += "\\t"; continue; }
-    r += c;
-  }
-  return r + "\"";
 }
 }  // namespace
 
@@ -39,7 +30,7 @@ std::string Program::disassemble() const {
     if (!s.values.empty() || !s.strings.empty()) {
       out += " =";
       for (float f : s.values) out += " " + fmt_float(f);
-      for (const auto& st : s.strings) out += " " + quote(st);
+      for (const auto& st : s.strings) out += " " + slc_quote(st);
     }
     if (s.init_begin >= 0) out += "  (init code " + std::to_string(s.init_begin) + ".." + std::to_string(s.init_end - 1) + ")";
     out += "\n";
@@ -64,7 +55,7 @@ std::string Program::disassemble() const {
     };
     for (char c : sig) {
       if (c == ' ') continue;
-      if (c == 's') { out += " " + quote(in.str); continue; }
+      if (c == 's') { out += " " + slc_quote(in.str); continue; }
       if (c == 'b') {
         out += " " + (in.builtin >= 0 ? detail::builtin_rows()[in.builtin].id : std::string("?"));
         continue;
