@@ -211,13 +211,18 @@ void collect(va_list ap, VarList& l) {
     l.values.push_back(va_arg(ap, RtPointer));
   }
 }
-#define RI_VARARGS(last) \
-  VarList l;             \
-  {                      \
-    va_list ap;          \
-    va_start(ap, last);  \
-    collect(ap, l);      \
-    va_end(ap);          \
+// The varargs form RiX(fixed arguments, token, value, ..., RI_NULL) of a request with a
+// parameter list: collects the pairs and calls RiXV. `params`/`args` are parenthesised lists
+// (the fixed parameters as declared, their names); `last` is the last fixed parameter.
+#define RI_UNPAREN(...) __VA_ARGS__
+#define RI_VARARGS_FORM(Name, params, args, last)  \
+  RtVoid Name(RI_UNPAREN params, ...) {            \
+    VarList l;                                     \
+    va_list ap;                                    \
+    va_start(ap, last);                            \
+    collect(ap, l);                                \
+    va_end(ap);                                    \
+    Name##V(RI_UNPAREN args, l.n(), l.t(), l.v()); \
   }
 
 std::span<const int> ints(const RtInt* p, RtInt n) {
@@ -362,26 +367,17 @@ RtVoid RiSurfaceV(RtToken name, RtInt n, RtToken tokens[], RtPointer parms[]) {
   RI_SESSION("RiSurface");
   RI_WITH_PARAMS("RiSurface", Counts{}, surface(kLoc, name ? name : "", pl));
 }
-RtVoid RiSurface(RtToken name, ...) {
-  RI_VARARGS(name);
-  RiSurfaceV(name, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiSurface, (RtToken name), (name), name)
 RtVoid RiDisplacementV(RtToken name, RtInt n, RtToken tokens[], RtPointer parms[]) {
   RI_SESSION("RiDisplacement");
   RI_WITH_PARAMS("RiDisplacement", Counts{}, displacement(kLoc, name ? name : "", pl));
 }
-RtVoid RiDisplacement(RtToken name, ...) {
-  RI_VARARGS(name);
-  RiDisplacementV(name, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiDisplacement, (RtToken name), (name), name)
 RtVoid RiAttributeV(RtToken name, RtInt n, RtToken tokens[], RtPointer parms[]) {
   RI_SESSION("RiAttribute");
   RI_WITH_PARAMS("RiAttribute", Counts{}, attribute(kLoc, name ? name : "", pl));
 }
-RtVoid RiAttribute(RtToken name, ...) {
-  RI_VARARGS(name);
-  RiAttributeV(name, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiAttribute, (RtToken name), (name), name)
 RtVoid RiShadingRate(RtFloat size) {
   RI_PLAIN("RiShadingRate", shading_rate(kLoc, size));
 }
@@ -452,20 +448,14 @@ RtVoid RiPolygonV(RtInt nverts, RtInt n, RtToken tokens[], RtPointer parms[]) {
   RI_SESSION("RiPolygon");
   RI_WITH_PARAMS("RiPolygon", Counts::all(size_t(std::max(nverts, 0))), polygon(kLoc, nverts, pl));
 }
-RtVoid RiPolygon(RtInt nverts, ...) {
-  RI_VARARGS(nverts);
-  RiPolygonV(nverts, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiPolygon, (RtInt nverts), (nverts), nverts)
 RtVoid RiGeneralPolygonV(RtInt nloops, RtInt nverts[], RtInt n, RtToken tokens[],
                          RtPointer parms[]) {
   RI_SESSION("RiGeneralPolygon");
   RI_WITH_PARAMS("RiGeneralPolygon", Counts::all(sum(nverts, nloops)),
                  general_polygon(kLoc, ints(nverts, nloops), pl));
 }
-RtVoid RiGeneralPolygon(RtInt nloops, RtInt nverts[], ...) {
-  RI_VARARGS(nverts);
-  RiGeneralPolygonV(nloops, nverts, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiGeneralPolygon, (RtInt nloops, RtInt nverts[]), (nloops, nverts), nverts)
 RtVoid RiPointsPolygonsV(RtInt npolys, RtInt nverts[], RtInt verts[], RtInt n, RtToken tokens[],
                          RtPointer parms[]) {
   RI_SESSION("RiPointsPolygons");
@@ -474,10 +464,8 @@ RtVoid RiPointsPolygonsV(RtInt npolys, RtInt nverts[], RtInt verts[], RtInt n, R
   RI_WITH_PARAMS("RiPointsPolygons", c,
                  points_polygons(kLoc, ints(nverts, npolys), ints(verts, RtInt(corners)), pl));
 }
-RtVoid RiPointsPolygons(RtInt npolys, RtInt nverts[], RtInt verts[], ...) {
-  RI_VARARGS(verts);
-  RiPointsPolygonsV(npolys, nverts, verts, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiPointsPolygons, (RtInt npolys, RtInt nverts[], RtInt verts[]),
+                (npolys, nverts, verts), verts)
 RtVoid RiPointsGeneralPolygonsV(RtInt npolys, RtInt nloops[], RtInt nverts[], RtInt verts[],
                                 RtInt n, RtToken tokens[], RtPointer parms[]) {
   RI_SESSION("RiPointsGeneralPolygons");
@@ -488,20 +476,16 @@ RtVoid RiPointsGeneralPolygonsV(RtInt npolys, RtInt nloops[], RtInt nverts[], Rt
                  points_general_polygons(kLoc, ints(nloops, npolys), ints(nverts, RtInt(loops)),
                                          ints(verts, RtInt(corners)), pl));
 }
-RtVoid RiPointsGeneralPolygons(RtInt npolys, RtInt nloops[], RtInt nverts[], RtInt verts[], ...) {
-  RI_VARARGS(verts);
-  RiPointsGeneralPolygonsV(npolys, nloops, nverts, verts, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiPointsGeneralPolygons,
+                (RtInt npolys, RtInt nloops[], RtInt nverts[], RtInt verts[]),
+                (npolys, nloops, nverts, verts), verts)
 RtVoid RiPatchV(RtToken type, RtInt n, RtToken tokens[], RtPointer parms[]) {
   RI_SESSION("RiPatch");
   std::string_view t = type ? type : "";
   Counts c{1, 4, t == "bicubic" ? 16u : 4u, 4};
   RI_WITH_PARAMS("RiPatch", c, patch(kLoc, t, pl));
 }
-RtVoid RiPatch(RtToken type, ...) {
-  RI_VARARGS(type);
-  RiPatchV(type, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiPatch, (RtToken type), (type), type)
 RtVoid RiPatchMeshV(RtToken type, RtInt nu, RtToken uwrap, RtInt nv, RtToken vwrap, RtInt n,
                     RtToken tokens[], RtPointer parms[]) {
   RI_SESSION("RiPatchMesh");
@@ -516,10 +500,8 @@ RtVoid RiPatchMeshV(RtToken type, RtInt nu, RtToken uwrap, RtInt nv, RtToken vwr
   Counts c{useg * vseg, uvar * vvar, size_t(nu) * size_t(nv), uvar * vvar};
   RI_WITH_PARAMS("RiPatchMesh", c, patch_mesh(kLoc, t, nu, uw, nv, vw, pl));
 }
-RtVoid RiPatchMesh(RtToken type, RtInt nu, RtToken uwrap, RtInt nv, RtToken vwrap, ...) {
-  RI_VARARGS(vwrap);
-  RiPatchMeshV(type, nu, uwrap, nv, vwrap, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiPatchMesh, (RtToken type, RtInt nu, RtToken uwrap, RtInt nv, RtToken vwrap),
+                (type, nu, uwrap, nv, vwrap), vwrap)
 RtVoid RiNuPatchV(RtInt nu, RtInt uorder, RtFloat uknot[], RtFloat umin, RtFloat umax, RtInt nv,
                   RtInt vorder, RtFloat vknot[], RtFloat vmin, RtFloat vmax, RtInt n,
                   RtToken tokens[], RtPointer parms[]) {
@@ -534,11 +516,10 @@ RtVoid RiNuPatchV(RtInt nu, RtInt uorder, RtFloat uknot[], RtFloat umin, RtFloat
                  nu_patch(kLoc, nu, uorder, floats(uknot, size_t(nu + uorder)), umin, umax, nv,
                           vorder, floats(vknot, size_t(nv + vorder)), vmin, vmax, pl));
 }
-RtVoid RiNuPatch(RtInt nu, RtInt uorder, RtFloat uknot[], RtFloat umin, RtFloat umax, RtInt nv,
-                 RtInt vorder, RtFloat vknot[], RtFloat vmin, RtFloat vmax, ...) {
-  RI_VARARGS(vmax);
-  RiNuPatchV(nu, uorder, uknot, umin, umax, nv, vorder, vknot, vmin, vmax, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiNuPatch,
+                (RtInt nu, RtInt uorder, RtFloat uknot[], RtFloat umin, RtFloat umax, RtInt nv,
+                 RtInt vorder, RtFloat vknot[], RtFloat vmin, RtFloat vmax),
+                (nu, uorder, uknot, umin, umax, nv, vorder, vknot, vmin, vmax), vmax)
 RtVoid RiSubdivisionMeshV(RtToken scheme, RtInt nfaces, RtInt nverts[], RtInt verts[], RtInt ntags,
                           RtToken tags[], RtInt nargs[], RtInt intargs[], RtFloat floatargs[],
                           RtInt n, RtToken tokens[], RtPointer parms[]) {
@@ -558,39 +539,33 @@ RtVoid RiSubdivisionMeshV(RtToken scheme, RtInt nfaces, RtInt nverts[], RtInt ve
                                   ints(nargs, 2 * RtInt(tag_list.size())),
                                   ints(intargs, RtInt(nint)), floats(floatargs, nflt), pl));
 }
-RtVoid RiSubdivisionMesh(RtToken scheme, RtInt nfaces, RtInt nverts[], RtInt verts[], RtInt ntags,
-                         RtToken tags[], RtInt nargs[], RtInt intargs[], RtFloat floatargs[], ...) {
-  RI_VARARGS(floatargs);
-  RiSubdivisionMeshV(scheme, nfaces, nverts, verts, ntags, tags, nargs, intargs, floatargs, l.n(),
-                     l.t(), l.v());
-}
-RtVoid RiSphereV(RtFloat radius, RtFloat zmin, RtFloat zmax, RtFloat thetamax, RtInt n,
-                 RtToken tokens[], RtPointer parms[]) {
-  RI_SESSION("RiSphere");
-  RI_WITH_PARAMS("RiSphere", Counts::all(4), sphere(kLoc, radius, zmin, zmax, thetamax, pl));
-}
-RtVoid RiSphere(RtFloat radius, RtFloat zmin, RtFloat zmax, RtFloat thetamax, ...) {
-  RI_VARARGS(thetamax);
-  RiSphereV(radius, zmin, zmax, thetamax, l.n(), l.t(), l.v());
-}
-RtVoid RiConeV(RtFloat height, RtFloat radius, RtFloat thetamax, RtInt n, RtToken tokens[],
-               RtPointer parms[]) {
-  RI_SESSION("RiCone");
-  RI_WITH_PARAMS("RiCone", Counts::all(4), cone(kLoc, height, radius, thetamax, pl));
-}
-RtVoid RiCone(RtFloat height, RtFloat radius, RtFloat thetamax, ...) {
-  RI_VARARGS(thetamax);
-  RiConeV(height, radius, thetamax, l.n(), l.t(), l.v());
-}
-RtVoid RiCylinderV(RtFloat radius, RtFloat zmin, RtFloat zmax, RtFloat thetamax, RtInt n,
-                   RtToken tokens[], RtPointer parms[]) {
-  RI_SESSION("RiCylinder");
-  RI_WITH_PARAMS("RiCylinder", Counts::all(4), cylinder(kLoc, radius, zmin, zmax, thetamax, pl));
-}
-RtVoid RiCylinder(RtFloat radius, RtFloat zmin, RtFloat zmax, RtFloat thetamax, ...) {
-  RI_VARARGS(thetamax);
-  RiCylinderV(radius, zmin, zmax, thetamax, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiSubdivisionMesh,
+                (RtToken scheme, RtInt nfaces, RtInt nverts[], RtInt verts[], RtInt ntags,
+                 RtToken tags[], RtInt nargs[], RtInt intargs[], RtFloat floatargs[]),
+                (scheme, nfaces, nverts, verts, ntags, tags, nargs, intargs, floatargs), floatargs)
+// The quadrics whose arguments are all floats (RI_QUADRIC: Name, RibWriter method, the
+// arguments, the last one); 4 values per storage class.
+#define RI_QUADRIC(Name, method, params, args, last)                                    \
+  RtVoid Ri##Name##V(RI_UNPAREN params, RtInt n, RtToken tokens[], RtPointer parms[]) { \
+    RI_SESSION("Ri" #Name);                                                             \
+    RI_WITH_PARAMS("Ri" #Name, Counts::all(4), method(kLoc, RI_UNPAREN args, pl));      \
+  }                                                                                     \
+  RI_VARARGS_FORM(Ri##Name, params, args, last)
+RI_QUADRIC(Sphere, sphere, (RtFloat radius, RtFloat zmin, RtFloat zmax, RtFloat thetamax),
+           (radius, zmin, zmax, thetamax), thetamax)
+RI_QUADRIC(Cone, cone, (RtFloat height, RtFloat radius, RtFloat thetamax),
+           (height, radius, thetamax), thetamax)
+RI_QUADRIC(Cylinder, cylinder, (RtFloat radius, RtFloat zmin, RtFloat zmax, RtFloat thetamax),
+           (radius, zmin, zmax, thetamax), thetamax)
+RI_QUADRIC(Paraboloid, paraboloid, (RtFloat rmax, RtFloat zmin, RtFloat zmax, RtFloat thetamax),
+           (rmax, zmin, zmax, thetamax), thetamax)
+RI_QUADRIC(Disk, disk, (RtFloat height, RtFloat radius, RtFloat thetamax),
+           (height, radius, thetamax), thetamax)
+RI_QUADRIC(Torus, torus,
+           (RtFloat majorradius, RtFloat minorradius, RtFloat phimin, RtFloat phimax,
+            RtFloat thetamax),
+           (majorradius, minorradius, phimin, phimax, thetamax), thetamax)
+#undef RI_QUADRIC
 RtVoid RiHyperboloidV(RtPoint point1, RtPoint point2, RtFloat thetamax, RtInt n, RtToken tokens[],
                       RtPointer parms[]) {
   RI_SESSION("RiHyperboloid");
@@ -598,47 +573,13 @@ RtVoid RiHyperboloidV(RtPoint point1, RtPoint point2, RtFloat thetamax, RtInt n,
   std::array<float, 3> p1{point1[0], point1[1], point1[2]}, p2{point2[0], point2[1], point2[2]};
   RI_WITH_PARAMS("RiHyperboloid", Counts::all(4), hyperboloid(kLoc, p1, p2, thetamax, pl));
 }
-RtVoid RiHyperboloid(RtPoint point1, RtPoint point2, RtFloat thetamax, ...) {
-  RI_VARARGS(thetamax);
-  RiHyperboloidV(point1, point2, thetamax, l.n(), l.t(), l.v());
-}
-RtVoid RiParaboloidV(RtFloat rmax, RtFloat zmin, RtFloat zmax, RtFloat thetamax, RtInt n,
-                     RtToken tokens[], RtPointer parms[]) {
-  RI_SESSION("RiParaboloid");
-  RI_WITH_PARAMS("RiParaboloid", Counts::all(4), paraboloid(kLoc, rmax, zmin, zmax, thetamax, pl));
-}
-RtVoid RiParaboloid(RtFloat rmax, RtFloat zmin, RtFloat zmax, RtFloat thetamax, ...) {
-  RI_VARARGS(thetamax);
-  RiParaboloidV(rmax, zmin, zmax, thetamax, l.n(), l.t(), l.v());
-}
-RtVoid RiDiskV(RtFloat height, RtFloat radius, RtFloat thetamax, RtInt n, RtToken tokens[],
-               RtPointer parms[]) {
-  RI_SESSION("RiDisk");
-  RI_WITH_PARAMS("RiDisk", Counts::all(4), disk(kLoc, height, radius, thetamax, pl));
-}
-RtVoid RiDisk(RtFloat height, RtFloat radius, RtFloat thetamax, ...) {
-  RI_VARARGS(thetamax);
-  RiDiskV(height, radius, thetamax, l.n(), l.t(), l.v());
-}
-RtVoid RiTorusV(RtFloat majorradius, RtFloat minorradius, RtFloat phimin, RtFloat phimax,
-                RtFloat thetamax, RtInt n, RtToken tokens[], RtPointer parms[]) {
-  RI_SESSION("RiTorus");
-  RI_WITH_PARAMS("RiTorus", Counts::all(4),
-                 torus(kLoc, majorradius, minorradius, phimin, phimax, thetamax, pl));
-}
-RtVoid RiTorus(RtFloat majorradius, RtFloat minorradius, RtFloat phimin, RtFloat phimax,
-               RtFloat thetamax, ...) {
-  RI_VARARGS(thetamax);
-  RiTorusV(majorradius, minorradius, phimin, phimax, thetamax, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiHyperboloid, (RtPoint point1, RtPoint point2, RtFloat thetamax),
+                (point1, point2, thetamax), thetamax)
 RtVoid RiPointsV(RtInt npoints, RtInt n, RtToken tokens[], RtPointer parms[]) {
   RI_SESSION("RiPoints");
   RI_WITH_PARAMS("RiPoints", Counts::all(size_t(std::max(npoints, 0))), points(kLoc, npoints, pl));
 }
-RtVoid RiPoints(RtInt npoints, ...) {
-  RI_VARARGS(npoints);
-  RiPointsV(npoints, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiPoints, (RtInt npoints), (npoints), npoints)
 RtVoid RiCurvesV(RtToken type, RtInt ncurves, RtInt nvertices[], RtToken wrap, RtInt n,
                  RtToken tokens[], RtPointer parms[]) {
   RI_SESSION("RiCurves");
@@ -656,10 +597,8 @@ RtVoid RiCurvesV(RtToken type, RtInt ncurves, RtInt nvertices[], RtToken wrap, R
   Counts c{size_t(std::max(ncurves, 0)), varying, vertex, varying};
   RI_WITH_PARAMS("RiCurves", c, curves(kLoc, t, ints(nvertices, ncurves), w, pl));
 }
-RtVoid RiCurves(RtToken type, RtInt ncurves, RtInt nvertices[], RtToken wrap, ...) {
-  RI_VARARGS(wrap);
-  RiCurvesV(type, ncurves, nvertices, wrap, l.n(), l.t(), l.v());
-}
+RI_VARARGS_FORM(RiCurves, (RtToken type, RtInt ncurves, RtInt nvertices[], RtToken wrap),
+                (type, ncurves, nvertices, wrap), wrap)
 
 // ---- procedurals ----
 RtVoid RiProcDelayedReadArchive(RtPointer, RtFloat) {
