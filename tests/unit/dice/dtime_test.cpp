@@ -5,10 +5,10 @@
 // back as AOVs of the shader's output variables over fully covered pixels.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "dice/output/framebuffer.h"
 #include "dice/renderer.h"
@@ -46,6 +46,8 @@ class DiceDtime : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     std::ofstream(dir_ / "dtime_probe.sl") << kProbe;
+    lib_ = std::make_unique<ShaderLibrary>(
+        sink_, std::vector<std::string>{BUFFY_SHADER_DIR, dir_.string()});
   }
   void TearDown() override {
     std::error_code ec;
@@ -89,9 +91,8 @@ Surface "dtime_probe"
   }
 
   ribparse::CollectingSink sink_;
-  std::unique_ptr<ShaderLibrary> lib_ =
-      std::make_unique<ShaderLibrary>(sink_, std::vector<std::string>{BUFFY_SHADER_DIR, dir_.string()});
   fs::path dir_;
+  std::unique_ptr<ShaderLibrary> lib_;
 };
 
 // A sphere of radius 1 moving by (0.6, 0.3, 0.4) over the shutter: dPdtime is that vector at
@@ -110,8 +111,10 @@ TEST_F(DiceDtime, DtimeOfPEqualsdPdtimeOnAMovingSphere) {
   ASSERT_TRUE(fb);
   const int n = for_covered(*fb, [&](int x, int y) {
     for (int c = 0; c < 3; ++c) {
-      EXPECT_NEAR(fb->aov_at(1, c, x, y), c == 0 ? 0.6f : c == 1 ? 0.3f : 0.4f, 1e-4) << x << "," << y;
-      EXPECT_NEAR(fb->aov_at(0, c, x, y), fb->aov_at(1, c, x, y), 1e-4) << x << "," << y << " c" << c;
+      const float want[3] = {0.6f, 0.3f, 0.4f};
+      EXPECT_NEAR(fb->aov_at(1, c, x, y), want[c], 1e-4) << x << "," << y;
+      EXPECT_NEAR(fb->aov_at(0, c, x, y), fb->aov_at(1, c, x, y), 1e-4)
+          << x << "," << y << " c" << c;
     }
   });
   EXPECT_GT(n, 150);  // the pixels covered over the whole shutter (about 260)
