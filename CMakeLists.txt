@@ -19,6 +19,15 @@ option(BUFFY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(BUFFY_WERROR "Treat warnings as errors in our own code" ON)
 option(BUFFY_BUILD_VIEWER "Build the GUI (needs GLFW, ImGui, OpenGL)" ON)
 option(BUFFY_BUILD_BENCH "Build the benchmarks" ON)
+# OFF drops -g from RelWithDebInfo (the same -O2 code, about 30% less compile time): what
+# `setup.sh --tests` (tests/run.sh) configures a fresh build/ with.
+option(BUFFY_DEBUG_INFO "Debug information in RelWithDebInfo builds" ON)
+if(NOT BUFFY_DEBUG_INFO)
+  foreach(lang C CXX)
+    string(REGEX REPLACE "(^| )-g( |$)" " " CMAKE_${lang}_FLAGS_RELWITHDEBINFO
+                         "${CMAKE_${lang}_FLAGS_RELWITHDEBINFO}")
+  endforeach()
+endif()
 # OFF builds only the language side (ribparse, giles, slander) and its tests: the sanitizer
 # build that tests/run.sh makes for the parser, the compiler and the VM.
 option(BUFFY_BUILD_RENDERER "Build the renderer, the viewer and the scenes" ON)

@@ -3,10 +3,22 @@
 # (build/, RelWithDebInfo: optimised, with symbols for gdb), then renders the default scene to default.png.
 #   ./setup.sh             everything
 #   ./setup.sh --no-render install and build only
+#   ./setup.sh --tests     install and build for tests/run.sh: a build/ configured for the first
+#                          time here gets no debug information and no benchmarks
+#                          (-DBUFFY_DEBUG_INFO=OFF -DBUFFY_BUILD_BENCH=OFF: the same optimised code
+#                          and tests in about a third less compile time); an existing build/
+#                          keeps its settings
 set -euo pipefail
 cd "$(dirname "$0")"
 render=1
-[ "${1:-}" = "--no-render" ] && render=0
+cmake_args=(-DCMAKE_BUILD_TYPE=RelWithDebInfo)
+case "${1:-}" in
+  --no-render) render=0 ;;
+  --tests)
+    render=0
+    [ -f build/CMakeCache.txt ] || cmake_args+=(-DBUFFY_DEBUG_INFO=OFF -DBUFFY_BUILD_BENCH=OFF)
+    ;;
+esac
 
 packages=(
   cmake g++ make pkg-config git zlib1g-dev python3
@@ -27,7 +39,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo > build.log 2>&1 || { cat build.log; exit 1; }
+cmake -S . -B build "${cmake_args[@]}" > build.log 2>&1 || { cat build.log; exit 1; }
 if ! cmake --build build -j2 >> build.log 2>&1; then
   grep -E "error|Error" build.log | head -40
   echo "setup: the build failed; see build.log"

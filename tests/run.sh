@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 phases=()
 phase() { phases+=("$(printf '%-34s %5d s' "$1" $((SECONDS - t0)))"); t0=$SECONDS; }
 t0=$SECONDS
-./setup.sh --no-render
+./setup.sh --tests
 phase "configure + build build/"
 
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DBUFFY_SANITIZE=ON -DBUFFY_BUILD_RENDERER=OFF \
