@@ -216,8 +216,8 @@ bool read_symbols(std::string_view slc, std::string& kind, std::string& name,
       continue;
     }
     if (kind == "?") {
-      if (t.size() != 2) {
-        problem = "expected '<shadertype> <name>'";
+      if (t.size() != 2 && !(t.size() == 3 && t[2] == "dtime")) {
+        problem = "expected '<shadertype> <name> [dtime]'";
         problem_line = n;
         return false;
       }

@@ -175,5 +175,13 @@ TEST(GilesApi, DtimeMarksTheShaderLine) {
   giles::Result plain = giles::Compiler().compile_buffer("surface p() { Ci = Du(s); }", "p.sl");
   ASSERT_TRUE(plain.ok) << plain.diagnostics_text();
   EXPECT_EQ(plain.slc.rfind("SLC 1\nsurface p\n", 0), 0u) << plain.slc;
+  // The flagged shader line reads back: shader info and breakpoint conditions work on it.
+  giles::ShaderInfo info;
+  std::vector<giles::Diagnostic> d;
+  ASSERT_TRUE(giles::read_shader_info(r.slc, info, d));
+  EXPECT_EQ(info.type, "surface");
+  EXPECT_EQ(info.name, "m");
+  giles::ExpressionResult e = giles::Compiler().compile_expression(r.slc, "f > 0");
+  EXPECT_TRUE(e.ok) << e.diagnostics_text();
 }
 }  // namespace
