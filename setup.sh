@@ -12,7 +12,7 @@ packages=(
   cmake g++ make pkg-config git zlib1g-dev python3
   libembree-dev libopenimageio-dev openimageio-tools libosd-dev libtbb-dev libimath-dev
   libfmt-dev libcli11-dev nlohmann-json3-dev libtiff-dev libpng-dev libopenexr-dev
-  libglfw3-dev libimgui-dev libgl-dev
+  libglfw3-dev libimgui-dev libgl-dev libfftw3-dev
   libgtest-dev googletest libbenchmark-dev
   xvfb xauth fonts-dejavu-core clang libclang-rt-14-dev
 )

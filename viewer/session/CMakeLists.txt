@@ -6,7 +6,14 @@ add_library(buffy_session STATIC
   history.cpp
   dap_server.cpp
   inspector_image.cpp
-  script.cpp)
+  script.cpp
+  aliasing.cpp
+  aliasing_session.cpp
+  range_check.cpp
+  range_watch.cpp)
 target_include_directories(buffy_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(buffy_session PUBLIC buffy_warnings fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE dice slander ribparse giles)
+# FFTW (libfftw3-dev) for the aliasing analysis' power spectra.
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+target_link_libraries(buffy_session PRIVATE PkgConfig::FFTW3)

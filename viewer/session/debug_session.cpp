@@ -3,6 +3,8 @@
 // breakpoints, the inspectors, where execution stands, and turns that into JSON.
 #include "viewer/debug_session.h"
 
+#include "session_json.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -18,6 +20,7 @@ const char* stop_reason_name(StopReason reason) {
     case StopReason::Finished: return "finished";
     case StopReason::Error: return "error";
     case StopReason::Fault: return "nan";
+    case StopReason::Range: return "range";
   }
   return "?";
 }
@@ -444,7 +447,9 @@ void DebugSession::refresh_inspectors() {
     std::vector<const GridValues*> grids;
     for (const GridValues& g : inspector.grids) grids.push_back(&g);
     inspector.stats = compute_stats(grids);
+    if (inspector.range_check) inspector.stats.out_of_range = count_out_of_range(grids, inspector.check);
   }
+  refresh_aliasing();
 }
 
 bool DebugSession::read(const std::string& name, std::vector<GridValues>& grids, std::string& error) {
@@ -532,6 +537,7 @@ std::string DebugSession::state_json() const {
     for (const GridValues& g : in.grids) total += std::size_t(g.npoints());
     i["points"] = total;
     if (!in.error.empty()) i["error"] = in.error;
+    add_range_state(in, i);
     (in.watch ? watches : inspectors).push_back(i);
   }
   j["inspectors"] = inspectors;
@@ -543,7 +549,7 @@ std::string DebugSession::state_json() const {
     f["line"] = fault_->line;
     f["instruction"] = fault_->instruction;
     f["variable"] = fault_->variable;
-    f["kind"] = fault_->nan ? "nan" : "inf";
+    f["kind"] = fault_->range ? "range" : fault_->nan ? "nan" : "inf";
     f["points"] = fault_->points;
     f["zeroed"] = fault_->zeroed;
     nlohmann::json ops = nlohmann::json::array();
@@ -575,6 +581,7 @@ std::string DebugSession::state_json() const {
   for (const UninitInfo& u : uninit_)
     un.push_back({{"file", u.file}, {"line", u.line}, {"variable", u.variable}, {"points", u.points}});
   j["uninitialised"] = un;
+  add_aliasing_state(*this, j);
   return j.dump(2);
 }
 

@@ -34,6 +34,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "range_watch.h"
 #include "viewer/scene_engine.h"
 
 namespace buffy::viewer {
@@ -414,6 +415,46 @@ class SceneEngine : public SessionEngine {
   }
 
   std::optional<FaultInfo> fault() override { return fault_; }
+
+  PixelSampling pixel_sampling() override {
+    if (!scene_) return {};
+    return {float(scene_->options.hider.xsamples), float(scene_->options.hider.ysamples)};
+  }
+
+  // Every grid to its first write of `var` outside [lo, hi] (range_watch.h).
+  StopReason run_to_range(const std::string& var, float lo, float hi, const std::vector<Breakpoint>& breakpoints,
+                          std::string& error) override {
+    if (grids_.empty()) {
+      error = "no shader running";
+      return StopReason::Error;
+    }
+    const auto ref = parse_symbol_ref(var);
+    if (!ref) {
+      error = fmt::format("cannot range-check '{}': give a variable, name[i] or name.x", var);
+      return StopReason::Error;
+    }
+    if (!install_breakpoints(breakpoints, error)) return StopReason::Error;
+    fault_.reset();
+    const std::string symbol = resolve_symbol(ref->symbol);
+    bool any_breakpoint = false;
+    for (DebugGridState& g : grids_) {
+      if (g.exec->finished()) continue;
+      RangeRun run = run_to_out_of_range(*g.exec, symbol, ref->index, ref->component, lo, hi, g.raster,
+                                         int(&g - grids_.data()));
+      if (run.error) {
+        error = run.message;
+        return StopReason::Error;
+      }
+      any_breakpoint |= run.breakpoint;
+      if (!run.hit) continue;
+      if (!fault_) fault_ = std::move(run.hit);
+      else if (run.hit->pc == fault_->pc)
+        fault_->raster.insert(fault_->raster.end(), run.hit->raster.begin(), run.hit->raster.end());
+    }
+    if (fault_) return StopReason::Range;
+    if (all_finished()) return StopReason::Finished;
+    return any_breakpoint ? StopReason::Breakpoint : StopReason::Step;
+  }
 
   std::vector<UninitInfo> uninitialised_reads() override {
     std::vector<UninitInfo> out;

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "viewer/aliasing.h"
 #include "viewer/grid_stats.h"
 #include "viewer/grid_values.h"
 #include "viewer/history.h"
@@ -44,7 +45,7 @@ struct SourceLocation {
   int line = 0;
 };
 
-enum class StopReason { NotStarted, Step, Breakpoint, Finished, Error, Fault };
+enum class StopReason { NotStarted, Step, Breakpoint, Finished, Error, Fault, Range };
 const char* stop_reason_name(StopReason reason);
 
 struct Breakpoint {
@@ -95,6 +96,10 @@ struct FaultInfo {
                               // instruction's points in every other grid stopped there (overlay)
   int zeroed = 0;           // a math built-in's NaN the VM replaced by 0 (points unknown)
   std::vector<PointValue> operands;  // the read operands at the first point
+  // A range stop (run_to_range): the variable left its user range [lo, hi]; `points` are
+  // where, `operands` holds the variable's value at the first of them.
+  bool range = false;
+  float lo = 0.0f, hi = 0.0f;
 };
 
 // A varying local read where some active points never assigned it.
@@ -172,6 +177,17 @@ class SessionEngine {
     error = "this engine cannot evaluate expressions";
     return false;
   }
+  // PixelSamples of the scene (the aliasing analysis' sampling rate).
+  virtual PixelSampling pixel_sampling() { return {}; }
+  // Runs every grid to just after the first instruction that writes `var` (a variable, name[i]
+  // or name.x) outside [lo, hi] at an active point (or a breakpoint, or the end); the stop is
+  // Range and fault() says where (FaultInfo::range).
+  virtual StopReason run_to_range(const std::string& var, float lo, float hi, const std::vector<Breakpoint>& breakpoints,
+                                  std::string& error) {
+    (void)var, (void)lo, (void)hi, (void)breakpoints;
+    error = "this engine cannot run to a range";
+    return StopReason::Error;
+  }
 };
 
 struct Inspector {
@@ -184,6 +200,10 @@ struct Inspector {
   GridStats stats;
   std::string error;          // why the variable cannot be read here (empty = fine)
   DisplayRange shown() const;  // the range actually used to draw
+  // A user range check (range_check.h): active points with a value outside [lo, hi] are
+  // counted in stats.out_of_range at every stop.
+  bool range_check = false;
+  DisplayRange check;
 };
 
 // A film strip: one variable's grids at each hit of one line (from a fresh run).
@@ -289,6 +309,22 @@ class DebugSession {
   const std::optional<Filmstrip>& filmstrip() const { return filmstrip_; }
   void clear_filmstrip() { filmstrip_.reset(); }
 
+  // Aliasing analysis (aliasing.h, aliasing_session.cpp) of one variable or expression over the
+  // object's grids, recomputed at every live stop; `spectrum_grid` -1 = every grid's spectrum.
+  bool analyse_aliasing(const std::string& var, int spectrum_grid = -1);
+  void clear_aliasing();
+  const std::optional<AliasReport>& aliasing() const { return alias_; }
+  const std::string& aliasing_var() const { return alias_var_; }
+  const std::string& aliasing_error() const { return alias_error_; }
+  void refresh_aliasing();
+
+  // User range checks (range_check.cpp): count an inspector's points outside [lo, hi] at every
+  // stop (adds the inspector when needed); run to the next instruction that writes the
+  // variable outside its range (the stop is Range, fault() says where).
+  bool set_range_check(const std::string& var, float lo, float hi);
+  bool clear_range_check(const std::string& var);
+  bool run_to_range(const std::string& var);
+
   // The session as JSON (object, shader, file, line, status, stack, breakpoints, inspectors).
   std::string state_json() const;
   bool write_state(const std::string& path);
@@ -324,6 +360,9 @@ class DebugSession {
   int stop_number_ = 0;
   std::optional<Filmstrip> filmstrip_;
   bool rendered_ = false;
+  std::string alias_var_, alias_error_;
+  int alias_grid_ = -1;
+  std::optional<AliasReport> alias_;
 };
 
 }  // namespace buffy::viewer

@@ -17,6 +17,7 @@ struct GridStats {
   std::size_t samples = 0;   // finite values counted (points × channels, minus NaN/Inf)
   std::size_t nan_count = 0;
   std::size_t inf_count = 0;
+  std::size_t out_of_range = 0;  // active points outside a user range check (range_check.h)
   double min = 0.0;
   double max = 0.0;
   double mean = 0.0;
