@@ -8,6 +8,7 @@ add_library(buffy_gui STATIC
   source_panel.cpp
   inspector_panel.cpp
   object_panel.cpp
+  alias_panel.cpp
   script_runner.cpp)
 target_include_directories(buffy_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

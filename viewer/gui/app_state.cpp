@@ -71,7 +71,8 @@ bool AppState::perform(Action action) {
   changed();
   if (ok && s.fault()) {
     const FaultInfo& f = *s.fault();
-    message(fmt::format("{}: {} produced at {}:{} by {} ({} point{})", action_label(action), f.nan ? "NaN" : "Inf",
+    message(fmt::format("{}: {} produced at {}:{} by {} ({} point{})", action_label(action),
+                        f.range ? "out-of-range " + f.variable : f.nan ? "NaN" : "Inf",
                         f.file, f.line, f.instruction, f.points.size(), f.points.size() == 1 ? "" : "s"),
             true);
     return ok;

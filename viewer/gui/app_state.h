@@ -72,6 +72,13 @@ struct AppState {
   std::uint64_t filmstrip_version = 0;
   int filmstrip_grid = -1;
 
+  // Aliasing analysis (alias_panel.cpp): its overlay over the render, its spectrum's texture.
+  bool alias_overlay = false;
+  bool alias_one_grid = false;  // the spectrum of the current grid only
+  char alias_buffer[128] = {};
+  Texture spectrum_texture;
+  std::uint64_t spectrum_version = 0;
+
   // Messages (errors first in red).
   std::vector<std::string> log;
   bool last_failed = false;

@@ -37,15 +37,17 @@ bool update_composite(AppState& app) {
     const Inspector& in = inspectors[app.overlay];
     for (const GridValues& g : in.grids) splat_grid(img, g, in.shown(), f.ids, id);
   }
+  splat_alias_overlay(app, img);
   // "Run to NaN": the points where the faulting instruction produced NaN/Inf, as magenta crosses.
   if (const auto& fault = app.session.fault())
     for (std::size_t k = 0; k + 1 < fault->raster.size(); k += 2) {
       const int cx = int(std::floor(fault->raster[k])), cy = int(std::floor(fault->raster[k + 1]));
-      for (int d = -2; d <= 2; ++d)
+      const int reach = fault->range ? 0 : 2;  // a range stop marks many points: dots, not crosses
+      for (int d = -reach; d <= reach; ++d)
         for (const auto& [x, y] : {std::pair{cx + d, cy}, std::pair{cx, cy + d}}) {
           if (x < 0 || y < 0 || x >= f.width || y >= f.height) continue;
           std::uint8_t* out = img.at(x, y);
-          out[0] = 255, out[1] = 0, out[2] = 255;
+          out[0] = fault->range ? 0 : 255, out[1] = fault->range ? 230 : 0, out[2] = 255;  // range: cyan
         }
     }
   if (app.outline && f.ids.size() == std::size_t(f.width) * f.height) {

@@ -90,6 +90,7 @@ void draw_inspector(AppState& app, std::size_t index, bool& remove) {
                        in.grids.size() == 1 ? "" : "s");
   if (st.nan_count || st.inf_count)
     ImGui::TextColored(colours::kError, "NaN %zu  Inf %zu", st.nan_count, st.inf_count);
+  draw_range_controls(app, in);
   std::vector<float> bins(st.histogram.begin(), st.histogram.end());
   ImGui::PlotHistogram("##hist", bins.data(), int(bins.size()), 0, nullptr, 0.0f, FLT_MAX,
                        ImVec2(std::max(140.0f, ImGui::GetContentRegionAvail().x), 52));
@@ -191,6 +192,7 @@ void draw_inspector_panel(AppState& app, PanelRect rect) {
   draw_timeline(app);
   ImGui::Separator();
   ImGui::BeginChild("##inspectors");
+  draw_alias_section(app);
   draw_filmstrip(app);
   std::size_t remove_at = s.inspectors().size();
   for (std::size_t i = 0; i < s.inspectors().size(); ++i) {

@@ -41,8 +41,12 @@ void draw_object_tab(AppState& app) {
       for (auto it = s.call_stack().begin(); it != s.call_stack().end(); ++it) ImGui::BulletText("%s", it->c_str());
     }
     if (const auto& f = s.fault()) {
-      ImGui::TextColored(colours::kError, "%s produced at line %d by %s (%s)", f->nan ? "NaN" : "Inf", f->line,
-                         f->instruction.c_str(), f->variable.c_str());
+      if (f->range)
+        ImGui::TextColored(colours::kError, "%s left [%g, %g] at line %d by %s", f->variable.c_str(), f->lo, f->hi,
+                           f->line, f->instruction.c_str());
+      else
+        ImGui::TextColored(colours::kError, "%s produced at line %d by %s (%s)", f->nan ? "NaN" : "Inf", f->line,
+                           f->instruction.c_str(), f->variable.c_str());
       if (f->zeroed) ImGui::TextColored(colours::kDim, "%d NaN replaced by 0 by the built-in", f->zeroed);
       else ImGui::TextColored(colours::kDim, "%zu point%s of grid %d", f->points.size(), f->points.size() == 1 ? "" : "s", f->grid + 1);
       for (const PointValue& o : f->operands) {

@@ -25,6 +25,14 @@ void draw_source_panel(AppState& app, PanelRect rect);
 // Inspectors: flat grid image, statistics and histogram per variable; add / remove / save.
 void draw_inspector_panel(AppState& app, PanelRect rect);
 
+// Aliasing analysis (alias_panel.cpp): the variable, statistics and spectrum at the top of the
+// inspectors; an inspector's range check controls; the aliasing overlay over the render.
+void draw_alias_section(AppState& app);
+void draw_range_controls(AppState& app, Inspector& inspector);
+void splat_alias_overlay(AppState& app, RgbaImage& image);
+// Runs to the next write of `var` outside its range check, logs where it stopped.
+bool run_to_range(AppState& app, const std::string& var);
+
 // Selected object, its shaders, the call stack, variables, numbers at the clicked point, log.
 void draw_object_panel(AppState& app, PanelRect rect);
 

@@ -2,9 +2,12 @@
 // as the buttons, so a script exercises exactly what a user's clicks do.
 #include "script_runner.h"
 
+#include "panels.h"
+
 #include <fmt/format.h>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <sstream>
 
 namespace buffy::viewer::gui {
@@ -87,6 +90,25 @@ bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
     case ScriptOp::Stepi: return app.perform(Action::StepInstruction);
     case ScriptOp::Reset: return app.perform(Action::Reset);
     case ScriptOp::Nan: return app.perform(Action::RunToFault);
+    case ScriptOp::Alias: {
+      const bool ok = s.analyse_aliasing(cmd.name, app.alias_one_grid ? app.grid_index : -1);
+      app.alias_overlay = ok;
+      std::snprintf(app.alias_buffer, sizeof app.alias_buffer, "%s", cmd.name.c_str());
+      app.changed();
+      return ok || fail(cmd, s.aliasing_error());
+    }
+    case ScriptOp::Spectrum: {
+      if (!s.aliasing()) return fail(cmd, "no aliasing analysis (run `alias VAR` first)");
+      std::string error;
+      if (!save_image(spectrum_image(s.aliasing()->spectrum, 256), cmd.path, error)) return fail(cmd, error);
+      return true;
+    }
+    case ScriptOp::Range: {
+      if (!cmd.fixed_range) return run_to_range(app, cmd.name);
+      const bool ok = s.set_range_check(cmd.name, cmd.lo, cmd.hi);
+      app.changed();
+      return ok;
+    }
     case ScriptOp::Back: return app.perform(Action::StepBack);
     case ScriptOp::Forward: return app.perform(Action::StepForward);
     case ScriptOp::Filmstrip: {
@@ -133,6 +155,11 @@ bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
           app.composite_dirty = true;
           return true;
         }
+      if (cmd.name == "alias" && s.aliasing()) {
+        app.alias_overlay = true;
+        app.composite_dirty = true;
+        return true;
+      }
       return fail(cmd, "no inspector for " + cmd.name + " (inspect it first)");
     }
     case ScriptOp::Edit: {

@@ -266,10 +266,17 @@ bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling,
       st.max_frequency = std::max(st.max_frequency, double(a.frequency[p]));
       st.max_ratio = std::max(st.max_ratio, double(a.ratio[p]));
       Vec2 ru, rv;
-      if (raster_steps(g, int(p) % g.nu, int(p) / g.nu, ru, rv)) {
+      const int i = int(p) % g.nu, j = int(p) / g.nu;
+      if (raster_steps(g, i, j, ru, rv)) {
         const double nyq = 0.5 / std::max(std::hypot(ru.x, ru.y), std::hypot(rv.x, rv.y));
         st.grid_nyquist = first_nyquist ? nyq : std::min(st.grid_nyquist, nyq);
         first_nyquist = false;
+        // The point's share of the object's raster area (trapezoidal weights: a grid's edge
+        // points are shared with its neighbour), so the fraction does not depend on the dicing.
+        const double w = (i == 0 || i == g.nu - 1 ? 0.5 : 1.0) * (j == 0 || j == g.nv - 1 ? 0.5 : 1.0);
+        const double area = w * std::fabs(ru.x * rv.y - ru.y * rv.x);
+        st.measured_area += area;
+        if (a.flags[p] & kAliasAliasing) st.aliasing_area += area;
       }
     }
     out.grids.push_back(std::move(a));
@@ -277,7 +284,7 @@ bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling,
   if (st.points) st.mean_change_u = sum_u / double(st.points), st.mean_change_v = sum_v / double(st.points);
   if (st.measured) {
     st.mean_change_pixel = sum_px / double(st.measured);
-    st.fraction = double(st.aliasing) / double(st.measured);
+    st.fraction = st.measured_area > 0 ? st.aliasing_area / st.measured_area : double(st.aliasing) / double(st.measured);
   }
 
   // The spectrum of one grid, or of all of them (powers summed).

@@ -125,6 +125,8 @@ void add_aliasing_state(const DebugSession& session, nlohmann::json& state) {
   j["measured"] = s.measured;
   j["aliasing"] = s.aliasing;
   j["fraction"] = s.fraction;
+  j["area"] = s.measured_area;
+  j["aliasing_area"] = s.aliasing_area;
   j["grid_limited"] = s.grid_limited;
   j["max_frequency"] = s.max_frequency;
   j["max_ratio"] = s.max_ratio;

@@ -344,6 +344,20 @@ std::vector<json> DapServer::handle(const json& m) {
   if (cmd == "evaluate") {
     const std::string expr = args.value("expression", std::string());
     const int frame = args.value("frameId", 0);
+    if (expr.rfind("alias ", 0) == 0) {  // "alias EXPR": the aliasing analysis' statistics (docs/viewer.md)
+      if (!session_->analyse_aliasing(expr.substr(6))) {
+        out.push_back(response(m, false, {}, session_->aliasing_error()));
+        return out;
+      }
+      const AliasReport& r = *session_->aliasing();
+      const std::string text = fmt::format(
+          "aliasing on {:.1f}% of the object ({} of {} points), max frequency {} cycles/pixel = {}x the limit "
+          "(PixelSamples {} x {}), grid Nyquist {}",
+          r.stats.fraction * 100.0, r.stats.aliasing, r.stats.measured, number(r.stats.max_frequency),
+          number(r.stats.max_ratio), r.sampling.x, r.sampling.y, number(r.stats.grid_nyquist));
+      out.push_back(response(m, true, {{"result", text}, {"variablesReference", 0}}));
+      return out;
+    }
     std::vector<GridValues> grids;
     std::string error, watch_error;
     bool ok = session_->read_in_frame(expr, grids, error, frame);

@@ -54,6 +54,7 @@ constexpr OpInfo kOps[] = {
     {"quit", ScriptOp::Quit},         {"watch", ScriptOp::Watch},
     {"nan", ScriptOp::Nan},           {"back", ScriptOp::Back},       {"forward", ScriptOp::Forward},
     {"filmstrip", ScriptOp::Filmstrip},
+    {"alias", ScriptOp::Alias},       {"spectrum", ScriptOp::Spectrum}, {"range", ScriptOp::Range},
 };
 
 }  // namespace
@@ -143,6 +144,25 @@ std::optional<std::vector<ScriptCommand>> parse_script(std::string_view text,
         if (nargs < 1) return fail(words[0], "usage: watch EXPR");
         cmd.name = std::string(line.substr(words[1].column - 1));
         while (!cmd.name.empty() && (cmd.name.back() == '\r' || cmd.name.back() == ' ')) cmd.name.pop_back();
+        break;
+      case ScriptOp::Alias:
+        if (nargs < 1) return fail(words[0], "usage: alias EXPR");
+        cmd.name = std::string(line.substr(words[1].column - 1));
+        while (!cmd.name.empty() && (cmd.name.back() == '\r' || cmd.name.back() == ' ')) cmd.name.pop_back();
+        break;
+      case ScriptOp::Range:
+        if (nargs != 1 && nargs != 3) return fail(nargs ? words.back() : words[0], "usage: range VAR [LO HI]");
+        cmd.name = words[1].text;
+        if (nargs == 3) {
+          cmd.fixed_range = true;
+          if (!parse_float(words[2].text, cmd.lo)) return fail(words[2], "expected a number");
+          if (!parse_float(words[3].text, cmd.hi)) return fail(words[3], "expected a number");
+          if (!(cmd.lo <= cmd.hi)) return fail(words[2], "LO must not exceed HI");
+        }
+        break;
+      case ScriptOp::Spectrum:
+        if (!expect(1, "spectrum PATH")) return std::nullopt;
+        cmd.path = words[1].text;
         break;
       case ScriptOp::Overlay:
         if (nargs < 1) return fail(words[0], "usage: overlay VAR");

@@ -30,3 +30,6 @@ scene_test(debugger_tools past.png tools.png)
 gui_test(NAME nan_hunt
   COMMAND $<TARGET_FILE:buffy> view ${CMAKE_SOURCE_DIR}/tests/unit/viewer/data/dbg_nan.sl --script ${S}/nan_hunt.script
   EXPECT ${S}/nan_hunt.expect SHOTS nan.png)
+gui_test(NAME aliasing
+  COMMAND $<TARGET_FILE:buffy> view ${S}/stripes.rib --script ${S}/aliasing.script
+  EXPECT ${S}/aliasing.expect SHOTS alias.png range.png)

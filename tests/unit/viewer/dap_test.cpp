@@ -116,6 +116,14 @@ TEST(ViewerDap, ScriptedSessionOverTheRealEngine) {
   EXPECT_NEAR(first_number(evr["body"]["result"]), 3 * x + 1, 1e-4);
   auto bad = c.send("evaluate", {{"expression", "x +* 1"}, {"frameId", 0}});
   EXPECT_FALSE((*Client::find(bad, "response", "evaluate"))["success"]);
+  // "alias EXPR": the aliasing analysis' statistics (the preview renders at 3 x 3 samples).
+  auto alias = c.send("evaluate", {{"expression", "alias x"}, {"frameId", 0}});
+  const json& ar = *Client::find(alias, "response", "evaluate");
+  ASSERT_TRUE(ar["success"]) << ar.dump();
+  EXPECT_NE(ar["body"]["result"].get<std::string>().find("of the object"), std::string::npos) << ar.dump();
+  EXPECT_NE(ar["body"]["result"].get<std::string>().find("PixelSamples 3 x 3"), std::string::npos) << ar.dump();
+  auto no_alias = c.send("evaluate", {{"expression", "alias nosuch"}, {"frameId", 0}});
+  EXPECT_FALSE((*Client::find(no_alias, "response", "evaluate"))["success"]);
 
   // Step out of scale, then back (time travel) and forward again.
   auto out = c.send("stepOut", {{"threadId", thread}});

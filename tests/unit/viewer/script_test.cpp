@@ -64,3 +64,25 @@ TEST(Viewer, ScriptEmptyIsFine) {
   ASSERT_TRUE(cmds);
   EXPECT_TRUE(cmds->empty());
 }
+
+TEST(Viewer, ScriptAliasAndRangeCommands) {
+  std::string error;
+  auto cmds = parse_script("alias Ci * 2\nrange x -0.5 0.5\nrange x\nspectrum s.png\noverlay alias\n", "s", error);
+  ASSERT_TRUE(cmds) << error;
+  ASSERT_EQ(cmds->size(), 5u);
+  EXPECT_EQ((*cmds)[0].op, ScriptOp::Alias);
+  EXPECT_EQ((*cmds)[0].name, "Ci * 2");
+  EXPECT_EQ((*cmds)[1].op, ScriptOp::Range);
+  EXPECT_TRUE((*cmds)[1].fixed_range);
+  EXPECT_FLOAT_EQ((*cmds)[1].lo, -0.5f);
+  EXPECT_FLOAT_EQ((*cmds)[1].hi, 0.5f);
+  EXPECT_FALSE((*cmds)[2].fixed_range);
+  EXPECT_EQ((*cmds)[3].path, "s.png");
+  EXPECT_FALSE(parse_script("alias\n", "s", error));
+  EXPECT_NE(error.find("usage: alias EXPR"), std::string::npos);
+  EXPECT_FALSE(parse_script("range x 1\n", "s", error));
+  EXPECT_FALSE(parse_script("range x 1 0\n", "s", error));
+  EXPECT_NE(error.find("LO must not exceed HI"), std::string::npos);
+  EXPECT_FALSE(parse_script("range x a 1\n", "s", error));
+  EXPECT_FALSE(parse_script("spectrum\n", "s", error));
+}

@@ -78,7 +78,9 @@ struct AliasStats {
   std::size_t measured = 0;      // of them, with a frequency estimate
   std::size_t aliasing = 0;      // of them, above half the pixel sampling rate
   std::size_t grid_limited = 0;  // of them, where the grid cannot show what the pixels would alias
-  double fraction = 0.0;         // aliasing / measured
+  double measured_area = 0.0;    // raster area (pixels) of the measured points
+  double aliasing_area = 0.0;    // of them, aliasing
+  double fraction = 0.0;         // aliasing_area / measured_area: the fraction of the object that aliases
   double max_frequency = 0.0;    // cycles per pixel
   double max_ratio = 0.0;        // of frequency to the pixel Nyquist limit
   double pixel_nyquist_x = 0.5, pixel_nyquist_y = 0.5;  // cycles per pixel

@@ -19,6 +19,11 @@
 //   watch EXPR                add a watch: any SL expression (the rest of the line), shown like
 //                             an inspector and re-evaluated at every stop
 //   nan                       run to the next instruction that produces NaN or Inf
+//   alias EXPR                aliasing analysis of a variable or expression (aliasing.h); the
+//                             viewer shows its spectrum and the aliasing overlay
+//   spectrum PATH             the analysis' power spectrum as a PNG
+//   range VAR LO HI           count VAR's points outside [LO, HI] at every stop
+//   range VAR                 run to the next instruction that writes VAR outside its range
 //   overlay VAR               splat an inspected variable (or a watch's expression) into the image
 //   edit PATH                 replace the shader source with PATH's text (relative to the current
 //                             folder, else to the script's), recompile, re-run to the
@@ -39,6 +44,7 @@ namespace buffy::viewer {
 enum class ScriptOp {
   Render, Pick, Break, Delete, Run, Continue, Step, Next, Finish, Stepi, Until, Reset,
   Inspect, Overlay, Edit, Screenshot, Save, State, Quit, Watch, Nan, Back, Forward, Filmstrip,
+  Alias, Spectrum, Range,
 };
 
 struct ScriptCommand {
@@ -49,7 +55,7 @@ struct ScriptCommand {
   int target_line = 0;      // break, delete, until, filmstrip, inspect --at
   std::string name;         // inspect, overlay, save: variable; break: condition
   std::string path;         // edit, screenshot, save, state
-  bool fixed_range = false; // inspect LO HI
+  bool fixed_range = false; // inspect LO HI, range LO HI
   float lo = 0.0f, hi = 1.0f;
 };
 
