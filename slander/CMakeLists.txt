@@ -23,6 +23,7 @@ add_library(slander
   src/debug.cpp
   src/pixel_space.cpp
   src/debug_faults.cpp
+  src/shared_textures.cpp
   ${SLANDER_LIB_SOURCES}
 )
 target_include_directories(slander PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 
 #include "giles/compiler.h"
 #include "slander/pixel_space.h"
+#include "slander/shared_textures.h"
 
 namespace imgshade {
 
@@ -50,23 +52,6 @@ class LockedSink : public slander::DiagnosticSink {
   slander::DiagnosticSink& to_;
   std::mutex mutex_;
 };
-
-// One texture system for every job of the process, never destroyed: OpenImageIO keeps per-thread
-// state keyed by its cache's address, so caches made and destroyed one after the other while
-// TBB's worker threads live on can meet a dead cache's state (seen as random aborts). Its
-// warnings go to the sink of the job shading on the calling thread.
-thread_local slander::DiagnosticSink* t_job_sink = nullptr;
-class ThreadSink : public slander::DiagnosticSink {
- public:
-  void report(const slander::Diagnostic& d) override {
-    if (t_job_sink) t_job_sink->report(d);
-  }
-};
-slander::Textures& shared_textures() {
-  static ThreadSink* sink = new ThreadSink;
-  static slander::Textures* textures = new slander::Textures(sink);
-  return *textures;
-}
 
 // Spaces and texture maps for image shaders: every camera-like space is raster space.
 class ImageServices : public slander::RendererServices {
@@ -99,7 +84,7 @@ class ImageServices : public slander::RendererServices {
     std::lock_guard<std::mutex> lock(print_mutex);
     print_fn(text);
   }
-  slander::Textures* textures() override { return &shared_textures(); }
+  slander::Textures* textures() override { return &slander::shared_textures(); }
   int xres = 0, yres = 0;
   std::function<void(std::string_view)> print_fn;
   std::mutex print_mutex;
@@ -136,6 +121,27 @@ std::shared_ptr<const slander::Program> load_shader(const std::string& path,
     text = r.slc;
   }
   return slander::load_slc_text(text, path, sink);
+}
+
+std::vector<Input> parse_inputs(const std::vector<std::string>& texts) {
+  std::vector<Input> out;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const std::string& in = texts[i];
+    const auto eq = in.find('=');
+    if (eq != std::string::npos && eq > 0) out.push_back({in.substr(0, eq), in.substr(eq + 1)});
+    else out.push_back({"in" + std::to_string(i), in});
+  }
+  return out;
+}
+
+bool parse_resolution(const std::string& text, int& xres, int& yres) {
+  char x = 0, extra = 0;
+  int w = 0, h = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X')) return false;
+  if (w < 1 || h < 1 || w > 65536 || h > 65536) return false;
+  xres = w;
+  yres = h;
+  return true;
 }
 
 bool set_param_text(slander::ShaderInstance& inst, const std::string& name, const std::string& value,
@@ -260,7 +266,7 @@ bool ImageJob::prepare() {
       continue;
     }
     if (i == 0 && !im.read_first_input(in.file)) ok = false;
-    shared_textures().set_alias(in.name, std::filesystem::absolute(in.file, ec).string());
+    slander::shared_textures().set_alias(in.name, std::filesystem::absolute(in.file, ec).string());
   }
   if (!ok) return false;
   im.services.xres = im.opt.xres > 0 ? im.opt.xres : im.in_w;
@@ -355,7 +361,7 @@ std::unique_ptr<slander::ShadingGrid> ImageJob::make_grid(int index) const {
   return g;
 }
 
-bool ImageJob::shade(const std::function<void(int, int)>& progress) {
+bool ImageJob::shade(const std::function<void(int, int)>& progress, const std::function<void(int)>& tile_done) {
   Impl& im = *impl_;
   const int total = tile_count();
   const int nch = int(im.channels.size());
@@ -364,7 +370,7 @@ bool ImageJob::shade(const std::function<void(int, int)>& progress) {
   std::atomic<bool> all_ok{true};
   tbb::enumerable_thread_specific<std::unique_ptr<slander::ShadingEngine>> engines;
   auto shade_tile = [&](int index) {
-    t_job_sink = &im.sink;
+    slander::DiagnosticSink* previous_sink = slander::set_thread_texture_sink(&im.sink);
     auto& engine = engines.local();
     if (!engine) engine = std::make_unique<slander::ShadingEngine>(&im.services, &im.sink);
     std::unique_ptr<slander::ShadingGrid> g = make_grid(index);
@@ -404,10 +410,12 @@ bool ImageJob::shade(const std::function<void(int, int)>& progress) {
         std::fill(aov.begin(), aov.end(), 0.0f);
       for (int c = 0; c < a.ncomp; ++c) put(ch++, aov.data() + std::size_t(c) * n);
     }
-    t_job_sink = nullptr;
-    if (progress) {
+    slander::set_thread_texture_sink(previous_sink);
+    if (progress || tile_done) {
       std::lock_guard<std::mutex> lock(progress_mutex);
-      progress(++done, total);
+      ++done;
+      if (tile_done) tile_done(index);
+      if (progress) progress(done, total);
     }
   };
   tbb::task_arena arena(im.opt.threads > 0 ? im.opt.threads : tbb::task_arena::automatic);

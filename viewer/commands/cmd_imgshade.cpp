@@ -35,16 +35,9 @@ struct Options {
 int run_imgshade(const Options& o) {
   StderrSink sink;
   imgshade::Options opt;
-  for (std::size_t i = 0; i < o.inputs.size(); ++i) {
-    const std::string& in = o.inputs[i];
-    auto eq = in.find('=');
-    if (eq != std::string::npos && eq > 0) opt.inputs.push_back({in.substr(0, eq), in.substr(eq + 1)});
-    else opt.inputs.push_back({"in" + std::to_string(i), in});
-  }
+  opt.inputs = imgshade::parse_inputs(o.inputs);
   if (!o.res.empty()) {
-    char x = 0;
-    int n = std::sscanf(o.res.c_str(), "%d%c%d", &opt.xres, &x, &opt.yres);
-    if (n != 3 || (x != 'x' && x != 'X') || opt.xres < 1 || opt.yres < 1) {
+    if (!imgshade::parse_resolution(o.res, opt.xres, opt.yres)) {
       std::fprintf(stderr, "buffy imgshade: --res wants WxH, got '%s'\n", o.res.c_str());
       return 1;
     }

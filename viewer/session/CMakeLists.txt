@@ -6,7 +6,9 @@ add_library(buffy_session STATIC
   history.cpp
   dap_server.cpp
   inspector_image.cpp
-  script.cpp)
+  script.cpp
+  grid_debugger.cpp
+  engine_image.cpp)
 target_include_directories(buffy_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(buffy_session PUBLIC buffy_warnings fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE dice slander ribparse giles)
+  PRIVATE dice slander ribparse giles buffy_imgshade)

@@ -1,6 +1,8 @@
 // The Debug Adapter Protocol server (dap_server.h) over a DebugSession.
 #include "viewer/dap_server.h"
 
+#include "viewer/image_engine.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -27,6 +29,62 @@ std::string number(double v) {
 }
 
 std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+// The launch arguments of an image shader: "inputs" ["[NAME=]FILE", ...], "params" {NAME: number,
+// [numbers] or string}, "res" [w, h], "tile" N.
+bool image_options(const json& args, ImageDebugOptions& out, std::string& error) {
+  if (args.contains("inputs")) {
+    const json& in = args["inputs"];
+    if (!in.is_array()) {
+      error = "launch: \"inputs\" is a list of \"[NAME=]FILE\" strings";
+      return false;
+    }
+    for (const json& i : in) {
+      if (!i.is_string()) {
+        error = "launch: \"inputs\" is a list of \"[NAME=]FILE\" strings";
+        return false;
+      }
+      out.inputs.push_back(i.get<std::string>());
+    }
+  }
+  if (args.contains("params")) {
+    const json& params = args["params"];
+    if (!params.is_object()) {
+      error = "launch: \"params\" is an object {NAME: value}";
+      return false;
+    }
+    for (const auto& [name, value] : params.items()) {
+      std::string text;
+      if (value.is_string()) text = value.get<std::string>();
+      else if (value.is_number()) text = fmt::format("{}", value.get<double>());
+      else if (value.is_array() && std::all_of(value.begin(), value.end(), [](const json& v) { return v.is_number(); })) {
+        for (const json& v : value) text += (text.empty() ? "" : ",") + fmt::format("{}", v.get<double>());
+      } else {
+        error = "launch: parameter \"" + name + "\" wants a number, a list of numbers or a string";
+        return false;
+      }
+      out.params.emplace_back(name, text);
+    }
+  }
+  if (args.contains("res")) {
+    const json& r = args["res"];
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number_integer() || !r[1].is_number_integer() || r[0].get<int>() < 1 ||
+        r[1].get<int>() < 1 || r[0].get<int>() > 65536 || r[1].get<int>() > 65536) {
+      error = "launch: \"res\" is [width, height] (1..65536)";
+      return false;
+    }
+    out.xres = r[0].get<int>();
+    out.yres = r[1].get<int>();
+  }
+  if (args.contains("tile")) {
+    if (!args["tile"].is_number_integer() || args["tile"].get<int>() < 1 || args["tile"].get<int>() > 4096) {
+      error = "launch: \"tile\" is a tile edge in pixels (1..4096)";
+      return false;
+    }
+    out.tile = args["tile"].get<int>();
+  }
+  return true;
+}
 
 }  // namespace
 
@@ -67,15 +125,26 @@ void DapServer::choose_focus(int x, int y) {
 }
 
 bool DapServer::launch(const json& args, std::string& error) {
-  session_ = std::make_unique<DebugSession>(make_engine_(), [this](const std::string& m) { pending_output_.push_back(m); });
-  const std::string scene = args.value("scene", std::string()), shader = args.value("shader", std::string());
+  const auto text_arg = [&](const char* name) {
+    return args.contains(name) && args[name].is_string() ? args[name].get<std::string>() : std::string();
+  };
+  const std::string scene = text_arg("scene"), shader = text_arg("shader"), image = text_arg("image");
   stop_on_entry_ = args.value("stopOnEntry", false);
-  if (scene.empty() == shader.empty()) {
-    error = "launch: give \"scene\" (a RIB file) or \"shader\" (an .sl file)";
+  if (int(!scene.empty()) + int(!shader.empty()) + int(!image.empty()) != 1) {
+    error = "launch: give \"scene\" (a RIB file), \"shader\" (an .sl file) or \"image\" (an image shader)";
     return false;
   }
-  if (!session_->open(scene.empty() ? shader : scene)) {
-    error = "launch: cannot open " + (scene.empty() ? shader : scene);
+  const MessageSink output = [this](const std::string& m) { pending_output_.push_back(m); };
+  if (!image.empty()) {
+    ImageDebugOptions options;
+    if (!image_options(args, options, error)) return false;
+    session_ = std::make_unique<DebugSession>(make_image_engine(std::move(options), output), output);
+  } else {
+    session_ = std::make_unique<DebugSession>(make_engine_(), output);
+  }
+  const std::string document = !scene.empty() ? scene : !shader.empty() ? shader : image;
+  if (!session_->open(document)) {
+    error = "launch: cannot open " + document;
     return false;
   }
   session_->wait_render();
@@ -89,10 +158,10 @@ bool DapServer::launch(const json& args, std::string& error) {
       return false;
     }
     picked = session_->select_named(args["object"].get<std::string>());
-  } else if (!scene.empty()) {
+  } else if (!scene.empty() || (!image.empty() && args.contains("pixel"))) {
     const json& p = args.contains("pixel") ? args["pixel"] : json();
     if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
-      error = "launch: a scene needs \"object\" (name) or \"pixel\" [x, y]";
+      error = !image.empty() ? "launch: \"pixel\" is [x, y]" : "launch: a scene needs \"object\" (name) or \"pixel\" [x, y]";
       return false;
     }
     px = p[0].get<int>();
@@ -105,7 +174,7 @@ bool DapServer::launch(const json& args, std::string& error) {
     error = "launch: no object to debug (see the output)";
     return false;
   }
-  if (args.contains("pixel") || !shader.empty()) choose_focus(px, py);
+  if (args.contains("pixel") || scene.empty()) choose_focus(px, py);
   launched_ = true;
   return true;
 }

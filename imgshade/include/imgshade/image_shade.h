@@ -45,6 +45,11 @@ struct Options {
   std::vector<std::string> aovs;  // output variables written as extra channels
 };
 
+// Inputs from the command line's "[NAME=]FILE" texts: unnamed ones are "in<i>" by position.
+std::vector<Input> parse_inputs(const std::vector<std::string>& texts);
+// "WxH" (or "WXH") with both in 1..65536; false on anything else.
+bool parse_resolution(const std::string& text, int& xres, int& yres);
+
 // Compiles a .sl (giles, in-process) or loads a .slc; errors go to the sink (null on failure).
 std::shared_ptr<const slander::Program> load_shader(const std::string& path,
                                                     const std::vector<std::string>& include_paths,
@@ -80,8 +85,10 @@ class ImageJob {
 
   // Shades every tile (in parallel). `progress(done, total)` is called after each tile, from
   // the worker threads one at a time. False if any tile's run failed (its errors were reported;
-  // the other tiles are still shaded).
-  bool shade(const std::function<void(int, int)>& progress = {});
+  // the other tiles are still shaded). `tile_done(index)` (one call at a time, like progress)
+  // follows each tile once its pixels are in pixels(): that tile's pixels may be read then.
+  bool shade(const std::function<void(int, int)>& progress = {},
+             const std::function<void(int)>& tile_done = {});
   // After shade(): channel names and interleaved pixels (xres * yres * channels().size()).
   const std::vector<std::string>& channels() const;
   const std::vector<float>& pixels() const;

@@ -15,6 +15,7 @@
 #include "giles/compiler.h"
 #include "slander/program.h"
 #include "slander/shading_engine.h"
+#include "slander/shared_textures.h"
 
 namespace {
 
@@ -24,22 +25,6 @@ void set_error(std::string text) {
   if (text.empty()) text = "error";
   if (text.back() != '\n') text += '\n';
   g_last_error = std::move(text);
-}
-
-// One texture system for the process, never destroyed (OpenImageIO keys per-thread state by the
-// cache's address: caches made and destroyed in turn on long-lived host threads can meet a dead
-// one's state). Its warnings go to the shader running on the calling thread.
-thread_local slander::DiagnosticSink* t_run_sink = nullptr;
-class ThreadSink : public slander::DiagnosticSink {
- public:
-  void report(const slander::Diagnostic& d) override {
-    if (t_run_sink) t_run_sink->report(d);
-  }
-};
-slander::Textures& shared_textures() {
-  static ThreadSink* sink = new ThreadSink;
-  static slander::Textures* textures = new slander::Textures(sink);
-  return *textures;
 }
 
 // The host's one space; maps from the process-wide texture system.
@@ -52,7 +37,7 @@ class EmbedServices : public slander::RendererServices {
     }
     return false;
   }
-  slander::Textures* textures() override { return &shared_textures(); }
+  slander::Textures* textures() override { return &slander::shared_textures(); }
 };
 
 class CallbackLight : public slander::HostLight {
@@ -233,7 +218,7 @@ int slander_shader_set_string(slander_shader* s, const char* name, const char* v
 }
 
 void slander_shader_set_texture_path(slander_shader* s, const char* path) {
-  if (s) shared_textures().set_search_path(path ? path : "");
+  if (s) slander::shared_textures().set_search_path(path ? path : "");
 }
 
 void slander_shader_set_budget(slander_shader* s, unsigned long long n) {
@@ -334,7 +319,7 @@ int slander_run(slander_shader* s, slander_grid* g, const slander_light* lights,
   }
   slander::ShadingEngine& e = *s->engine;
   slander::ShadingGrid& grid = *g->g;
-  t_run_sink = &s->sink;
+  slander::DiagnosticSink* previous_sink = slander::set_thread_texture_sink(&s->sink);
   const slander::ShaderType type = s->prog->type();
   bool ok = false;
   switch (type) {
@@ -365,7 +350,7 @@ int slander_run(slander_shader* s, slander_grid* g, const slander_light* lights,
       if (e.read_parameter(type, sy.name, grid, sy.type.ncomp(), v.data()))
         g->outputs[sy.name] = {sy.type.ncomp(), std::move(v)};
     }
-  t_run_sink = nullptr;
+  slander::set_thread_texture_sink(previous_sink);
   if (!ok) {
     set_error(s->sink.text());
     return -1;

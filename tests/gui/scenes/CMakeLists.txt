@@ -30,3 +30,9 @@ scene_test(debugger_tools past.png tools.png)
 gui_test(NAME nan_hunt
   COMMAND $<TARGET_FILE:buffy> view ${CMAKE_SOURCE_DIR}/tests/unit/viewer/data/dbg_nan.sl --script ${S}/nan_hunt.script
   EXPECT ${S}/nan_hunt.expect SHOTS nan.png)
+# `buffy view --image`: an image shader over an input, imgshade's tiles as the grids.
+set(IMG ${CMAKE_SOURCE_DIR}/scenes/shaders/image)
+gui_test(NAME image_grade
+  COMMAND $<TARGET_FILE:buffy> view --image ${IMG}/grade.sl -i ${IMG}/ref/clouds.png --param exposure 1
+          --script ${S}/image_grade.script
+  EXPECT ${S}/image_grade.expect SHOTS break.png strip.png)

@@ -7,8 +7,10 @@
 // any SL expression (a watch); stepBack / reverseContinue walk the session's recorded stops.
 //
 // Launch arguments: "scene" (a RIB path) with "object" (its identifier name) or "pixel" [x, y],
-// or "shader" (an .sl on the preview sphere); "stopOnEntry" (bool). Source paths are compared by
-// file name with the shader's source.
+// or "shader" (an .sl on the preview sphere), or "image" (an image shader, as `buffy imgshade`
+// runs it: image_engine.h) with "inputs" ["[NAME=]FILE", ...], "params" {NAME: value}, "res"
+// [w, h], "tile" N and "pixel" [x, y] (the focus; default the centre); "stopOnEntry" (bool).
+// Source paths are compared by file name with the shader's source.
 #pragma once
 
 #include <functional>

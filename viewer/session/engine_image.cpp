@@ -1,0 +1,327 @@
+// The image SessionEngine (image_engine.h):
+//
+//   open:         imgshade::load_shader (.sl via giles, or .slc) → ShaderInstance + params →
+//                 imgshade::ImageJob::prepare (inputs bound as textures, resolution, tiles)
+//   start_render: a worker thread runs ImageJob::shade; each finished tile's Ci and alpha are
+//                 copied into `frame_` under a mutex (every pixel belongs to object 1)
+//   begin_debug:  every tile's grid as imgshade makes it (ImageJob::make_grid), each with a
+//                 slander::Execution of the shader (or of a program recompiled from edited
+//                 source), on one ShadingEngine over the job's services (spaces, textures)
+//   the rest:     GridDebugger (grid_debugger.h)
+#include <buffy/read_file.h>
+#include <giles/compiler.h>
+#include <imgshade/image_shade.h>
+#include <slander/debug.h>
+#include <slander/program.h>
+#include <slander/shading_engine.h>
+#include <slander/shared_textures.h>
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <fmt/format.h>
+#include <mutex>
+#include <thread>
+
+#include "grid_debugger.h"
+#include "viewer/image_engine.h"
+
+namespace buffy::viewer {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::uint32_t kImageId = 1;
+
+// Collects formatted diagnostics (errors and warnings) for the session's messages.
+class TextSink : public slander::DiagnosticSink {
+ public:
+  void report(const slander::Diagnostic& d) override {
+    std::lock_guard lock(mutex_);
+    std::string text = slander::format_diagnostic(d);
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    messages_.push_back(text);
+  }
+  std::string take() {
+    std::lock_guard lock(mutex_);
+    std::string out = fmt::format("{}", fmt::join(messages_, "\n"));
+    messages_.clear();
+    return out;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::string> messages_;
+};
+
+class ImageEngine : public SessionEngine {
+ public:
+  ImageEngine(ImageDebugOptions options, MessageSink sink) : options_(std::move(options)), sink_(std::move(sink)) {}
+  ~ImageEngine() override {
+    wait_render();
+    end_debug();
+  }
+
+  bool open(const std::string& path, std::string& error) override {
+    wait_render();
+    end_debug();
+    job_.reset();
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+      error = fmt::format("{}: error: no such file", path);
+      return false;
+    }
+    TextSink load_sink;
+    program_ = imgshade::load_shader(path, options_.include_paths, load_sink);
+    if (!program_) {
+      error = load_sink.take();
+      return false;
+    }
+    instance_ = std::make_shared<slander::ShaderInstance>(program_);
+    for (const auto& [name, value] : options_.params) {
+      std::string why;
+      if (!imgshade::set_param_text(*instance_, name, value, &why)) {
+        error = fmt::format("{}: error: --param {}: {}", path, name, why);
+        return false;
+      }
+    }
+    imgshade::Options opt;
+    opt.inputs = imgshade::parse_inputs(options_.inputs);
+    opt.xres = options_.xres;
+    opt.yres = options_.yres;
+    opt.tile = options_.tile;
+    job_ = std::make_unique<imgshade::ImageJob>(instance_, opt, job_sink_);
+    if (!job_->prepare()) {
+      error = job_sink_.take();
+      job_.reset();
+      return false;
+    }
+    if (job_->tile_count() > kMaxImageDebugTiles) {
+      error = fmt::format("{}: error: the image has {} tiles of {} pixels; the debugger takes at most {} "
+                          "(give a larger --tile or a smaller --res)",
+                          path, job_->tile_count(), options_.tile, kMaxImageDebugTiles);
+      job_.reset();
+      return false;
+    }
+    // The source the debugger shows: the .sl itself, else the .sl the compiled code names.
+    source_path_.clear();
+    slc_text_.clear();
+    if (fs::path(path).extension() == ".sl") {
+      source_path_ = path;
+    } else {
+      buffy::read_file(path, &slc_text_);
+      for (const std::string& file : program_->files())
+        if (fs::path(file).extension() == ".sl" && fs::is_regular_file(file, ec)) {
+          source_path_ = file;
+          break;
+        }
+    }
+    document_ = path;
+    std::lock_guard lock(frame_mutex_);
+    frame_ = RenderFrame{};
+    return true;
+  }
+
+  void start_render() override {
+    if (!job_ || rendering_) return;
+    wait_render();
+    {
+      std::lock_guard lock(frame_mutex_);
+      const int w = job_->xres(), h = job_->yres();
+      const std::uint64_t version = frame_.version + 1;
+      frame_ = RenderFrame{};
+      frame_.width = w;
+      frame_.height = h;
+      frame_.rgba.assign(std::size_t(w) * h * 4, 0.0f);
+      frame_.ids.assign(std::size_t(w) * h, 0);
+      frame_.version = version;
+      frame_.buckets_total = job_->tile_count();
+    }
+    rendering_ = true;
+    worker_ = std::thread([this] {
+      const bool ok = job_->shade({}, [this](int tile) { copy_tile(tile); });
+      const std::string messages = job_sink_.take();
+      if (!messages.empty() && sink_) sink_(messages);
+      if (!ok && sink_) sink_(fmt::format("{}: error: some tiles failed to shade (see above)", document_));
+      std::lock_guard lock(frame_mutex_);
+      frame_.done = true;
+      ++frame_.version;
+      rendering_ = false;
+    });
+  }
+
+  void snapshot(RenderFrame& frame) override {
+    std::lock_guard lock(frame_mutex_);
+    if (frame.version == frame_.version && frame.done == frame_.done && frame.width == frame_.width &&
+        !frame.rgba.empty())
+      return;
+    frame = frame_;
+  }
+
+  void wait_render() override {
+    if (worker_.joinable()) worker_.join();
+  }
+
+  std::optional<ObjectInfo> object(std::uint32_t id) override {
+    if (!job_ || id != kImageId) return std::nullopt;
+    ObjectInfo out;
+    out.id = id;
+    out.name = "image";
+    const char* kind = program_->type() == slander::ShaderType::Imager ? "imager" : "surface";
+    out.shaders.push_back({kind, program_->name(), source_path_});
+    return out;
+  }
+
+  bool begin_debug(std::uint32_t id, const std::string& source, std::vector<CompileError>& errors,
+                   std::string& error) override {
+    if (rendering_) {
+      error = "the image is still being shaded: pick when it is done";
+      return false;
+    }
+    end_debug();
+    if (!job_ || id != kImageId) {
+      error = fmt::format("unknown object id {}", id);
+      return false;
+    }
+    std::string slc = slc_text_;
+    const slander::ShaderInstance* shader = instance_.get();
+    if (!source.empty()) {
+      const std::string name = source_path_.empty() ? program_->name() + ".sl" : source_path_;
+      giles::Options gopt;
+      gopt.include_paths = options_.include_paths;
+      const giles::Result result = giles::Compiler(gopt).compile_buffer(source, name);
+      for (const giles::Diagnostic& d : result.diagnostics)
+        if (d.severity == giles::Severity::Error) {
+          std::string text = giles::format_diagnostic(d);
+          while (!text.empty() && text.back() == '\n') text.pop_back();
+          errors.push_back(CompileError{d.loc.line, d.loc.col, text});
+        }
+      if (!result.ok) return false;
+      TextSink load_sink;
+      auto edited = slander::load_slc_text(result.slc, name, load_sink);
+      if (!edited) {
+        error = fmt::format("the recompiled shader does not load:\n{}", load_sink.take());
+        return false;
+      }
+      if (edited->type() != program_->type()) {
+        error = fmt::format("the edited shader is a {} shader; the image runs a {} shader",
+                            slander::shader_type_name(edited->type()), slander::shader_type_name(program_->type()));
+        return false;
+      }
+      edited_instance_ = std::make_unique<slander::ShaderInstance>(edited);
+      edited_instance_->params = instance_->params;
+      edited_instance_->shader_to_current = instance_->shader_to_current;
+      shader = edited_instance_.get();
+      slc = result.slc;
+      source_text_ = source;
+    } else {
+      source_text_.clear();
+      if (!source_path_.empty()) buffy::read_file(source_path_, &source_text_);
+    }
+    shading_ = std::make_unique<slander::ShadingEngine>(&job_->services(), &vm_sink_);
+    const bool imager = program_->type() == slander::ShaderType::Imager;
+    std::vector<DebuggedGrid> grids(std::size_t(job_->tile_count()));
+    for (int t = 0; t < job_->tile_count(); ++t) {
+      DebuggedGrid& g = grids[std::size_t(t)];
+      g.grid = job_->make_grid(t);
+      const int n = g.grid->npoints();
+      g.raster.resize(std::size_t(n) * 2);
+      for (int i = 0; i < n; ++i) {
+        g.raster[std::size_t(i) * 2] = g.grid->comp(slander::Global::P, 0)[i];
+        g.raster[std::size_t(i) * 2 + 1] = g.grid->comp(slander::Global::P, 1)[i];
+      }
+      if (!imager) g.group.surface = shader;
+      // The grids' addresses (and their groups') stay put: `grids` is moved as a whole below.
+      g.exec = std::make_unique<slander::Execution>(*shading_, *g.grid, *shader, imager ? nullptr : &g.group);
+    }
+    debugger_.start(std::move(grids), program_->name(), source_path_, slc);
+    shader_name_ = program_->name();
+    return true;
+  }
+
+  std::string shader_name() override { return shader_name_; }
+  std::string source_path() override { return source_path_; }
+  std::string source_text() override { return source_text_; }
+  int grid_count() override { return int(debugger_.grids().size()); }
+
+  StopReason step(Step kind, int target_line, const std::vector<Breakpoint>& breakpoints,
+                  std::string& error) override {
+    // Texture warnings of this thread's lookups (a missing map, say) and the VM's messages go to
+    // the session's messages.
+    slander::DiagnosticSink* previous = slander::set_thread_texture_sink(&vm_sink_);
+    const StopReason reason = debugger_.step(kind, target_line, breakpoints, error);
+    slander::set_thread_texture_sink(previous);
+    const std::string messages = vm_sink_.take();
+    if (!messages.empty() && sink_) sink_(messages);
+    return reason;
+  }
+  SourceLocation location() override { return debugger_.location(); }
+  std::vector<std::string> call_stack() override { return debugger_.call_stack(); }
+  std::vector<FrameInfo> frames() override { return debugger_.frames(); }
+  std::vector<VariableInfo> variables() override { return debugger_.variables_in_frame(0); }
+  std::vector<VariableInfo> variables_in_frame(int frame) override { return debugger_.variables_in_frame(frame); }
+  bool read(const std::string& name, std::vector<GridValues>& grids, std::string& error) override {
+    return debugger_.read_in_frame(name, grids, error, 0);
+  }
+  bool read_in_frame(const std::string& name, std::vector<GridValues>& grids, std::string& error,
+                     int frame) override {
+    return debugger_.read_in_frame(name, grids, error, frame);
+  }
+  std::optional<FaultInfo> fault() override { return debugger_.fault(); }
+  std::vector<UninitInfo> uninitialised_reads() override { return debugger_.uninitialised_reads(); }
+  bool evaluate(const std::string& expression, std::vector<GridValues>& grids, std::string& error) override {
+    return debugger_.evaluate(expression, grids, error);
+  }
+
+ private:
+  // A finished tile's pixels (its thread wrote them before tile_done) into the frame.
+  void copy_tile(int tile) {
+    int x0, y0, w, h;
+    job_->tile_rect(tile, x0, y0, w, h);
+    const std::vector<float>& px = job_->pixels();
+    const std::size_t nch = job_->channels().size();
+    std::lock_guard lock(frame_mutex_);
+    for (int y = y0; y < y0 + h; ++y)
+      for (int x = x0; x < x0 + w; ++x) {
+        const std::size_t i = std::size_t(y) * frame_.width + x;
+        std::copy_n(&px[i * nch], 4, &frame_.rgba[i * 4]);
+        frame_.ids[i] = kImageId;
+      }
+    ++frame_.buckets_done;
+    ++frame_.version;
+  }
+
+  void end_debug() {
+    debugger_.clear();  // executions go before the engine and instances they point to
+    edited_instance_.reset();
+    shading_.reset();
+  }
+
+  ImageDebugOptions options_;
+  MessageSink sink_;
+  TextSink job_sink_;
+  TextSink vm_sink_;
+  std::string document_;
+  std::shared_ptr<const slander::Program> program_;
+  std::shared_ptr<slander::ShaderInstance> instance_;
+  std::unique_ptr<imgshade::ImageJob> job_;
+  std::thread worker_;
+  std::atomic<bool> rendering_{false};
+  std::mutex frame_mutex_;
+  RenderFrame frame_;
+
+  std::unique_ptr<slander::ShadingEngine> shading_;
+  std::unique_ptr<slander::ShaderInstance> edited_instance_;
+  GridDebugger debugger_;
+  std::string shader_name_, source_path_, source_text_;
+  std::string slc_text_;  // of a .slc document (a .sl is compiled when a condition needs it)
+};
+
+}  // namespace
+
+std::unique_ptr<SessionEngine> make_image_engine(ImageDebugOptions options, MessageSink sink) {
+  return std::make_unique<ImageEngine>(std::move(options), std::move(sink));
+}
+
+}  // namespace buffy::viewer
