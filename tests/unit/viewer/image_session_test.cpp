@@ -212,6 +212,53 @@ TEST(ViewerImage, BreakpointsAndFilmstripOnGrade) {
   EXPECT_EQ(w.stats.points, std::size_t(160 * 96));
 }
 
+// Run to NaN / Inf and uninitialised reads on an image (a surface shader, no input): the fault is
+// where the session test's shader makes it, at every pixel of the first tile.
+TEST(ViewerImage, RunToFaultOnAnImage) {
+  ImageDebugOptions o;
+  o.xres = 64;
+  o.yres = 32;
+  ImageSession s(std::string(VIEWER_TEST_DATA) + "/dbg_nan.sl", o);
+  ASSERT_TRUE(s.session.pick(3, 3)) << s.log();
+  EXPECT_EQ(s.session.grid_count(), 2);
+  ASSERT_TRUE(s.session.run_to_fault()) << s.log();
+  EXPECT_EQ(s.session.stop_reason(), StopReason::Fault);
+  ASSERT_TRUE(s.session.fault());
+  const FaultInfo& f = *s.session.fault();
+  EXPECT_EQ(f.line, 9);
+  EXPECT_FALSE(f.nan);                   // d * big * big overflows: Inf
+  EXPECT_EQ(f.points.size(), 32u * 32u);  // s - 0.5 is never 0 at a pixel centre of 64
+  EXPECT_EQ(f.raster.size(), 2u * 64u * 32u);  // both tiles stopped at the same instruction
+  ASSERT_FALSE(s.session.uninitialised_reads().empty());
+  EXPECT_EQ(s.session.uninitialised_reads()[0].line, 8);
+  EXPECT_EQ(s.session.uninitialised_reads()[0].variable, "w");
+}
+
+// Edit and recompile: the edited shader runs on the same tiles; a compile error is kept with its line.
+TEST(ViewerImage, RecompileAnImageShader) {
+  ImageDebugOptions o;
+  o.inputs = {kClouds};
+  ImageSession s(kShaders + "/grade.sl", o);
+  ASSERT_TRUE(s.session.pick(100, 10)) << s.log();
+  std::string text = s.session.source_text();
+  const std::size_t at = text.find("pow(2, exposure)");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_FALSE(s.session.recompile(text.substr(0, at) + "pow(2, exposure) +" + text.substr(at + 16)));
+  ASSERT_FALSE(s.session.compile_errors().empty());
+  EXPECT_EQ(s.session.compile_errors()[0].line, 15);
+  text.replace(at, 16, "(1 + 3 * pow(2, exposure))");  // x = 4 c at exposure 0
+  ASSERT_TRUE(s.session.recompile(text)) << s.log();
+  s.session.set_breakpoint(17);
+  ASSERT_TRUE(s.session.run()) << s.log();
+  std::vector<GridValues> x, c;
+  std::string error;
+  ASSERT_TRUE(s.session.read("x", x, error)) << error;
+  ASSERT_TRUE(s.session.read("c", c, error)) << error;
+  ASSERT_EQ(x.size(), 15u);
+  for (std::size_t g = 0; g < x.size(); ++g)
+    for (int i = 0; i < x[g].npoints(); ++i) ASSERT_FLOAT_EQ(x[g].value(i, 0), 4 * c[g].value(i, 0));
+}
+
 TEST(ViewerImage, BadRequestsAreReported) {
   {
     ImageDebugOptions o;
