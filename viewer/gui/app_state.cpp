@@ -92,8 +92,11 @@ bool AppState::pick(int x, int y) {
   cursor_line = 0;
   changed();
   if (ok) {
+    std::string kind = "surface";  // the debugged shader's kind (an image's may be an imager)
+    for (const ShaderRef& ref : session.selected()->shaders)
+      if (ref.name == session.shader_name() && ref.kind != "light") kind = ref.kind;
     message("picked " + session.selected()->name + " at (" + std::to_string(x) + ", " +
-                std::to_string(y) + "): surface " + session.shader_name(),
+                std::to_string(y) + "): " + kind + " " + session.shader_name(),
             false);
     if (auto p = point_at_pixel(float(x) + 0.5f, float(y) + 0.5f)) {
       point = p;
