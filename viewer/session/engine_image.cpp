@@ -16,10 +16,10 @@
 #include <slander/shading_engine.h>
 #include <slander/shared_textures.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
-#include <fmt/format.h>
 #include <mutex>
 #include <thread>
 
@@ -57,7 +57,8 @@ class TextSink : public slander::DiagnosticSink {
 
 class ImageEngine : public SessionEngine {
  public:
-  ImageEngine(ImageDebugOptions options, MessageSink sink) : options_(std::move(options)), sink_(std::move(sink)) {}
+  ImageEngine(ImageDebugOptions options, MessageSink sink)
+      : options_(std::move(options)), sink_(std::move(sink)) {}
   ~ImageEngine() override {
     wait_render();
     end_debug();
@@ -98,9 +99,10 @@ class ImageEngine : public SessionEngine {
       return false;
     }
     if (job_->tile_count() > kMaxImageDebugTiles) {
-      error = fmt::format("{}: error: the image has {} tiles of {} pixels; the debugger takes at most {} "
-                          "(give a larger --tile or a smaller --res)",
-                          path, job_->tile_count(), options_.tile, kMaxImageDebugTiles);
+      error = fmt::format(
+          "{}: error: the image has {} tiles of {} pixels; the debugger takes at most {} "
+          "(give a larger --tile or a smaller --res)",
+          path, job_->tile_count(), options_.tile, kMaxImageDebugTiles);
       job_.reset();
       return false;
     }
@@ -143,7 +145,8 @@ class ImageEngine : public SessionEngine {
       const bool ok = job_->shade({}, [this](int tile) { copy_tile(tile); });
       const std::string messages = job_sink_.take();
       if (!messages.empty() && sink_) sink_(messages);
-      if (!ok && sink_) sink_(fmt::format("{}: error: some tiles failed to shade (see above)", document_));
+      if (!ok && sink_)
+        sink_(fmt::format("{}: error: some tiles failed to shade (see above)", document_));
       std::lock_guard lock(frame_mutex_);
       frame_.done = true;
       ++frame_.version;
@@ -153,8 +156,8 @@ class ImageEngine : public SessionEngine {
 
   void snapshot(RenderFrame& frame) override {
     std::lock_guard lock(frame_mutex_);
-    if (frame.version == frame_.version && frame.done == frame_.done && frame.width == frame_.width &&
-        !frame.rgba.empty())
+    if (frame.version == frame_.version && frame.done == frame_.done &&
+        frame.width == frame_.width && !frame.rgba.empty())
       return;
     frame = frame_;
   }
@@ -206,7 +209,8 @@ class ImageEngine : public SessionEngine {
       }
       if (edited->type() != program_->type()) {
         error = fmt::format("the edited shader is a {} shader; the image runs a {} shader",
-                            slander::shader_type_name(edited->type()), slander::shader_type_name(program_->type()));
+                            slander::shader_type_name(edited->type()),
+                            slander::shader_type_name(program_->type()));
         return false;
       }
       edited_instance_ = std::make_unique<slander::ShaderInstance>(edited);
@@ -233,7 +237,8 @@ class ImageEngine : public SessionEngine {
       }
       if (!imager) g.group.surface = shader;
       // The grids' addresses (and their groups') stay put: `grids` is moved as a whole below.
-      g.exec = std::make_unique<slander::Execution>(*shading_, *g.grid, *shader, imager ? nullptr : &g.group);
+      g.exec = std::make_unique<slander::Execution>(*shading_, *g.grid, *shader,
+                                                    imager ? nullptr : &g.group);
     }
     debugger_.start(std::move(grids), program_->name(), source_path_, slc);
     shader_name_ = program_->name();
@@ -260,7 +265,9 @@ class ImageEngine : public SessionEngine {
   std::vector<std::string> call_stack() override { return debugger_.call_stack(); }
   std::vector<FrameInfo> frames() override { return debugger_.frames(); }
   std::vector<VariableInfo> variables() override { return debugger_.variables_in_frame(0); }
-  std::vector<VariableInfo> variables_in_frame(int frame) override { return debugger_.variables_in_frame(frame); }
+  std::vector<VariableInfo> variables_in_frame(int frame) override {
+    return debugger_.variables_in_frame(frame);
+  }
   bool read(const std::string& name, std::vector<GridValues>& grids, std::string& error) override {
     return debugger_.read_in_frame(name, grids, error, 0);
   }
@@ -270,7 +277,8 @@ class ImageEngine : public SessionEngine {
   }
   std::optional<FaultInfo> fault() override { return debugger_.fault(); }
   std::vector<UninitInfo> uninitialised_reads() override { return debugger_.uninitialised_reads(); }
-  bool evaluate(const std::string& expression, std::vector<GridValues>& grids, std::string& error) override {
+  bool evaluate(const std::string& expression, std::vector<GridValues>& grids,
+                std::string& error) override {
     return debugger_.evaluate(expression, grids, error);
   }
 

@@ -29,8 +29,8 @@ void trim_newlines(std::string& text) {
 
 }  // namespace
 
-void GridDebugger::start(std::vector<DebuggedGrid> grids, std::string shader_name, std::string source_path,
-                         std::string slc_text) {
+void GridDebugger::start(std::vector<DebuggedGrid> grids, std::string shader_name,
+                         std::string source_path, std::string slc_text) {
   clear();
   grids_ = std::move(grids);
   for (DebuggedGrid& g : grids_) {
@@ -52,8 +52,8 @@ void GridDebugger::clear() {
   fault_.reset();
 }
 
-StopReason GridDebugger::step(SessionEngine::Step kind, int target_line, const std::vector<Breakpoint>& breakpoints,
-                              std::string& error) {
+StopReason GridDebugger::step(SessionEngine::Step kind, int target_line,
+                              const std::vector<Breakpoint>& breakpoints, std::string& error) {
   using Step = SessionEngine::Step;
   if (grids_.empty()) {
     error = "no shader running";
@@ -68,13 +68,27 @@ StopReason GridDebugger::step(SessionEngine::Step kind, int target_line, const s
     if (x.finished()) continue;
     slander::StopReason r = slander::StopReason::Finished;
     switch (kind) {
-      case Step::Instruction: r = x.step_instruction(); break;
-      case Step::Line: r = x.step_line(); break;
-      case Step::Over: r = x.step_over(); break;
-      case Step::Out: r = x.step_out(); break;
-      case Step::Continue: r = x.run(); break;
-      case Step::RunToLine: r = x.run_to_line(file, target_line); break;
-      case Step::Fault: r = x.run_to_fault(); break;
+      case Step::Instruction:
+        r = x.step_instruction();
+        break;
+      case Step::Line:
+        r = x.step_line();
+        break;
+      case Step::Over:
+        r = x.step_over();
+        break;
+      case Step::Out:
+        r = x.step_out();
+        break;
+      case Step::Continue:
+        r = x.run();
+        break;
+      case Step::RunToLine:
+        r = x.run_to_line(file, target_line);
+        break;
+      case Step::Fault:
+        r = x.run_to_fault();
+        break;
     }
     if (r == slander::StopReason::Error) {
       std::string text;
@@ -84,7 +98,8 @@ StopReason GridDebugger::step(SessionEngine::Step kind, int target_line, const s
       return StopReason::Error;
     }
     any_breakpoint |= r == slander::StopReason::Breakpoint;
-    if (r == slander::StopReason::Fault && !x.faults().empty() && !fault_) fault_ = to_fault(g, x.faults().back());
+    if (r == slander::StopReason::Fault && !x.faults().empty() && !fault_)
+      fault_ = to_fault(g, x.faults().back());
   }
   // Grids that reach the end early (a branch none of their points take) wait there, out of the
   // stop: the session stands where the first unfinished grid stands.
@@ -116,8 +131,10 @@ std::vector<std::string> GridDebugger::call_stack() const {
   if (!x) return out;
   for (const slander::StackFrame& f : x->call_stack()) {
     const SourceLocation loc = source_location(f.location);
-    const std::string file = loc.file.empty() ? std::string("?") : std::filesystem::path(loc.file).filename().string();
-    out.push_back(fmt::format("{}  {}:{}", f.function.empty() ? shader_name_ : f.function, file, f.location.line));
+    const std::string file =
+        loc.file.empty() ? std::string("?") : std::filesystem::path(loc.file).filename().string();
+    out.push_back(fmt::format("{}  {}:{}", f.function.empty() ? shader_name_ : f.function, file,
+                              f.location.line));
   }
   return out;
 }
@@ -142,8 +159,10 @@ std::vector<UninitInfo> GridDebugger::uninitialised_reads() const {
       auto it = std::find_if(out.begin(), out.end(), [&](const UninitInfo& o) {
         return o.line == loc.line && o.variable == name && o.file == loc.file;
       });
-      if (it == out.end()) out.push_back({loc.file, loc.line, name, u.points});
-      else it->points += u.points;
+      if (it == out.end())
+        out.push_back({loc.file, loc.line, name, u.points});
+      else
+        it->points += u.points;
     }
   std::sort(out.begin(), out.end(), [](const UninitInfo& a, const UninitInfo& b) {
     return std::tie(a.line, a.variable) < std::tie(b.line, b.variable);
@@ -159,7 +178,8 @@ std::vector<VariableInfo> GridDebugger::variables_in_frame(int frame) const {
     const int k = program_->find_symbol(v.symbol);
     if (k < 0) continue;
     const slander::Symbol& s = program_->symbols()[k];
-    if (s.type.base == slander::BaseType::String || s.type.base == slander::BaseType::Void) continue;
+    if (s.type.base == slander::BaseType::String || s.type.base == slander::BaseType::Void)
+      continue;
     if (s.type.base == slander::BaseType::Matrix) continue;
     const char* scope = v.kind == slander::SymKind::Param    ? "param"
                         : v.kind == slander::SymKind::Global ? "global"
@@ -169,8 +189,8 @@ std::vector<VariableInfo> GridDebugger::variables_in_frame(int frame) const {
   return out;
 }
 
-bool GridDebugger::read_in_frame(const std::string& name, std::vector<GridValues>& out, std::string& error,
-                                 int frame) const {
+bool GridDebugger::read_in_frame(const std::string& name, std::vector<GridValues>& out,
+                                 std::string& error, int frame) const {
   out.clear();
   const auto ref = parse_symbol_ref(name);
   if (!ref) {
@@ -197,7 +217,8 @@ bool GridDebugger::read_in_frame(const std::string& name, std::vector<GridValues
 
 // A watch: any SL expression, compiled by giles against the shader's symbols with the names in
 // scope at this stop, run by slander over each grid's current mask.
-bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValues>& out, std::string& error) {
+bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValues>& out,
+                            std::string& error) {
   out.clear();
   const slander::Execution* x = current();
   if (!x) {
@@ -206,7 +227,8 @@ bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValue
   }
   std::vector<std::pair<std::string, std::string>> names;
   for (const slander::ScopeVariable& v : x->visible_variables(0))
-    if (v.kind == slander::SymKind::Local && v.name != v.symbol) names.emplace_back(v.name, v.symbol);
+    if (v.kind == slander::SymKind::Local && v.name != v.symbol)
+      names.emplace_back(v.name, v.symbol);
   std::string key = expression;
   for (const auto& [n, sym] : names) key += "\n" + n + "=" + sym;
   auto it = watch_cache_.find(key);
@@ -221,7 +243,8 @@ bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValue
       CollectSink load_sink;
       compiled.program = slander::load_slc_text(r.slc, "<watch>", load_sink);
       compiled.result = r.result;
-      if (!compiled.program) compiled.error = fmt::format("{}", fmt::join(load_sink.messages, "\n"));
+      if (!compiled.program)
+        compiled.error = fmt::format("{}", fmt::join(load_sink.messages, "\n"));
     }
     it = watch_cache_.emplace(key, std::move(compiled)).first;
   }
@@ -241,14 +264,16 @@ bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValue
   return true;
 }
 
-slander::SymbolValues GridDebugger::grid_global(const slander::ShadingGrid& grid, slander::Global global) {
+slander::SymbolValues GridDebugger::grid_global(const slander::ShadingGrid& grid,
+                                                slander::Global global) {
   slander::SymbolValues v;
   v.name = std::string(slander::global_name(global));
   v.type = slander::TypeSpec{slander::global_type(global), 0};
   v.varying = slander::global_varying(global);
   v.npoints = v.varying ? grid.npoints() : 1;
   const int ncomp = v.type.ncomp();
-  for (int c = 0; c < ncomp; ++c) v.floats.insert(v.floats.end(), grid.comp(global, c), grid.comp(global, c) + v.npoints);
+  for (int c = 0; c < ncomp; ++c)
+    v.floats.insert(v.floats.end(), grid.comp(global, c), grid.comp(global, c) + v.npoints);
   return v;
 }
 
@@ -256,7 +281,8 @@ slander::SymbolValues GridDebugger::grid_global(const slander::ShadingGrid& grid
 std::optional<GridDebugger::SymbolRef> GridDebugger::parse_symbol_ref(const std::string& text) {
   SymbolRef ref;
   std::string s = text;
-  s.erase(std::remove_if(s.begin(), s.end(), [](char c) { return c == ' ' || c == '\t'; }), s.end());
+  s.erase(std::remove_if(s.begin(), s.end(), [](char c) { return c == ' ' || c == '\t'; }),
+          s.end());
   if (s.empty()) return std::nullopt;
   const std::size_t dot = s.find('.');
   if (dot != std::string::npos) {
@@ -272,7 +298,8 @@ std::optional<GridDebugger::SymbolRef> GridDebugger::parse_symbol_ref(const std:
   if (open != std::string::npos) {
     if (s.back() != ']') return std::nullopt;
     const std::string digits = s.substr(open + 1, s.size() - open - 2);
-    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit) || digits.size() > 6)
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), ::isdigit) ||
+        digits.size() > 6)
       return std::nullopt;
     ref.index = std::stoi(digits);
     s = s.substr(0, open);
@@ -292,7 +319,8 @@ std::string GridDebugger::source_name(const std::string& symbol) {
 SourceLocation GridDebugger::source_location(const slander::CodeLocation& loc) const {
   if (!program_) return {std::string(), loc.line};
   const auto& files = program_->files();
-  return {loc.file >= 0 && loc.file < int(files.size()) ? files[loc.file] : std::string(), loc.line};
+  return {loc.file >= 0 && loc.file < int(files.size()) ? files[loc.file] : std::string(),
+          loc.line};
 }
 
 FaultInfo GridDebugger::to_fault(const DebuggedGrid& g, const slander::FaultReport& r) const {
@@ -307,7 +335,8 @@ FaultInfo GridDebugger::to_fault(const DebuggedGrid& g, const slander::FaultRepo
   f.nan = r.nan;
   f.points = r.points;
   for (int p : r.points)
-    if (std::size_t(p) * 2 + 1 < g.raster.size()) f.raster.insert(f.raster.end(), {g.raster[p * 2], g.raster[p * 2 + 1]});
+    if (std::size_t(p) * 2 + 1 < g.raster.size())
+      f.raster.insert(f.raster.end(), {g.raster[p * 2], g.raster[p * 2 + 1]});
   f.zeroed = r.zeroed;
   for (const auto& op : r.operands) f.operands.push_back({source_name(op.name), "", op.value});
   return f;
@@ -315,24 +344,28 @@ FaultInfo GridDebugger::to_fault(const DebuggedGrid& g, const slander::FaultRepo
 
 // One grid's values of a symbol (element/component chosen by `ref`) as GridValues, with the
 // grid's running mask and raster positions.
-bool GridDebugger::to_grid(const slander::SymbolValues& values, const SymbolRef& ref, const DebuggedGrid& g,
-                           GridValues& grid, std::string& error) const {
+bool GridDebugger::to_grid(const slander::SymbolValues& values, const SymbolRef& ref,
+                           const DebuggedGrid& g, GridValues& grid, std::string& error) const {
   const int ncomp = values.type.ncomp();
   const std::string& what = ref.symbol.empty() ? values.name : ref.symbol;
   if (values.type.base == slander::BaseType::String || (ncomp != 1 && ncomp != 3)) {
-    error = fmt::format("'{}' is a {}: only floats and triples can be shown", what, slander::type_name(values.type));
+    error = fmt::format("'{}' is a {}: only floats and triples can be shown", what,
+                        slander::type_name(values.type));
     return false;
   }
   int element = 0, component = ref.component;
   if (ref.index >= 0) {
-    if (values.type.is_array()) element = ref.index;
-    else if (ncomp == 3 && component < 0) component = ref.index;
+    if (values.type.is_array())
+      element = ref.index;
+    else if (ncomp == 3 && component < 0)
+      component = ref.index;
     else {
       error = fmt::format("'{}' is not an array", what);
       return false;
     }
     if (values.type.is_array() && element >= values.type.elements()) {
-      error = fmt::format("{}: index {} is past the end ({} elements)", what, element, values.type.elements());
+      error = fmt::format("{}: index {} is past the end ({} elements)", what, element,
+                          values.type.elements());
       return false;
     }
   }
@@ -347,9 +380,11 @@ bool GridDebugger::to_grid(const slander::SymbolValues& values, const SymbolRef&
   grid.data.resize(std::size_t(n) * grid.channels);
   for (int i = 0; i < n; ++i) {
     const int p = values.npoints == 1 ? 0 : i;
-    if (component >= 0) grid.data[i] = values.at(p, component, element);
+    if (component >= 0)
+      grid.data[i] = values.at(p, component, element);
     else
-      for (int c = 0; c < ncomp; ++c) grid.data[std::size_t(i) * ncomp + c] = values.at(p, c, element);
+      for (int c = 0; c < ncomp; ++c)
+        grid.data[std::size_t(i) * ncomp + c] = values.at(p, c, element);
   }
   if (!g.exec->finished()) {
     const auto mask = g.exec->mask();
@@ -380,11 +415,14 @@ std::string GridDebugger::main_file() const {
   return program_->files().front();
 }
 
-bool GridDebugger::install_breakpoints(const std::vector<Breakpoint>& breakpoints, std::string& error) {
+bool GridDebugger::install_breakpoints(const std::vector<Breakpoint>& breakpoints,
+                                       std::string& error) {
   if (breakpoints.size() == installed_.size() &&
-      std::equal(breakpoints.begin(), breakpoints.end(), installed_.begin(), [](const Breakpoint& a, const Breakpoint& b) {
-        return a.line == b.line && a.condition == b.condition && a.hit_target == b.hit_target;
-      }))
+      std::equal(breakpoints.begin(), breakpoints.end(), installed_.begin(),
+                 [](const Breakpoint& a, const Breakpoint& b) {
+                   return a.line == b.line && a.condition == b.condition &&
+                          a.hit_target == b.hit_target;
+                 }))
     return true;
   const std::string file = main_file();
   std::vector<std::tuple<int, int, std::optional<slander::BreakCondition>>> parsed;
@@ -393,12 +431,15 @@ bool GridDebugger::install_breakpoints(const std::vector<Breakpoint>& breakpoint
     if (!b.condition.empty()) {
       std::string text = b.condition;
       bool all = false;
-      if (text.rfind("all ", 0) == 0) all = true, text = text.substr(4);
-      else if (text.rfind("any ", 0) == 0) text = text.substr(4);
+      if (text.rfind("all ", 0) == 0)
+        all = true, text = text.substr(4);
+      else if (text.rfind("any ", 0) == 0)
+        text = text.substr(4);
       condition = slander::parse_break_condition(text);
       if (!condition) condition = compile_condition(text, error);
       if (!condition) {
-        error = fmt::format("breakpoint at line {}: cannot use the condition '{}': {}", b.line, b.condition, error);
+        error = fmt::format("breakpoint at line {}: cannot use the condition '{}': {}", b.line,
+                            b.condition, error);
         return false;
       }
       condition->all_points = all;
@@ -407,7 +448,8 @@ bool GridDebugger::install_breakpoints(const std::vector<Breakpoint>& breakpoint
   }
   for (DebuggedGrid& g : grids_) {
     g.exec->clear_breakpoints();
-    for (const auto& [line, hits, condition] : parsed) g.exec->add_breakpoint(file, line, hits, condition);
+    for (const auto& [line, hits, condition] : parsed)
+      g.exec->add_breakpoint(file, line, hits, condition);
   }
   installed_ = breakpoints;
   return true;
@@ -430,7 +472,8 @@ std::string GridDebugger::resolve_symbol(const std::string& name, int frame) con
   std::string fallback;
   for (const slander::Symbol& sym : program_->symbols()) {
     const std::size_t at = sym.name.find('@');
-    if (at == std::string::npos || sym.name.compare(0, at, name) != 0 || at != name.size()) continue;
+    if (at == std::string::npos || sym.name.compare(0, at, name) != 0 || at != name.size())
+      continue;
     const std::string owner = sym.name.substr(at + 1);
     for (const std::string& f : functions)
       if (owner == f || owner.rfind(f, 0) == 0) return sym.name;
@@ -440,7 +483,8 @@ std::string GridDebugger::resolve_symbol(const std::string& name, int frame) con
 }
 
 // A full SL expression: compiled by giles against the shader's symbols, loaded by slander.
-std::optional<slander::BreakCondition> GridDebugger::compile_condition(const std::string& text, std::string& error) {
+std::optional<slander::BreakCondition> GridDebugger::compile_condition(const std::string& text,
+                                                                       std::string& error) {
   if (!shader_slc(error)) return std::nullopt;
   const giles::ExpressionResult r = giles::Compiler().compile_expression(slc_text_, text);
   if (!r.ok) {
@@ -461,7 +505,8 @@ std::optional<slander::BreakCondition> GridDebugger::compile_condition(const std
 }
 
 bool GridDebugger::all_finished() const {
-  return std::all_of(grids_.begin(), grids_.end(), [](const DebuggedGrid& g) { return g.exec->finished(); });
+  return std::all_of(grids_.begin(), grids_.end(),
+                     [](const DebuggedGrid& g) { return g.exec->finished(); });
 }
 
 const slander::Execution* GridDebugger::current() const {

@@ -45,15 +45,16 @@ class GridDebugger {
   bool empty() const { return grids_.empty(); }
   std::vector<DebuggedGrid>& grids() { return grids_; }
 
-  StopReason step(SessionEngine::Step kind, int target_line, const std::vector<Breakpoint>& breakpoints,
-                  std::string& error);
+  StopReason step(SessionEngine::Step kind, int target_line,
+                  const std::vector<Breakpoint>& breakpoints, std::string& error);
   SourceLocation location() const;
   std::vector<std::string> call_stack() const;
   std::vector<FrameInfo> frames() const;
   std::optional<FaultInfo> fault() const { return fault_; }
   std::vector<UninitInfo> uninitialised_reads() const;
   std::vector<VariableInfo> variables_in_frame(int frame) const;
-  bool read_in_frame(const std::string& name, std::vector<GridValues>& out, std::string& error, int frame) const;
+  bool read_in_frame(const std::string& name, std::vector<GridValues>& out, std::string& error,
+                     int frame) const;
   bool evaluate(const std::string& expression, std::vector<GridValues>& out, std::string& error);
 
  private:
@@ -69,17 +70,19 @@ class GridDebugger {
   };
   static std::optional<SymbolRef> parse_symbol_ref(const std::string& text);
   static std::string source_name(const std::string& symbol);
-  static slander::SymbolValues grid_global(const slander::ShadingGrid& grid, slander::Global global);
+  static slander::SymbolValues grid_global(const slander::ShadingGrid& grid,
+                                           slander::Global global);
 
   SourceLocation source_location(const slander::CodeLocation& loc) const;
   FaultInfo to_fault(const DebuggedGrid& g, const slander::FaultReport& r) const;
-  bool to_grid(const slander::SymbolValues& values, const SymbolRef& ref, const DebuggedGrid& g, GridValues& grid,
-               std::string& error) const;
+  bool to_grid(const slander::SymbolValues& values, const SymbolRef& ref, const DebuggedGrid& g,
+               GridValues& grid, std::string& error) const;
   bool shader_slc(std::string& error);
   std::string main_file() const;
   bool install_breakpoints(const std::vector<Breakpoint>& breakpoints, std::string& error);
   std::string resolve_symbol(const std::string& name, int frame) const;
-  std::optional<slander::BreakCondition> compile_condition(const std::string& text, std::string& error);
+  std::optional<slander::BreakCondition> compile_condition(const std::string& text,
+                                                           std::string& error);
   bool all_finished() const;
   const slander::Execution* current() const;
 

@@ -42,7 +42,8 @@ Reference imgshade_output(const std::string& shader, const ImageDebugOptions& o)
   EXPECT_TRUE(prog) << sink.text;
   if (!prog) return ref;
   auto inst = std::make_shared<slander::ShaderInstance>(prog);
-  for (const auto& [name, value] : o.params) EXPECT_TRUE(imgshade::set_param_text(*inst, name, value, nullptr));
+  for (const auto& [name, value] : o.params)
+    EXPECT_TRUE(imgshade::set_param_text(*inst, name, value, nullptr));
   imgshade::Options opt;
   opt.inputs = imgshade::parse_inputs(o.inputs);
   opt.xres = o.xres;
@@ -62,7 +63,8 @@ struct ImageSession {
   std::vector<std::string> messages;
   DebugSession session;
   ImageSession(const std::string& shader, ImageDebugOptions o)
-      : session(make_image_engine(std::move(o), [this](const std::string& m) { messages.push_back(m); }),
+      : session(make_image_engine(std::move(o),
+                                  [this](const std::string& m) { messages.push_back(m); }),
                 [this](const std::string& m) { messages.push_back(m); }) {
     EXPECT_TRUE(session.open(shader)) << log();
     session.wait_render();
@@ -79,7 +81,8 @@ struct ImageSession {
     EXPECT_TRUE(session.read("P", grids, error)) << error;
     for (int g = 0; g < int(grids.size()); ++g)
       for (int i = 0; i < grids[g].npoints(); ++i)
-        if (grids[g].raster[i * 2] == x + 0.5f && grids[g].raster[i * 2 + 1] == y + 0.5f) return {g, i};
+        if (grids[g].raster[i * 2] == x + 0.5f && grids[g].raster[i * 2 + 1] == y + 0.5f)
+          return {g, i};
     ADD_FAILURE() << "no point at pixel " << x << ", " << y;
     return {0, 0};
   }
@@ -88,12 +91,14 @@ struct ImageSession {
 ImageDebugOptions grade_options() {
   ImageDebugOptions o;
   o.inputs = {kClouds};
-  o.params = {{"exposure", "0.3"}, {"saturation", "0.4"}, {"gain", "1.15,1,0.85"}, {"gamma", "1.2"}};
+  o.params = {
+      {"exposure", "0.3"}, {"saturation", "0.4"}, {"gain", "1.15,1,0.85"}, {"gamma", "1.2"}};
   return o;
 }
 
 // Every pixel of the run-to-the-end debugger's Ci equals imgshade's RGB.
-void expect_ci_equals_output(const std::string& shader, const ImageDebugOptions& o, const std::vector<std::pair<int, int>>& pixels) {
+void expect_ci_equals_output(const std::string& shader, const ImageDebugOptions& o,
+                             const std::vector<std::pair<int, int>>& pixels) {
   const Reference ref = imgshade_output(shader, o);
   ASSERT_GT(ref.xres, 0);
   ImageSession s(shader, o);
@@ -106,11 +111,13 @@ void expect_ci_equals_output(const std::string& shader, const ImageDebugOptions&
   for (int y = 0; y < ref.yres; ++y)
     for (int x = 0; x < ref.xres; ++x)
       for (int c = 0; c < 4; ++c)
-        ASSERT_EQ(frame.rgba[(std::size_t(y) * ref.xres + x) * 4 + c], ref.at(x, y)[c]) << x << "," << y;
+        ASSERT_EQ(frame.rgba[(std::size_t(y) * ref.xres + x) * 4 + c], ref.at(x, y)[c])
+            << x << "," << y;
   const auto [px, py] = pixels.front();
   ASSERT_TRUE(s.session.pick(px, py)) << s.log();
   EXPECT_EQ(s.session.selected()->name, "image");
-  EXPECT_EQ(s.session.grid_count(), ((ref.xres + o.tile - 1) / o.tile) * ((ref.yres + o.tile - 1) / o.tile));
+  EXPECT_EQ(s.session.grid_count(),
+            ((ref.xres + o.tile - 1) / o.tile) * ((ref.yres + o.tile - 1) / o.tile));
   ASSERT_TRUE(s.session.continue_()) << s.log();
   EXPECT_EQ(s.session.stop_reason(), StopReason::Finished);
   std::vector<GridValues> ci;
@@ -119,7 +126,8 @@ void expect_ci_equals_output(const std::string& shader, const ImageDebugOptions&
   for (const auto& [x, y] : pixels) {
     const auto [g, i] = s.point_of(x, y);
     for (int c = 0; c < 3; ++c)
-      EXPECT_NEAR(ci[g].value(i, c), ref.at(x, y)[c], 1e-6f * std::max(1.0f, std::abs(ref.at(x, y)[c])))
+      EXPECT_NEAR(ci[g].value(i, c), ref.at(x, y)[c],
+                  1e-6f * std::max(1.0f, std::abs(ref.at(x, y)[c])))
           << "pixel " << x << "," << y << " channel " << c;
   }
   // And every other pixel of every tile, through the grids' raster positions.
@@ -127,7 +135,9 @@ void expect_ci_equals_output(const std::string& shader, const ImageDebugOptions&
   for (const GridValues& g : ci)
     for (int i = 0; i < g.npoints(); ++i) {
       const int x = int(g.raster[i * 2]), y = int(g.raster[i * 2 + 1]);
-      for (int c = 0; c < 3; ++c) ASSERT_NEAR(g.value(i, c), ref.at(x, y)[c], 1e-6f * std::max(1.0f, std::abs(ref.at(x, y)[c])));
+      for (int c = 0; c < 3; ++c)
+        ASSERT_NEAR(g.value(i, c), ref.at(x, y)[c],
+                    1e-6f * std::max(1.0f, std::abs(ref.at(x, y)[c])));
       ++checked;
     }
   EXPECT_EQ(checked, ref.xres * ref.yres);
@@ -142,7 +152,8 @@ void expect_ci_equals_output(const std::string& shader, const ImageDebugOptions&
 TEST(ViewerImage, ValuesAtTheEndAreImgshadesOutput) {
   {
     SCOPED_TRACE("grade");
-    expect_ci_equals_output(kShaders + "/grade.sl", grade_options(), {{10, 20}, {159, 95}, {0, 0}, {80, 50}});
+    expect_ci_equals_output(kShaders + "/grade.sl", grade_options(),
+                            {{10, 20}, {159, 95}, {0, 0}, {80, 50}});
   }
   {
     SCOPED_TRACE("blur");
@@ -185,7 +196,9 @@ TEST(ViewerImage, BreakpointsAndFilmstripOnGrade) {
   ASSERT_TRUE(dice::read_image(kClouds, input, read_error)) << read_error;
   ASSERT_EQ(input.width, 160);
   ASSERT_GE(input.channels, 3);
-  auto channel = [&](int x, int y, int c) { return input.pixels[(std::size_t(y) * input.width + x) * input.channels + c]; };
+  auto channel = [&](int x, int y, int c) {
+    return input.pixels[(std::size_t(y) * input.width + x) * input.channels + c];
+  };
   ASSERT_TRUE(s.session.make_filmstrip("x", loop_line)) << s.log();
   const auto& strip = s.session.filmstrip();
   ASSERT_TRUE(strip);
@@ -198,7 +211,8 @@ TEST(ViewerImage, BreakpointsAndFilmstripOnGrade) {
         const int x = int(g.raster[i * 2]), y = int(g.raster[i * 2 + 1]);
         const float a = input.channels >= 4 ? channel(x, y, 3) : 1.0f;
         const float unpremultiplied = a > 0 ? channel(x, y, c) / a : channel(x, y, c);
-        ASSERT_NEAR(g.value(i, 0), 2.0f * unpremultiplied, 1e-4f) << "channel " << c << " pixel " << x << "," << y;
+        ASSERT_NEAR(g.value(i, 0), 2.0f * unpremultiplied, 1e-4f)
+            << "channel " << c << " pixel " << x << "," << y;
         ++checked;
       }
     EXPECT_EQ(checked, 160 * 96);
@@ -226,15 +240,16 @@ TEST(ViewerImage, RunToFaultOnAnImage) {
   ASSERT_TRUE(s.session.fault());
   const FaultInfo& f = *s.session.fault();
   EXPECT_EQ(f.line, 9);
-  EXPECT_FALSE(f.nan);                   // d * big * big overflows: Inf
-  EXPECT_EQ(f.points.size(), 32u * 32u);  // s - 0.5 is never 0 at a pixel centre of 64
+  EXPECT_FALSE(f.nan);                         // d * big * big overflows: Inf
+  EXPECT_EQ(f.points.size(), 32u * 32u);       // s - 0.5 is never 0 at a pixel centre of 64
   EXPECT_EQ(f.raster.size(), 2u * 64u * 32u);  // both tiles stopped at the same instruction
   ASSERT_FALSE(s.session.uninitialised_reads().empty());
   EXPECT_EQ(s.session.uninitialised_reads()[0].line, 8);
   EXPECT_EQ(s.session.uninitialised_reads()[0].variable, "w");
 }
 
-// Edit and recompile: the edited shader runs on the same tiles; a compile error is kept with its line.
+// Edit and recompile: the edited shader runs on the same tiles; a compile error is kept with its
+// line.
 TEST(ViewerImage, RecompileAnImageShader) {
   ImageDebugOptions o;
   o.inputs = {kClouds};
@@ -243,7 +258,8 @@ TEST(ViewerImage, RecompileAnImageShader) {
   std::string text = s.session.source_text();
   const std::size_t at = text.find("pow(2, exposure)");
   ASSERT_NE(at, std::string::npos);
-  EXPECT_FALSE(s.session.recompile(text.substr(0, at) + "pow(2, exposure) +" + text.substr(at + 16)));
+  EXPECT_FALSE(
+      s.session.recompile(text.substr(0, at) + "pow(2, exposure) +" + text.substr(at + 16)));
   ASSERT_FALSE(s.session.compile_errors().empty());
   EXPECT_EQ(s.session.compile_errors()[0].line, 15);
   text.replace(at, 16, "(1 + 3 * pow(2, exposure))");  // x = 4 c at exposure 0
@@ -256,7 +272,8 @@ TEST(ViewerImage, RecompileAnImageShader) {
   ASSERT_TRUE(s.session.read("c", c, error)) << error;
   ASSERT_EQ(x.size(), 15u);
   for (std::size_t g = 0; g < x.size(); ++g)
-    for (int i = 0; i < x[g].npoints(); ++i) ASSERT_FLOAT_EQ(x[g].value(i, 0), 4 * c[g].value(i, 0));
+    for (int i = 0; i < x[g].npoints(); ++i)
+      ASSERT_FLOAT_EQ(x[g].value(i, 0), 4 * c[g].value(i, 0));
 }
 
 TEST(ViewerImage, BadRequestsAreReported) {
@@ -264,10 +281,13 @@ TEST(ViewerImage, BadRequestsAreReported) {
     ImageDebugOptions o;
     o.inputs = {"/nonexistent/in.exr"};
     std::vector<std::string> messages;
-    DebugSession session(make_image_engine(o, nullptr), [&](const std::string& m) { messages.push_back(m); });
+    DebugSession session(make_image_engine(o, nullptr),
+                         [&](const std::string& m) { messages.push_back(m); });
     EXPECT_FALSE(session.open(kShaders + "/grade.sl"));
     ASSERT_FALSE(messages.empty());
-    EXPECT_NE(messages.front().find("in.exr: error: cannot find the input image"), std::string::npos) << messages.front();
+    EXPECT_NE(messages.front().find("in.exr: error: cannot find the input image"),
+              std::string::npos)
+        << messages.front();
   }
   {
     ImageDebugOptions o;
@@ -275,10 +295,12 @@ TEST(ViewerImage, BadRequestsAreReported) {
     o.yres = 8;
     o.params = {{"width", "x"}};
     std::vector<std::string> messages;
-    DebugSession session(make_image_engine(o, nullptr), [&](const std::string& m) { messages.push_back(m); });
+    DebugSession session(make_image_engine(o, nullptr),
+                         [&](const std::string& m) { messages.push_back(m); });
     EXPECT_FALSE(session.open(kShaders + "/blur.sl"));
     ASSERT_FALSE(messages.empty());
-    EXPECT_NE(messages.front().find("blur.sl: error: --param width: parameter 'width' (float) wants 1 number(s)"),
+    EXPECT_NE(messages.front().find(
+                  "blur.sl: error: --param width: parameter 'width' (float) wants 1 number(s)"),
               std::string::npos)
         << messages.front();
   }
@@ -288,10 +310,12 @@ TEST(ViewerImage, BadRequestsAreReported) {
     o.yres = 100;
     o.tile = 1;  // 10000 one-pixel tiles
     std::vector<std::string> messages;
-    DebugSession session(make_image_engine(o, nullptr), [&](const std::string& m) { messages.push_back(m); });
+    DebugSession session(make_image_engine(o, nullptr),
+                         [&](const std::string& m) { messages.push_back(m); });
     EXPECT_FALSE(session.open(kShaders + "/clouds.sl"));
     ASSERT_FALSE(messages.empty());
-    EXPECT_NE(messages.front().find("the debugger takes at most"), std::string::npos) << messages.front();
+    EXPECT_NE(messages.front().find("the debugger takes at most"), std::string::npos)
+        << messages.front();
   }
 }
 
@@ -302,23 +326,30 @@ TEST(ViewerImage, DapLaunchWithImage) {
   DapServer server([] { return make_scene_engine(nullptr); });
   int seq = 1;
   auto send = [&](const std::string& command, json args = json::object()) {
-    return server.handle({{"seq", seq++}, {"type", "request"}, {"command", command}, {"arguments", args}});
+    return server.handle(
+        {{"seq", seq++}, {"type", "request"}, {"command", command}, {"arguments", args}});
   };
-  auto find = [](const std::vector<json>& msgs, const std::string& type, const std::string& name) -> const json* {
+  auto find = [](const std::vector<json>& msgs, const std::string& type,
+                 const std::string& name) -> const json* {
     for (const json& m : msgs)
-      if (m["type"] == type && m.value(type == "event" ? "event" : "command", "") == name) return &m;
+      if (m["type"] == type && m.value(type == "event" ? "event" : "command", "") == name)
+        return &m;
     return nullptr;
   };
   const std::string shader = kShaders + "/grade.sl";
   const ImageDebugOptions o = grade_options();
   send("initialize", {{"linesStartAt1", true}});
-  auto bad = send("launch", {{"image", shader}, {"inputs", {kClouds}}, {"params", {{"gamma", "x"}}}});
+  auto bad =
+      send("launch", {{"image", shader}, {"inputs", {kClouds}}, {"params", {{"gamma", "x"}}}});
   ASSERT_TRUE(find(bad, "response", "launch"));
   EXPECT_FALSE((*find(bad, "response", "launch"))["success"]);
-  auto launch = send("launch", {{"image", shader},
-                                {"inputs", {kClouds}},
-                                {"params", {{"exposure", 0.3}, {"saturation", 0.4}, {"gain", {1.15, 1, 0.85}}, {"gamma", "1.2"}}},
-                                {"pixel", {37, 61}}});
+  auto launch =
+      send("launch",
+           {{"image", shader},
+            {"inputs", {kClouds}},
+            {"params",
+             {{"exposure", 0.3}, {"saturation", 0.4}, {"gain", {1.15, 1, 0.85}}, {"gamma", "1.2"}}},
+            {"pixel", {37, 61}}});
   const json* lr = find(launch, "response", "launch");
   ASSERT_TRUE(lr);
   ASSERT_TRUE((*lr)["success"]) << lr->dump();
@@ -337,7 +368,8 @@ TEST(ViewerImage, DapLaunchWithImage) {
   float got[3] = {};
   ASSERT_EQ(std::sscanf(text.c_str(), "(%f, %f, %f)", &got[0], &got[1], &got[2]), 3) << text;
   const Reference ref = imgshade_output(shader, o);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], ref.at(37, 61)[c], 2e-6f + 1e-5f * std::abs(ref.at(37, 61)[c])) << text;
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(got[c], ref.at(37, 61)[c], 2e-6f + 1e-5f * std::abs(ref.at(37, 61)[c])) << text;
   // Run to the end: the adapter reports the end.
   auto end = send("continue");
   EXPECT_TRUE(find(end, "event", "terminated"));

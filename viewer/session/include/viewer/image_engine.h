@@ -15,10 +15,12 @@
 namespace buffy::viewer {
 
 struct ImageDebugOptions {
-  std::vector<std::string> inputs;  // "[NAME=]FILE": texture NAME, default in0, in1, ... by position
-  std::vector<std::pair<std::string, std::string>> params;  // NAME, VALUE text (imgshade's --param)
-  int xres = 0, yres = 0;           // 0: the first input's size
-  int tile = 32;                    // tile edge in pixels
+  // "[NAME=]FILE": texture NAME, default in0, in1, ... by position.
+  std::vector<std::string> inputs;
+  // NAME, VALUE as text (imgshade's --param).
+  std::vector<std::pair<std::string, std::string>> params;
+  int xres = 0, yres = 0;  // 0: the first input's size
+  int tile = 32;           // tile edge in pixels
   std::vector<std::string> include_paths;
 };
 
