@@ -199,6 +199,35 @@ TEST(ViewerImage, BreakpointsAndFilmstripOnGrade) {
   auto channel = [&](int x, int y, int c) {
     return input.pixels[(std::size_t(y) * input.width + x) * input.channels + c];
   };
+  auto expect_x_is_channel = [&](const std::vector<GridValues>& grids, int c) {
+    int checked = 0;
+    for (const GridValues& g : grids)
+      for (int i = 0; i < g.npoints(); ++i) {
+        const int x = int(g.raster[i * 2]), y = int(g.raster[i * 2 + 1]);
+        const float a = input.channels >= 4 ? channel(x, y, 3) : 1.0f;
+        const float unpremultiplied = a > 0 ? channel(x, y, c) / a : channel(x, y, c);
+        EXPECT_NEAR(g.value(i, 0), 2.0f * unpremultiplied, 1e-4f)
+            << "channel " << c << " pixel " << x << "," << y;
+        ++checked;
+      }
+    EXPECT_EQ(checked, 160 * 96);
+  };
+
+  // Time travel: the recorded stops of the three hits hold x of each channel.
+  s.session.add_inspector("x");
+  ASSERT_TRUE(s.session.run()) << s.log();  // hit 1 (x of channel 0), then 2, 3 and the end
+  ASSERT_TRUE(s.session.continue_());
+  ASSERT_TRUE(s.session.continue_());
+  ASSERT_TRUE(s.session.history_back());
+  ASSERT_TRUE(s.session.history_back());
+  EXPECT_FALSE(s.session.history().live());
+  EXPECT_EQ(s.session.location().line, loop_line);
+  expect_x_is_channel(s.session.find_inspector("x")->grids, 0);
+  ASSERT_TRUE(s.session.history_forward());
+  expect_x_is_channel(s.session.find_inspector("x")->grids, 1);
+  ASSERT_TRUE(s.session.continue_());  // back to the newest (live) stop: channel 2
+  EXPECT_TRUE(s.session.history().live());
+  expect_x_is_channel(s.session.find_inspector("x")->grids, 2);
   ASSERT_TRUE(s.session.make_filmstrip("x", loop_line)) << s.log();
   const auto& strip = s.session.filmstrip();
   ASSERT_TRUE(strip);
