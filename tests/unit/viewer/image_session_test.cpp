@@ -233,18 +233,8 @@ TEST(ViewerImage, BreakpointsAndFilmstripOnGrade) {
   ASSERT_TRUE(strip);
   ASSERT_EQ(strip->frames.size(), 3u);
   for (int c = 0; c < 3; ++c) {
-    const FilmFrame& f = strip->frames[std::size_t(c)];
-    int checked = 0;
-    for (const GridValues& g : f.grids)
-      for (int i = 0; i < g.npoints(); ++i) {
-        const int x = int(g.raster[i * 2]), y = int(g.raster[i * 2 + 1]);
-        const float a = input.channels >= 4 ? channel(x, y, 3) : 1.0f;
-        const float unpremultiplied = a > 0 ? channel(x, y, c) / a : channel(x, y, c);
-        ASSERT_NEAR(g.value(i, 0), 2.0f * unpremultiplied, 1e-4f)
-            << "channel " << c << " pixel " << x << "," << y;
-        ++checked;
-      }
-    EXPECT_EQ(checked, 160 * 96);
+    SCOPED_TRACE("film strip frame " + std::to_string(c + 1));
+    expect_x_is_channel(strip->frames[std::size_t(c)].grids, c);
   }
   // The film strip re-ran and came back; a watch works at a stop in the loop.
   s.session.set_breakpoint(loop_line, "i == 2");
