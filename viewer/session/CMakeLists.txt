@@ -10,10 +10,12 @@ add_library(buffy_session STATIC
   aliasing.cpp
   aliasing_session.cpp
   range_check.cpp
-  range_watch.cpp)
+  range_watch.cpp
+  grid_debugger.cpp
+  engine_image.cpp)
 target_include_directories(buffy_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(buffy_session PUBLIC buffy_warnings fmt::fmt nlohmann_json::nlohmann_json
-  PRIVATE dice slander ribparse giles)
+  PRIVATE dice slander ribparse giles buffy_imgshade)
 # FFTW (libfftw3-dev) for the aliasing analysis' power spectra.
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 target_link_libraries(buffy_session PRIVATE PkgConfig::FFTW3)

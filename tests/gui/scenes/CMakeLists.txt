@@ -33,3 +33,9 @@ gui_test(NAME nan_hunt
 gui_test(NAME aliasing
   COMMAND $<TARGET_FILE:buffy> view ${S}/stripes.rib --script ${S}/aliasing.script
   EXPECT ${S}/aliasing.expect SHOTS alias.png range.png)
+# `buffy view --image`: an image shader over an input, imgshade's tiles as the grids.
+set(IMG ${CMAKE_SOURCE_DIR}/scenes/shaders/image)
+gui_test(NAME image_grade
+  COMMAND $<TARGET_FILE:buffy> view --image ${IMG}/grade.sl -i ${IMG}/ref/clouds.png --param exposure 1
+          --script ${S}/image_grade.script
+  EXPECT ${S}/image_grade.expect SHOTS break.png strip.png)
