@@ -181,7 +181,7 @@ void unit_operand(Exec& x, int sym, int slot, const float* out[3]) {
 }
 
 // The points a light adds to: running (the mask) and lit by it.
-const std::uint8_t* summed_points(Exec& x, const LightResult& lr) {
+std::uint8_t* summed_points(Exec& x, const LightResult& lr) {
   auto* on = reinterpret_cast<std::uint8_t*>(x.scratch(kScratchLightWork + 2, x.stride / 4 + 16));
   const std::uint8_t* lit = lr.lit.data();
   if (x.all_on) {
@@ -280,7 +280,7 @@ void k_specular(Exec& x, const Instruction& in) {
     }
     const float* u[3];
     unit_L(x, *lr, u);
-    std::uint8_t* on = const_cast<std::uint8_t*>(summed_points(x, *lr));
+    std::uint8_t* on = summed_points(x, *lr);
     float* nh = x.scratch(kScratchLightWork, x.stride);
     float* lobe = x.scratch(kScratchLightWork + 1, x.stride);
     const float *n0 = nn[0], *n1 = nn[1], *n2 = nn[2], *u0 = u[0], *u1 = u[1], *u2 = u[2];
