@@ -4,9 +4,9 @@
 
 #include <fftw3.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <memory>
 
 namespace buffy::viewer {
@@ -24,7 +24,10 @@ struct Vec2 {
 // last row/column); false where the raster mapping is unknown or not finite.
 bool raster_steps(const GridValues& g, int i, int j, Vec2& ru, Vec2& rv) {
   if (g.raster.size() < std::size_t(g.npoints()) * 2 || g.nu < 2 || g.nv < 2) return false;
-  auto at = [&](int a, int b) { return Vec2{g.raster[std::size_t(b * g.nu + a) * 2], g.raster[std::size_t(b * g.nu + a) * 2 + 1]}; };
+  auto at = [&](int a, int b) {
+    return Vec2{g.raster[std::size_t(b * g.nu + a) * 2],
+                g.raster[std::size_t(b * g.nu + a) * 2 + 1]};
+  };
   const int i0 = i + 1 < g.nu ? i : i - 1, j0 = j + 1 < g.nv ? j : j - 1;
   const Vec2 p = at(i0, j), pu = at(i0 + 1, j), q = at(i, j0), pv = at(i, j0 + 1);
   ru = {pu.x - p.x, pu.y - p.y};
@@ -49,7 +52,8 @@ float channel_value(const GridValues* g, int p, int c) {
 
 // One channel of one grid: the per-point estimates, merged into `out` where this channel's
 // ratio is the largest so far.
-void analyse_channel(const AliasInput& in, int c, PixelSampling sampling, AliasGrid& out, std::vector<float>& best) {
+void analyse_channel(const AliasInput& in, int c, PixelSampling sampling, AliasGrid& out,
+                     std::vector<float>& best) {
   const GridValues& g = *in.values;
   const int nu = g.nu, nv = g.nv, n = g.npoints();
   std::vector<double> yu(static_cast<std::size_t>(n)), yv(static_cast<std::size_t>(n));
@@ -62,13 +66,16 @@ void analyse_channel(const AliasInput& in, int c, PixelSampling sampling, AliasG
   }
   // Changes below float resolution of the values are quantisation, not signal.
   const double floor2 = std::pow(scale * 4e-6, 2.0);
-  auto active = [&](int i, int j) { return g.is_active(j * nu + i) && std::isfinite(g.value(j * nu + i, c)); };
+  auto active = [&](int i, int j) {
+    return g.is_active(j * nu + i) && std::isfinite(g.value(j * nu + i, c));
+  };
   auto Y = [&](const std::vector<double>& y, int i, int j) { return y[std::size_t(j * nu + i)]; };
   const double nyq_x = sampling.x * 0.5, nyq_y = sampling.y * 0.5;
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
       const int p = j * nu + i;
-      const float du_change = float(std::fabs(yu[std::size_t(p)])), dv_change = float(std::fabs(yv[std::size_t(p)]));
+      const float du_change = float(std::fabs(yu[std::size_t(p)])),
+                  dv_change = float(std::fabs(yv[std::size_t(p)]));
       out.change_u[std::size_t(p)] = std::max(out.change_u[std::size_t(p)], du_change);
       out.change_v[std::size_t(p)] = std::max(out.change_v[std::size_t(p)], dv_change);
       if (!active(i, j)) continue;
@@ -77,20 +84,22 @@ void analyse_channel(const AliasInput& in, int c, PixelSampling sampling, AliasG
       int terms_u = 0, terms_v = 0;
       for (int m = std::max(0, j - kWindow); m <= std::min(nv - 1, j + kWindow); ++m)
         for (int k = std::max(0, i - kWindow); k <= std::min(nu - 1, i + kWindow); ++k) {
-          if (k >= 1 && k + 2 < nu && active(k - 1, m) && active(k, m) && active(k + 1, m) && active(k + 2, m)) {
+          if (k >= 1 && k + 2 < nu && active(k - 1, m) && active(k, m) && active(k + 1, m) &&
+              active(k + 2, m)) {
             const double y = Y(yu, k, m);
             num_u += y * (Y(yu, k - 1, m) + Y(yu, k + 1, m));
             den_u += 2.0 * y * y;
             ++terms_u;
           }
-          if (m >= 1 && m + 2 < nv && active(k, m - 1) && active(k, m) && active(k, m + 1) && active(k, m + 2)) {
+          if (m >= 1 && m + 2 < nv && active(k, m - 1) && active(k, m) && active(k, m + 1) &&
+              active(k, m + 2)) {
             const double y = Y(yv, k, m);
             num_v += y * (Y(yv, k, m - 1) + Y(yv, k, m + 1));
             den_v += 2.0 * y * y;
             ++terms_v;
           }
-          if (k >= 1 && k + 1 < nu && m >= 1 && m + 1 < nv && active(k - 1, m) && active(k + 1, m) &&
-              active(k, m - 1) && active(k, m + 1))
+          if (k >= 1 && k + 1 < nu && m >= 1 && m + 1 < nv && active(k - 1, m) &&
+              active(k + 1, m) && active(k, m - 1) && active(k, m + 1))
             cross += (Y(yu, k - 1, m) + Y(yu, k, m)) * (Y(yv, k, m - 1) + Y(yv, k, m));
         }
       if (terms_u == 0 || terms_v == 0) continue;
@@ -100,12 +109,14 @@ void analyse_channel(const AliasInput& in, int c, PixelSampling sampling, AliasG
         if (den <= 2.0 * floor2 * terms) return 0.0;  // flat along this axis
         return std::acos(std::clamp(num / den, -1.0, 1.0));
       };
-      const Vec2 k{omega(num_u, den_u, terms_u) / kTwoPi, (cross < 0 ? -1.0 : 1.0) * omega(num_v, den_v, terms_v) / kTwoPi};
+      const Vec2 k{omega(num_u, den_u, terms_u) / kTwoPi,
+                   (cross < 0 ? -1.0 : 1.0) * omega(num_v, den_v, terms_v) / kTwoPi};
       Vec2 w, grad;
       if (!solve_transposed(ru, rv, k, w)) continue;
       solve_transposed(ru, rv, Vec2{yu[std::size_t(p)], yv[std::size_t(p)]}, grad);
       const double ratio = std::max(std::fabs(w.x) / nyq_x, std::fabs(w.y) / nyq_y);
-      out.change_pixel[std::size_t(p)] = std::max(out.change_pixel[std::size_t(p)], float(std::hypot(grad.x, grad.y)));
+      out.change_pixel[std::size_t(p)] =
+          std::max(out.change_pixel[std::size_t(p)], float(std::hypot(grad.x, grad.y)));
       std::uint8_t flags = kAliasMeasured;
       if (ratio > 1.0) flags |= kAliasAliasing;
       const double grid_nyquist = 0.5 / std::max(std::hypot(ru.x, ru.y), std::hypot(rv.x, rv.y));
@@ -163,8 +174,8 @@ bool mean_steps(const GridValues& g, Vec2& ru, Vec2& rv) {
 
 // Adds one grid's power spectrum (every channel) into `power` (size × size, DC centred); the
 // power outside the pixel Nyquist limit goes to `beyond`.
-void add_spectrum(const GridValues& g, FftwPlan& fft, PixelSampling sampling, std::vector<double>& power, double& total,
-                  double& beyond) {
+void add_spectrum(const GridValues& g, FftwPlan& fft, PixelSampling sampling,
+                  std::vector<double>& power, double& total, double& beyond) {
   const int S = fft.size;
   const int nu = std::min(g.nu, S), nv = std::min(g.nv, S);
   Vec2 ru, rv;
@@ -212,8 +223,8 @@ void add_spectrum(const GridValues& g, FftwPlan& fft, PixelSampling sampling, st
 
 }  // namespace
 
-bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling, int spectrum_grid, AliasReport& out,
-                      std::string& error) {
+bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling, int spectrum_grid,
+                      AliasReport& out, std::string& error) {
   out.grids.clear();
   out.stats = AliasStats{};
   out.spectrum = AliasSpectrum{};
@@ -228,9 +239,11 @@ bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling,
       return false;
     }
     for (const GridValues* d : {in.change_u, in.change_v})
-      if (d && d->npoints() != 1 && (d->npoints() != in.values->npoints() || d->channels != in.values->channels)) {
-        error = fmt::format("grid {}: the derivatives ({}x{}x{}) do not match the values ({}x{}x{})", gi, d->nu, d->nv,
-                            d->channels, in.values->nu, in.values->nv, in.values->channels);
+      if (d && d->npoints() != 1 &&
+          (d->npoints() != in.values->npoints() || d->channels != in.values->channels)) {
+        error = fmt::format(
+            "grid {}: the derivatives ({}x{}x{}) do not match the values ({}x{}x{})", gi, d->nu,
+            d->nv, d->channels, in.values->nu, in.values->nv, in.values->channels);
         return false;
       }
   }
@@ -245,7 +258,9 @@ bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling,
     AliasGrid a;
     a.nu = g.nu, a.nv = g.nv;
     const std::size_t n = std::size_t(g.npoints());
-    for (auto* v : {&a.change_u, &a.change_v, &a.change_pixel, &a.ku, &a.kv, &a.frequency, &a.ratio}) v->assign(n, 0.0f);
+    for (auto* v :
+         {&a.change_u, &a.change_v, &a.change_pixel, &a.ku, &a.kv, &a.frequency, &a.ratio})
+      v->assign(n, 0.0f);
     a.flags.assign(n, 0);
     a.active = g.active;
     a.raster = g.raster;
@@ -273,7 +288,8 @@ bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling,
         first_nyquist = false;
         // The point's share of the object's raster area (trapezoidal weights: a grid's edge
         // points are shared with its neighbour), so the fraction does not depend on the dicing.
-        const double w = (i == 0 || i == g.nu - 1 ? 0.5 : 1.0) * (j == 0 || j == g.nv - 1 ? 0.5 : 1.0);
+        const double w =
+            (i == 0 || i == g.nu - 1 ? 0.5 : 1.0) * (j == 0 || j == g.nv - 1 ? 0.5 : 1.0);
         const double area = w * std::fabs(ru.x * rv.y - ru.y * rv.x);
         st.measured_area += area;
         if (a.flags[p] & kAliasAliasing) st.aliasing_area += area;
@@ -281,10 +297,12 @@ bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling,
     }
     out.grids.push_back(std::move(a));
   }
-  if (st.points) st.mean_change_u = sum_u / double(st.points), st.mean_change_v = sum_v / double(st.points);
+  if (st.points)
+    st.mean_change_u = sum_u / double(st.points), st.mean_change_v = sum_v / double(st.points);
   if (st.measured) {
     st.mean_change_pixel = sum_px / double(st.measured);
-    st.fraction = st.measured_area > 0 ? st.aliasing_area / st.measured_area : double(st.aliasing) / double(st.measured);
+    st.fraction = st.measured_area > 0 ? st.aliasing_area / st.measured_area
+                                       : double(st.aliasing) / double(st.measured);
   }
 
   // The spectrum of one grid, or of all of them (powers summed).
@@ -342,7 +360,8 @@ void ramp(double t, std::uint8_t out[3]) {
   t = std::clamp(t, 0.0, 1.0) * 3.0;
   const int k = std::min(int(t), 2);
   const double f = t - k;
-  for (int c = 0; c < 3; ++c) out[c] = std::uint8_t(std::lround(stops[k][c] + (stops[k + 1][c] - stops[k][c]) * f));
+  for (int c = 0; c < 3; ++c)
+    out[c] = std::uint8_t(std::lround(stops[k][c] + (stops[k + 1][c] - stops[k][c]) * f));
 }
 
 }  // namespace
@@ -370,12 +389,15 @@ RgbaImage spectrum_image(const AliasSpectrum& sp, int pixels) {
   const int mid = int(to_px(0.0));
   for (int t = 0; t < pixels; t += 4) put(img, mid, t, grey), put(img, t, mid, grey);
   for (int t = 0; t < pixels; ++t)  // the grid's own Nyquist limit: ±0.5 cycles per micropolygon
-    for (int d = 0; d < 2; ++d) put(img, t, d, cyan), put(img, t, pixels - 1 - d, cyan), put(img, d, t, cyan),
-        put(img, pixels - 1 - d, t, cyan);
+    for (int d = 0; d < 2; ++d)
+      put(img, t, d, cyan), put(img, t, pixels - 1 - d, cyan), put(img, d, t, cyan),
+          put(img, pixels - 1 - d, t, cyan);
   if (sp.has_limit)
     for (int e = 0; e < 4; ++e) {
-      const double ax = to_px(sp.limit[std::size_t(e) * 2]), ay = to_px(sp.limit[std::size_t(e) * 2 + 1]);
-      const double bx = to_px(sp.limit[std::size_t((e + 1) % 4) * 2]), by = to_px(sp.limit[std::size_t((e + 1) % 4) * 2 + 1]);
+      const double ax = to_px(sp.limit[std::size_t(e) * 2]),
+                   ay = to_px(sp.limit[std::size_t(e) * 2 + 1]);
+      const double bx = to_px(sp.limit[std::size_t((e + 1) % 4) * 2]),
+                   by = to_px(sp.limit[std::size_t((e + 1) % 4) * 2 + 1]);
       const int steps = int(std::min(1e5, std::hypot(bx - ax, by - ay) * 2 + 2));
       for (int s = 0; s <= steps; ++s) {
         const double f = double(s) / steps;
@@ -400,7 +422,8 @@ GridValues alias_overlay_grid(const AliasGrid& a) {
     } else if (a.flags[p] & kAliasMeasured) {
       const float t = std::clamp(a.ratio[p], 0.0f, 1.0f);  // green → yellow at the limit
       rgb[0] = 0.1f + 0.9f * t, rgb[1] = 0.75f + 0.15f * t, rgb[2] = 0.2f - 0.1f * t;
-      if (a.flags[p] & kAliasGridLimited) rgb[0] = 0.5f * rgb[0] + 0.5f, rgb[1] = 0.5f * rgb[1] + 0.25f, rgb[2] *= 0.5f;
+      if (a.flags[p] & kAliasGridLimited)
+        rgb[0] = 0.5f * rgb[0] + 0.5f, rgb[1] = 0.5f * rgb[1] + 0.25f, rgb[2] *= 0.5f;
     }
     std::copy_n(rgb, 3, &g.data[p * 3]);
   }

@@ -86,10 +86,12 @@ void DebugSession::refresh_aliasing() {
   // The change per micropolygon as SL computes it: the VM's own Du/Dv on each grid.
   auto derive = [&](const char* fn, const char* step, std::vector<GridValues>& out) {
     std::string why;
-    if (engine_->evaluate(fmt::format("{}(({})) * {}", fn, alias_var_, step), out, why)) return true;
+    if (engine_->evaluate(fmt::format("{}(({})) * {}", fn, alias_var_, step), out, why))
+      return true;
     const Component c = split_component(alias_var_);
     std::string why2;
-    if (c.index >= 0 && engine_->evaluate(fmt::format("{}(({})) * {}", fn, c.base, step), out, why2)) {
+    if (c.index >= 0 &&
+        engine_->evaluate(fmt::format("{}(({})) * {}", fn, c.base, step), out, why2)) {
       for (GridValues& g : out)
         if (g.channels == 3) g = pick_channel(g, c.index);
       return true;
@@ -105,7 +107,9 @@ void DebugSession::refresh_aliasing() {
   std::vector<AliasInput> inputs;
   for (std::size_t g = 0; g < values.size(); ++g) inputs.push_back({&values[g], &du[g], &dv[g]});
   AliasReport report;
-  if (!viewer::analyse_aliasing(inputs, engine_->pixel_sampling(), alias_grid_, report, alias_error_)) return;
+  if (!viewer::analyse_aliasing(inputs, engine_->pixel_sampling(), alias_grid_, report,
+                                alias_error_))
+    return;
   report.var = alias_var_;
   alias_ = std::move(report);
 }
@@ -113,9 +117,10 @@ void DebugSession::refresh_aliasing() {
 void add_aliasing_state(const DebugSession& session, nlohmann::json& state) {
   const auto& a = session.aliasing();
   if (!a) {
-    state["aliasing"] = session.aliasing_var().empty()
-                            ? nlohmann::json(nullptr)
-                            : nlohmann::json{{"var", session.aliasing_var()}, {"error", session.aliasing_error()}};
+    state["aliasing"] =
+        session.aliasing_var().empty()
+            ? nlohmann::json(nullptr)
+            : nlohmann::json{{"var", session.aliasing_var()}, {"error", session.aliasing_error()}};
     return;
   }
   const AliasStats& s = a->stats;
@@ -133,13 +138,19 @@ void add_aliasing_state(const DebugSession& session, nlohmann::json& state) {
   j["pixel_samples"] = {a->sampling.x, a->sampling.y};
   j["pixel_nyquist"] = {s.pixel_nyquist_x, s.pixel_nyquist_y};
   j["grid_nyquist"] = s.grid_nyquist;
-  j["change_per_micropolygon"] = {{"max_u", s.max_change_u}, {"max_v", s.max_change_v},
-                                  {"mean_u", s.mean_change_u}, {"mean_v", s.mean_change_v}};
+  j["change_per_micropolygon"] = {{"max_u", s.max_change_u},
+                                  {"max_v", s.max_change_v},
+                                  {"mean_u", s.mean_change_u},
+                                  {"mean_v", s.mean_change_v}};
   j["change_per_pixel"] = {{"max", s.max_change_pixel}, {"mean", s.mean_change_pixel}};
   nlohmann::json limit = nlohmann::json::array();
   if (a->spectrum.has_limit)
-    for (int k = 0; k < 4; ++k) limit.push_back({a->spectrum.limit[std::size_t(k) * 2], a->spectrum.limit[std::size_t(k) * 2 + 1]});
-  j["spectrum"] = {{"size", a->spectrum.size}, {"grid", a->spectrum.grid}, {"power_beyond", a->spectrum.power_beyond},
+    for (int k = 0; k < 4; ++k)
+      limit.push_back(
+          {a->spectrum.limit[std::size_t(k) * 2], a->spectrum.limit[std::size_t(k) * 2 + 1]});
+  j["spectrum"] = {{"size", a->spectrum.size},
+                   {"grid", a->spectrum.grid},
+                   {"power_beyond", a->spectrum.power_beyond},
                    {"limit", limit}};
   state["aliasing"] = j;
 }

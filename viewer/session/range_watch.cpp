@@ -7,9 +7,9 @@
 #include <slander/debug.h>
 #include <slander/opcodes.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace buffy::viewer {
 
@@ -18,7 +18,8 @@ namespace {
 std::string instruction_text(const slander::Program& p, int pc) {
   const slander::Instruction& in = p.code()[std::size_t(pc)];
   std::string out(slander::op_name(in.op));
-  if (in.op == slander::Op::op_call && in.builtin >= 0) out += " " + slander::builtin_rows()[std::size_t(in.builtin)].id;
+  if (in.op == slander::Op::op_call && in.builtin >= 0)
+    out += " " + slander::builtin_rows()[std::size_t(in.builtin)].id;
   for (int a : in.args)
     if (a >= 0 && a < int(p.symbols().size())) out += " " + p.symbols()[std::size_t(a)].name;
   return out;
@@ -32,8 +33,9 @@ std::string source_name(const std::string& symbol) {
 
 }  // namespace
 
-RangeRun run_to_out_of_range(slander::Execution& x, const std::string& symbol, int index, int component, float lo,
-                             float hi, const std::vector<float>& raster, int grid) {
+RangeRun run_to_out_of_range(slander::Execution& x, const std::string& symbol, int index,
+                             int component, float lo, float hi, const std::vector<float>& raster,
+                             int grid) {
   RangeRun run;
   const slander::Program& prog = x.program();
   const int sym = prog.find_symbol(symbol);
@@ -46,10 +48,13 @@ RangeRun run_to_out_of_range(slander::Execution& x, const std::string& symbol, i
   const int ncomp = base->type.ncomp();
   int element = 0, comp = component;
   if (index >= 0) {
-    if (base->type.is_array()) element = index;
-    else if (ncomp == 3 && comp < 0) comp = index;
+    if (base->type.is_array())
+      element = index;
+    else if (ncomp == 3 && comp < 0)
+      comp = index;
   }
-  if (base->type.base == slander::BaseType::String || element >= std::max(1, base->type.elements()) || comp >= ncomp) {
+  if (base->type.base == slander::BaseType::String ||
+      element >= std::max(1, base->type.elements()) || comp >= ncomp) {
     run.error = true;
     run.message = fmt::format("'{}' cannot be range-checked", source_name(symbol));
     return run;
@@ -93,7 +98,8 @@ RangeRun run_to_out_of_range(slander::Execution& x, const std::string& symbol, i
     if (run.message.empty()) run.message = "the shader stopped with a runtime error";
     return run;
   }
-  if (r == slander::StopReason::Finished && check(x, last_pc)) hit_pc = last_pc;  // the last instruction
+  if (r == slander::StopReason::Finished && check(x, last_pc))
+    hit_pc = last_pc;  // the last instruction
   run.breakpoint = r == slander::StopReason::Breakpoint;
   if (hit_pc < 0) return run;
   FaultInfo f;
@@ -102,14 +108,17 @@ RangeRun run_to_out_of_range(slander::Execution& x, const std::string& symbol, i
   f.lo = lo, f.hi = hi;
   f.grid = grid;
   const slander::CodeLocation loc = prog.location(hit_pc);
-  f.file = loc.file >= 0 && loc.file < int(prog.files().size()) ? prog.files()[std::size_t(loc.file)] : std::string();
+  f.file = loc.file >= 0 && loc.file < int(prog.files().size())
+               ? prog.files()[std::size_t(loc.file)]
+               : std::string();
   f.line = loc.line;
   f.pc = hit_pc;
   f.instruction = instruction_text(prog, hit_pc);
   f.variable = source_name(symbol);
   f.points = points;
   for (int p : points)
-    if (std::size_t(p) * 2 + 1 < raster.size()) f.raster.insert(f.raster.end(), {raster[std::size_t(p) * 2], raster[std::size_t(p) * 2 + 1]});
+    if (std::size_t(p) * 2 + 1 < raster.size())
+      f.raster.insert(f.raster.end(), {raster[std::size_t(p) * 2], raster[std::size_t(p) * 2 + 1]});
   PointValue value{f.variable, slander::type_name(base->type), {}};
   const int p0 = base->npoints == 1 ? 0 : points.front();
   for (int c = c0; c < c1; ++c) value.values.push_back(base->at(p0, c, element));

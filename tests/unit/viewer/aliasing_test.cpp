@@ -5,9 +5,9 @@
 // beyond that. The threshold is computed here from the scene, and checked just below and above.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -27,18 +27,24 @@ constexpr double kQuadPixels = 48.0;
 
 struct StripeScene {
   std::vector<std::string> messages;
-  DebugSession session{make_scene_engine(nullptr), [this](const std::string& m) { messages.push_back(m); }};
+  DebugSession session{make_scene_engine(nullptr),
+                       [this](const std::string& m) { messages.push_back(m); }};
   StripeScene(double f, int samples, double shading_rate = 0.0625, int grid_size = 256) {
-    const fs::path dir = fs::temp_directory_path() / fmt::format("buffy_alias_{}_{}", ::getpid(), counter()++);
+    const fs::path dir =
+        fs::temp_directory_path() / fmt::format("buffy_alias_{}_{}", ::getpid(), counter()++);
     fs::create_directories(dir);
-    fs::copy_file(kData + "/dbg_stripes.sl", dir / "dbg_stripes.sl", fs::copy_options::overwrite_existing);
+    fs::copy_file(kData + "/dbg_stripes.sl", dir / "dbg_stripes.sl",
+                  fs::copy_options::overwrite_existing);
     const std::string rib = (dir / "stripes.rib").string();
     std::ofstream(rib) << fmt::format(
-        "Format 64 32 1\nPixelSamples {0} {0}\nShadingRate {1}\nOption \"limits\" \"gridsize\" [{3}]\n"
+        "Format 64 32 1\nPixelSamples {0} {0}\nShadingRate {1}\nOption \"limits\" \"gridsize\" "
+        "[{3}]\n"
         "Projection \"orthographic\"\n"
         "ScreenWindow -2 2 -1 1\nTranslate 0 0 5\nWorldBegin\n  AttributeBegin\n"
-        "    Attribute \"identifier\" \"name\" [\"quad\"]\n    Surface \"dbg_stripes\" \"float f\" [{2:.9g}]\n"
-        "    Patch \"bilinear\" \"P\" [-1.5 0.5 0  1.5 0.5 0  -1.5 -0.5 0  1.5 -0.5 0]\n  AttributeEnd\nWorldEnd\n",
+        "    Attribute \"identifier\" \"name\" [\"quad\"]\n    Surface \"dbg_stripes\" \"float f\" "
+        "[{2:.9g}]\n"
+        "    Patch \"bilinear\" \"P\" [-1.5 0.5 0  1.5 0.5 0  -1.5 -0.5 0  1.5 -0.5 0]\n  "
+        "AttributeEnd\nWorldEnd\n",
         samples, shading_rate, f, grid_size);
     EXPECT_TRUE(session.open(rib)) << log();
     session.wait_render();
@@ -64,7 +70,9 @@ struct StripeScene {
 };
 
 // The f at which sin(s * f) reaches half the pixel sampling rate.
-double threshold(int samples) { return kPi * kQuadPixels * samples; }
+double threshold(int samples) {
+  return kPi * kQuadPixels * samples;
+}
 
 }  // namespace
 
@@ -75,7 +83,8 @@ TEST(ViewerAliasing, StripesAliasExactlyAboveHalfThePixelSamplingRate) {
       StripeScene below(0.98 * f0, samples);
       const AliasReport& r = below.analyse("x");
       EXPECT_GT(r.stats.measured, 10000u) << "samples " << samples;
-      EXPECT_EQ(r.stats.aliasing, 0u) << "samples " << samples << " max ratio " << r.stats.max_ratio;
+      EXPECT_EQ(r.stats.aliasing, 0u)
+          << "samples " << samples << " max ratio " << r.stats.max_ratio;
       EXPECT_NEAR(r.stats.max_ratio, 0.98, 0.005);
       // The frequency in cycles per pixel: f / (2π W).
       EXPECT_NEAR(r.stats.max_frequency, 0.98 * f0 / (2 * kPi * kQuadPixels), 0.005 * samples);
@@ -105,7 +114,8 @@ TEST(ViewerAliasing, ChangesPerMicropolygonAndPixelAreSlDerivatives) {
   const double step = 2 * std::sin(f / 512.0);
   EXPECT_NEAR(r.stats.max_change_u, step, 1e-3 * step);
   EXPECT_NEAR(r.stats.max_change_v, 0.0, 1e-6);
-  EXPECT_NEAR(r.stats.max_change_pixel, step / (kQuadPixels / 256.0), 2e-3 * step / (kQuadPixels / 256.0));
+  EXPECT_NEAR(r.stats.max_change_pixel, step / (kQuadPixels / 256.0),
+              2e-3 * step / (kQuadPixels / 256.0));
   // Along u: f / 512 / (2π) cycles per micropolygon.
   ASSERT_FALSE(r.grids.empty());
   const AliasGrid& g = r.grids[0];
@@ -175,7 +185,8 @@ TEST(ViewerRange, OutOfRangePointsAreCountedAndRunToRangeStopsAtTheWrite) {
   ASSERT_TRUE(sc.session.read("s", s, error)) << error;
   std::size_t expected = 0;
   for (const GridValues& g : s)
-    for (int p = 0; p < g.npoints(); ++p) expected += std::fabs(std::sin(g.value(p, 0) * 10.0f)) > 0.5f;
+    for (int p = 0; p < g.npoints(); ++p)
+      expected += std::fabs(std::sin(g.value(p, 0) * 10.0f)) > 0.5f;
   ASSERT_GT(expected, 100u);
   const Inspector* in = sc.session.find_inspector("x");
   ASSERT_NE(in, nullptr);

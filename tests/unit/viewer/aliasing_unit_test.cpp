@@ -20,9 +20,11 @@ struct Wave {
 };
 
 // nu × nv points; raster = origin + i * ru + j * rv; value = offset + sin(2π (wx x + wy y)).
-Wave make_wave(int nu, int nv, double ru_x, double ru_y, double rv_x, double rv_y, double wx, double wy) {
+Wave make_wave(int nu, int nv, double ru_x, double ru_y, double rv_x, double rv_y, double wx,
+               double wy) {
   Wave w;
-  for (GridValues* g : {&w.values, &w.du, &w.dv}) g->nu = nu, g->nv = nv, g->channels = 1, g->data.assign(std::size_t(nu * nv), 0);
+  for (GridValues* g : {&w.values, &w.du, &w.dv})
+    g->nu = nu, g->nv = nv, g->channels = 1, g->data.assign(std::size_t(nu * nv), 0);
   w.values.raster.resize(std::size_t(nu * nv) * 2);
   for (int j = 0; j < nv; ++j)
     for (int i = 0; i < nu; ++i) {
@@ -36,8 +38,10 @@ Wave make_wave(int nu, int nv, double ru_x, double ru_y, double rv_x, double rv_
     for (int i = 0; i < nu; ++i) {
       const int p = j * nu + i;
       const int i0 = i + 1 < nu ? i : i - 1, j0 = j + 1 < nv ? j : j - 1;
-      w.du.data[std::size_t(p)] = w.values.data[std::size_t(j * nu + i0 + 1)] - w.values.data[std::size_t(j * nu + i0)];
-      w.dv.data[std::size_t(p)] = w.values.data[std::size_t((j0 + 1) * nu + i)] - w.values.data[std::size_t(j0 * nu + i)];
+      w.du.data[std::size_t(p)] =
+          w.values.data[std::size_t(j * nu + i0 + 1)] - w.values.data[std::size_t(j * nu + i0)];
+      w.dv.data[std::size_t(p)] =
+          w.values.data[std::size_t((j0 + 1) * nu + i)] - w.values.data[std::size_t(j0 * nu + i)];
     }
   return w;
 }
@@ -46,7 +50,8 @@ AliasReport analyse(const Wave& w, PixelSampling sampling) {
   const AliasInput in{&w.values, &w.du, &w.dv};
   AliasReport r;
   std::string error;
-  EXPECT_TRUE(analyse_aliasing(std::span<const AliasInput>(&in, 1), sampling, -1, r, error)) << error;
+  EXPECT_TRUE(analyse_aliasing(std::span<const AliasInput>(&in, 1), sampling, -1, r, error))
+      << error;
   return r;
 }
 

@@ -40,9 +40,10 @@ struct PixelSampling {
 
 // Per-point flags of an aliasing analysis.
 enum AliasFlag : std::uint8_t {
-  kAliasMeasured = 1,      // a frequency could be estimated (enough active neighbours, a raster mapping)
-  kAliasAliasing = 2,      // its frequency exceeds half the pixel sampling rate
-  kAliasGridLimited = 4,   // the grid's Nyquist limit (in pixels) is below the pixel sampling's
+  kAliasMeasured =
+      1,  // a frequency could be estimated (enough active neighbours, a raster mapping)
+  kAliasAliasing = 2,     // its frequency exceeds half the pixel sampling rate
+  kAliasGridLimited = 4,  // the grid's Nyquist limit (in pixels) is below the pixel sampling's
 };
 
 struct AliasGrid {
@@ -56,7 +57,7 @@ struct AliasGrid {
   std::vector<float> ratio;         // max(|w_x| / (xsamples/2), |w_y| / (ysamples/2)): > 1 aliases
   std::vector<std::uint8_t> flags;  // AliasFlag bits
   std::vector<std::uint8_t> active;
-  std::vector<float> raster;        // x, y per point (for the overlay)
+  std::vector<float> raster;  // x, y per point (for the overlay)
 };
 
 // The power spectrum of the u×v image(s): size × size bins, DC at (size/2, size/2); bin (i, j)
@@ -80,11 +81,12 @@ struct AliasStats {
   std::size_t grid_limited = 0;  // of them, where the grid cannot show what the pixels would alias
   double measured_area = 0.0;    // raster area (pixels) of the measured points
   double aliasing_area = 0.0;    // of them, aliasing
-  double fraction = 0.0;         // aliasing_area / measured_area: the fraction of the object that aliases
-  double max_frequency = 0.0;    // cycles per pixel
-  double max_ratio = 0.0;        // of frequency to the pixel Nyquist limit
+  double fraction = 0.0;  // aliasing_area / measured_area: the fraction of the object that aliases
+  double max_frequency = 0.0;                           // cycles per pixel
+  double max_ratio = 0.0;                               // of frequency to the pixel Nyquist limit
   double pixel_nyquist_x = 0.5, pixel_nyquist_y = 0.5;  // cycles per pixel
-  double grid_nyquist = 0.0;     // smallest over the points: 0.5 / (largest raster step), cycles per pixel
+  double grid_nyquist =
+      0.0;  // smallest over the points: 0.5 / (largest raster step), cycles per pixel
   double max_change_u = 0.0, max_change_v = 0.0, mean_change_u = 0.0, mean_change_v = 0.0;
   double max_change_pixel = 0.0, mean_change_pixel = 0.0;
 };
