@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -14,9 +15,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <map>
 #include <mutex>
 
+#include "bucket_queue.h"
 #include "dice/output/sample_buffer.h"
 #include "raytrace/ray_services.h"
 #include "shading.h"
@@ -26,6 +29,13 @@ namespace dice {
 namespace {
 constexpr int kMaxSplitDepth = 40;
 constexpr int kMaxEyeSplitDepth = 24;
+
+// CPU time of the calling thread (descheduled time excluded), for the per-bucket cost figures.
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 // An AOV named after a shader's output variable: the surface's, else the atmosphere's, else the
 // displacement's (the order in which a later stage overrides an earlier one's meaning).
@@ -655,30 +665,39 @@ bool Renderer::render(Framebuffer& fb, const RenderOptions& ro) {
   std::atomic<int> done{0};
   std::mutex progress_mutex;
   int total = m.nbx * m.nby;
-  for (int d = 0; d <= m.nbx + m.nby - 2; ++d) {
-    std::vector<std::pair<int, int>> wave;
-    for (int by = 0; by < m.nby; ++by) {
-      int bx = d - by;
-      if (bx >= 0 && bx < m.nbx) wave.emplace_back(bx, by);
-    }
-    arena.execute([&] {
-      tbb::parallel_for(size_t(0), wave.size(), [&](size_t i) {
-        auto& w = workers.local();
-        if (!w) w = m.make_worker();
-        m.process_bucket(wave[i].first, wave[i].second, *w, fb);
-        int n = ++done;
-        if (ro.progress) {
-          std::lock_guard<std::mutex> lock(progress_mutex);
-          ro.progress(n, total);
-        }
-      });
-    });
-  }
+  std::vector<float> bucket_cpu(size_t(total), 0.0f);
+  detail::BucketQueue queue(m.nbx, m.nby);
+  arena.execute([&] {
+    // One loop per thread, each taking ready buckets until all are done (bucket_queue.h).
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, threads, 1),
+        [&](const tbb::blocked_range<int>&) {
+          int b = 0;
+          while (queue.next(b)) {
+            auto& w = workers.local();
+            if (!w) w = m.make_worker();
+            const double c0 = thread_cpu_seconds();
+            // Isolated: a thread waiting inside nested parallel work (ray-tracing set-up) must
+            // not pick up another bucket loop, which could wait for this very bucket.
+            tbb::this_task_arena::isolate([&] { m.process_bucket(b % m.nbx, b / m.nbx, *w, fb); });
+            bucket_cpu[size_t(b)] = float(thread_cpu_seconds() - c0);
+            queue.finish(b);
+            int n = ++done;
+            if (ro.progress) {
+              std::lock_guard<std::mutex> lock(progress_mutex);
+              ro.progress(n, total);
+            }
+          }
+        },
+        tbb::simple_partitioner());
+  });
   m.inboxes.clear();
   stats_.grids = m.grids, stats_.micropolygons = m.micropolygons;
   stats_.splits = m.splits, stats_.culled = m.culled;
   stats_.buckets = uint64_t(total);
   stats_.peak_grid_bytes = m.peak_bytes;
+  stats_.buckets_x = m.nbx, stats_.buckets_y = m.nby;
+  stats_.bucket_cpu_seconds = std::move(bucket_cpu);
   stats_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return m.shared_sink.errors() == 0;
 }

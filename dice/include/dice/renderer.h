@@ -40,6 +40,10 @@ struct RenderStats {
   uint64_t buckets = 0;
   size_t peak_grid_bytes = 0;   // most memory held at once by shaded grids awaiting buckets
   double seconds = 0;
+  // The bucket layout and each bucket's cost: the CPU time of the thread that processed it
+  // (row-major, buckets_x per row), for load-balance and scaling figures.
+  int buckets_x = 0, buckets_y = 0;
+  std::vector<float> bucket_cpu_seconds;
 };
 
 // What the viewer needs to know of an object (picking and the shader list).
