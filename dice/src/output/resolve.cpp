@@ -5,6 +5,10 @@
 // samples, and pick the object id most of the pixel's samples chose. Then exposure.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "dice/output/csg.h"
 #include "dice/output/sample_buffer.h"
@@ -127,6 +131,11 @@ SampleBuffer::SampleValue SampleBuffer::sample_value(int px, int py, int k) cons
   return v;
 }
 
+// resolve() loads a sample's r, g, b, a as one vector.
+static_assert(offsetof(SampleBuffer::SampleValue, g) == offsetof(SampleBuffer::SampleValue, r) + 4 &&
+              offsetof(SampleBuffer::SampleValue, b) == offsetof(SampleBuffer::SampleValue, r) + 8 &&
+              offsetof(SampleBuffer::SampleValue, a) == offsetof(SampleBuffer::SampleValue, r) + 12);
+
 void SampleBuffer::resolve(PixelBlock& block) const {
   block.rect = bucket_;
   const size_t npix = size_t(std::max(0, bucket_.width())) * size_t(std::max(0, bucket_.height()));
@@ -142,9 +151,12 @@ void SampleBuffer::resolve(PixelBlock& block) const {
   // 1. Composite every sample of the region.
   const int spp = xs_ * ys_;
   const size_t nsamples = sx_.size();
-  std::vector<SampleValue> value(nsamples);
-  std::vector<float> aov(nsamples * size_t(aov_floats_));
-  std::vector<std::int32_t> order;
+  // (Scratch kept from bucket to bucket: no allocation per bucket.)
+  std::vector<SampleValue>& value = resolve_values_;
+  std::vector<float>& aov = resolve_aovs_;
+  std::vector<std::int32_t>& order = resolve_order_;
+  value.resize(nsamples);
+  aov.resize(nsamples * size_t(aov_floats_));
   for (size_t s = 0; s < nsamples; ++s)
     composite(s, value[s], aov.data() + s * size_t(aov_floats_), order);
 
@@ -156,8 +168,11 @@ void SampleBuffer::resolve(PixelBlock& block) const {
   // reach, computed once instead of once per (pixel, sample) pair.
   const bool separable = filter_is_separable(filter.type);
   const int nwx = 2 * mx + 1, nwy = 2 * my + 1;
-  std::vector<float> wx, wy;
+  std::vector<float>& wx = resolve_wx_;
+  std::vector<float>& wy = resolve_wy_;
   if (separable) {
+    // (Offset-major, [i * nsamples + s], so one offset's weights of a pixel's samples are
+    // consecutive.)
     wx.resize(nsamples * size_t(nwx));
     wy.resize(nsamples * size_t(nwy));
     size_t s = 0;
@@ -165,10 +180,10 @@ void SampleBuffer::resolve(PixelBlock& block) const {
       for (int px = sample_pixels_.x0; px < sample_pixels_.x1; ++px)
         for (int k = 0; k < spp; ++k, ++s) {
           for (int i = 0; i < nwx; ++i)  // target column x = px + i - mx
-            wx[s * size_t(nwx) + size_t(i)] =
+            wx[size_t(i) * nsamples + s] =
                 filter_eval_1d(filter.type, sx_[s] - (float(px + i - mx) + 0.5f), filter.xwidth);
           for (int j = 0; j < nwy; ++j)
-            wy[s * size_t(nwy) + size_t(j)] =
+            wy[size_t(j) * nsamples + s] =
                 filter_eval_1d(filter.type, sy_[s] - (float(py + j - my) + 0.5f), filter.ywidth);
         }
   }
@@ -179,30 +194,62 @@ void SampleBuffer::resolve(PixelBlock& block) const {
   for (int y = bucket_.y0; y < bucket_.y1; ++y) {
     for (int x = bucket_.x0; x < bucket_.x1; ++x) {
       const float cx = float(x) + 0.5f, cy = float(y) + 0.5f;
-      std::fill(acc.begin(), acc.end(), 0.0);
+      // Branch-free over the reachable samples (about half have weight 0): a sample of weight 0
+      // adds an exact 0 (never 0 times its value, which may be infinite), so the sums are the
+      // same numbers as skipping it; r, g and b, a are summed two at a time (SSE2 doubles: the
+      // same IEEE operations in the same order per channel).
       double wsum = 0.0;
+      if (aov_floats_ > 0) std::fill(acc.begin(), acc.end(), 0.0);
+#if defined(__SSE2__)
+      __m128d sum_rg = _mm_setzero_pd(), sum_ba = _mm_setzero_pd();
+#else
+      double sr = 0.0, sg = 0.0, sb = 0.0, sa = 0.0;
+#endif
       for (int py = y - my; py <= y + my; ++py)
         for (int px = x - mx; px <= x + mx; ++px) {
           const size_t base =
               (size_t(py - sample_pixels_.y0) * size_t(sw) + size_t(px - sample_pixels_.x0)) *
               size_t(spp);
+          const float* wxs = separable ? wx.data() + size_t(x - px + mx) * nsamples + base : nullptr;
+          const float* wys = separable ? wy.data() + size_t(y - py + my) * nsamples + base : nullptr;
+          const SampleValue* vs = value.data() + base;
           for (int k = 0; k < spp; ++k) {
-            const size_t s = base + size_t(k);
-            const float w =
-                separable ? wx[s * size_t(nwx) + size_t(x - px + mx)] *
-                                wy[s * size_t(nwy) + size_t(y - py + my)]
-                          : filter_eval(filter, sx_[s] - cx, sy_[s] - cy);
-            if (w == 0.0f) continue;
-            wsum += w;
-            const SampleValue& v = value[s];
-            acc[0] += double(w) * v.r;
-            acc[1] += double(w) * v.g;
-            acc[2] += double(w) * v.b;
-            acc[3] += double(w) * v.a;
-            const float* av = aov.data() + s * size_t(aov_floats_);
-            for (int c = 0; c < aov_floats_; ++c) acc[size_t(4 + c)] += double(w) * av[c];
+            const float w = separable ? wxs[k] * wys[k]
+                                      : filter_eval(filter, sx_[base + size_t(k)] - cx,
+                                                    sy_[base + size_t(k)] - cy);
+            const double dw = double(w);
+            const SampleValue& v = vs[k];
+            wsum += dw;
+#if defined(__SSE2__)
+            const __m128d vw = _mm_set1_pd(dw);
+            const __m128d use = _mm_cmpneq_pd(vw, _mm_setzero_pd());
+            const __m128 rgba = _mm_loadu_ps(&v.r);
+            const __m128d rg = _mm_cvtps_pd(rgba), ba = _mm_cvtps_pd(_mm_movehl_ps(rgba, rgba));
+            sum_rg = _mm_add_pd(sum_rg, _mm_and_pd(use, _mm_mul_pd(vw, rg)));
+            sum_ba = _mm_add_pd(sum_ba, _mm_and_pd(use, _mm_mul_pd(vw, ba)));
+#else
+            const bool use = w != 0.0f;
+            sr += use ? dw * v.r : 0.0;
+            sg += use ? dw * v.g : 0.0;
+            sb += use ? dw * v.b : 0.0;
+            sa += use ? dw * v.a : 0.0;
+#endif
           }
+          if (aov_floats_ > 0)
+            for (int k = 0; k < spp; ++k) {
+              const size_t s = base + size_t(k);
+              const float w = separable ? wxs[k] * wys[k] : filter_eval(filter, sx_[s] - cx, sy_[s] - cy);
+              if (w == 0.0f) continue;
+              const float* av = aov.data() + s * size_t(aov_floats_);
+              for (int c = 0; c < aov_floats_; ++c) acc[size_t(4 + c)] += double(w) * av[c];
+            }
         }
+#if defined(__SSE2__)
+      _mm_storeu_pd(&acc[0], sum_rg);
+      _mm_storeu_pd(&acc[2], sum_ba);
+#else
+      acc[0] = sr, acc[1] = sg, acc[2] = sb, acc[3] = sa;
+#endif
       const size_t own =
           (size_t(y - sample_pixels_.y0) * size_t(sw) + size_t(x - sample_pixels_.x0)) *
           size_t(spp);

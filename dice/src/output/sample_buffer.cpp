@@ -23,6 +23,21 @@ namespace {
 
 float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
+// The strata [g0, g1] (pixel * n + sub-stratum, counted from the region's first pixel p0; the
+// region ends before pixel p1) whose samples can lie in the raster range [lo, hi].
+inline bool strata_in(float lo, float hi, int p0, int p1, int n, int& g0, int& g1) {
+  // Relative to the region's first pixel; a sample of stratum g (g = pixel * n + sub-stratum)
+  // lies in [g, g + 1] / n up to a few ulps of the raster coordinate.
+  const double tol = (std::fabs(double(lo)) + std::fabs(double(hi)) + 1.0) * 0x1p-20;
+  const double a = (double(lo) - tol - double(p0)) * double(n);
+  const double b = (double(hi) + tol - double(p0)) * double(n);
+  const double last = double(p1 - p0) * double(n) - 1.0;
+  if (!(b >= 0.0) || !(a <= last + 1.0)) return false;
+  g0 = int(std::max(0.0, std::ceil(a) - 1.0));
+  g1 = int(std::min(last, std::floor(b)));
+  return g0 <= g1;
+}
+
 }  // namespace
 
 void HiderStats::add(const HiderStats& o) {
@@ -40,7 +55,6 @@ struct SampleBuffer::Triangle {
   double sign[3];          // +1 if canonical == directed, -1 otherwise
   bool owns[3];            // tie rule for the directed edge
   double inv_area;
-  int flat_vertex;
   float bx0, by0, bx1, by1;  // bound
 };
 
@@ -90,14 +104,15 @@ void SampleBuffer::reset(const PixelRect& bucket) {
   stats_ = {};
   size_t s = 0;
   for (int py = sample_pixels_.y0; py < sample_pixels_.y1; ++py)
-    for (int px = sample_pixels_.x0; px < sample_pixels_.x1; ++px)
+    for (int px = sample_pixels_.x0; px < sample_pixels_.x1; ++px) {
+      const std::uint32_t h = output_detail::hash_pixel_base(px, py, options_.seed);
       for (int j = 0; j < ys_; ++j)
         for (int i = 0; i < xs_; ++i, ++s) {
           const int k = j * xs_ + i;
           float jx = 0.5f, jy = 0.5f;
-          if (options_.jitter) {
-            jx = output_detail::hash_unit(px, py, k, 0, options_.seed);
-            jy = output_detail::hash_unit(px, py, k, 1, options_.seed);
+          if (options_.jitter) {  // = hash_unit(px, py, k, 0 and 1, seed)
+            jx = output_detail::hash_to_unit(output_detail::hash_pixel_from(h, k, 0));
+            jy = output_detail::hash_to_unit(output_detail::hash_pixel_from(h, k, 1));
           }
           sx_[s] = float(px) + (float(i) + jx) / float(xs_);
           sy_[s] = float(py) + (float(j) + jy) / float(ys_);
@@ -105,6 +120,7 @@ void SampleBuffer::reset(const PixelRect& bucket) {
           if (sx_[s] >= float(px + 1)) sx_[s] = std::nextafter(float(px + 1), float(px));
           if (sy_[s] >= float(py + 1)) sy_[s] = std::nextafter(float(py + 1), float(py));
         }
+    }
   if (options_.motion_blur() || options_.depth_of_field()) layout_time_and_lens();
 }
 
@@ -266,18 +282,44 @@ void SampleBuffer::insert(const MicroGrid& grid) {
   const float* X = grid.x;
   const float* Y = grid.y;
   const float* Z = grid.z;
-  const int nu = grid.nu;
-  for (int v = 0; v + 1 < grid.nv; ++v) {
+  const int nu = grid.nu, nv = grid.nv;
+  // A grid reaches several buckets, and each sees only part of it. One pass over the vertices
+  // finds the extent of every vertex row (y) and column (x) and whether every vertex is usable
+  // (finite, in front of the eye); rows and columns of micropolygons whose vertices' extent
+  // misses the sample region are then skipped without bounding each micropolygon. A grid with
+  // an unusable vertex is bounded micropolygon by micropolygon (and those are dropped).
+  edge_lo_.resize(size_t(nu) + size_t(nv));
+  edge_hi_.resize(size_t(nu) + size_t(nv));
+  float* col_lo = edge_lo_.data();
+  float* col_hi = edge_hi_.data();
+  float* row_lo = col_lo + nu;
+  float* row_hi = col_hi + nu;
+  const bool clean = vertex_extents(X, Y, Z, nu, nv, col_lo, col_hi, row_lo, row_hi);
+  meets_.assign(size_t(nu - 1), 1);
+  int u_first = 0, u_last = nu - 2;
+  if (clean) {
+    u_first = nu, u_last = -1;
     for (int u = 0; u + 1 < nu; ++u) {
+      const bool meets = !(std::max(col_hi[u], col_hi[u + 1]) < rx0 ||
+                           std::min(col_lo[u], col_lo[u + 1]) >= rx1);
+      meets_[size_t(u)] = meets;
+      if (meets) u_first = std::min(u_first, u), u_last = u;
+    }
+  }
+  for (int v = 0; v + 1 < nv; ++v) {
+    if (clean && (std::max(row_hi[v], row_hi[v + 1]) < ry0 ||
+                  std::min(row_lo[v], row_lo[v + 1]) >= ry1))
+      continue;
+    for (int u = u_first; u <= u_last; ++u) {
+      if (!meets_[size_t(u)]) continue;
       if (grid.hidden && grid.hidden[v * (nu - 1) + u]) continue;
       const int i00 = v * nu + u, i10 = i00 + 1, i01 = i00 + nu, i11 = i01 + 1;
       const int idx[4] = {i00, i10, i11, i01};
       float bx0 = X[i00], bx1 = X[i00], by0 = Y[i00], by1 = Y[i00];
       float zmin = Z[i00], zmax = Z[i00];
       bool bad = false;
-      for (int c = 0; c < 4; ++c) {
+      for (int c = 1; c < 4; ++c) {
         const float x = X[idx[c]], y = Y[idx[c]], z = Z[idx[c]];
-        if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || z <= 0.0f) bad = true;
         bx0 = std::min(bx0, x);
         bx1 = std::max(bx1, x);
         by0 = std::min(by0, y);
@@ -285,151 +327,243 @@ void SampleBuffer::insert(const MicroGrid& grid) {
         zmin = std::min(zmin, z);
         zmax = std::max(zmax, z);
       }
+      if (!clean)
+        for (int c = 0; c < 4; ++c) {
+          const float x = X[idx[c]], y = Y[idx[c]], z = Z[idx[c]];
+          if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || z <= 0.0f) bad = true;
+        }
       if (bx1 < rx0 || bx0 >= rx1 || by1 < ry0 || by0 >= ry1) continue;
       ++stats_.micropolygons;
       if (bad || zmax < near_clip || zmin > far_clip) {
         ++stats_.culled_micropolygons;
         continue;
       }
-      // Two triangles sharing the diagonal i00-i11.
-      const int tris[2][3] = {{i00, i10, i11}, {i00, i11, i01}};
-      for (const auto& tv : tris) {
-        Triangle t;
-        t.v[0] = tv[0];
-        t.v[1] = tv[1];
-        t.v[2] = tv[2];
-        t.flat_vertex = i00;
-        const double ax = X[t.v[0]], ay = Y[t.v[0]];
-        const double area = (double(X[t.v[1]]) - ax) * (double(Y[t.v[2]]) - ay) -
-                            (double(Y[t.v[1]]) - ay) * (double(X[t.v[2]]) - ax);
-        if (area == 0.0 || !std::isfinite(area)) continue;
-        if (area < 0) std::swap(t.v[1], t.v[2]);
-        t.inv_area = 1.0 / std::fabs(area);
-        t.bx0 = t.bx1 = X[t.v[0]];
-        t.by0 = t.by1 = Y[t.v[0]];
-        for (int e = 0; e < 3; ++e) {
-          const int p = t.v[e], q = t.v[(e + 1) % 3];
-          const float px = X[p], py = Y[p], qx = X[q], qy = Y[q];
-          t.bx0 = std::min(t.bx0, px);
-          t.bx1 = std::max(t.bx1, px);
-          t.by0 = std::min(t.by0, py);
-          t.by1 = std::max(t.by1, py);
-          const bool canonical = (px < qx) | ((px == qx) & (py < qy));
-          const float cx0 = canonical ? px : qx, cy0 = canonical ? py : qy;
-          const float cx1 = canonical ? qx : px, cy1 = canonical ? qy : py;
-          t.ex[e] = cx0;
-          t.ey[e] = cy0;
-          t.edx[e] = double(cx1) - double(cx0);
-          t.edy[e] = double(cy1) - double(cy0);
-          t.sign[e] = canonical ? 1.0 : -1.0;
-          const float dx = qx - px, dy = qy - py;
-          t.owns[e] = dy < 0.0f || (dy == 0.0f && dx > 0.0f);
-        }
-        insert_triangle(t, grid, aov_map);
-      }
+      insert_quad(i00, i10, i11, i01, grid, aov_map);
     }
   }
 }
 
-void SampleBuffer::insert_triangle(const Triangle& t, const MicroGrid& grid, const int* aov_map) {
-  const int spx0 = sample_pixels_.x0, spy0 = sample_pixels_.y0;
-  const int pw = sample_pixels_.width();
-  // Clamp in float first: raster bounds can be far beyond int range near the eye.
-  auto to_pixel = [](float v, int lo, int hi) {
-    return int(std::floor(std::clamp(v, float(lo), float(hi))));
-  };
-  const int px0 = to_pixel(t.bx0, spx0, sample_pixels_.x1 - 1);
-  const int px1 = to_pixel(t.bx1, spx0, sample_pixels_.x1 - 1);
-  const int py0 = to_pixel(t.by0, spy0, sample_pixels_.y1 - 1);
-  const int py1 = to_pixel(t.by1, spy0, sample_pixels_.y1 - 1);
-  if (px0 > px1 || py0 > py1) return;
-  const int spp = xs_ * ys_;
+bool SampleBuffer::vertex_extents(const float* X, const float* Y, const float* Z, int nu, int nv,
+                                  float* col_lo, float* col_hi, float* row_lo, float* row_hi) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  std::fill(col_lo, col_lo + nu, kInf);
+  std::fill(col_hi, col_hi + nu, -kInf);
+  bool clean = true;
+  for (int v = 0; v < nv; ++v) {
+    const float* xr = X + size_t(v) * size_t(nu);
+    const float* yr = Y + size_t(v) * size_t(nu);
+    const float* zr = Z + size_t(v) * size_t(nu);
+    int u = 0;
+    float lo = kInf, hi = -kInf;
+#if defined(__SSE2__)
+    // (The extents only matter for clean grids, which hold no NaN: min/max order is moot.)
+    __m128 vlo = _mm_set1_ps(kInf), vhi = _mm_set1_ps(-kInf);
+    __m128 ok = _mm_castsi128_ps(_mm_set1_epi32(-1));
+    const __m128 zero = _mm_setzero_ps();
+    for (; u + 4 <= nu; u += 4) {
+      const __m128 x = _mm_loadu_ps(xr + u), y = _mm_loadu_ps(yr + u), z = _mm_loadu_ps(zr + u);
+      vlo = _mm_min_ps(vlo, y);
+      vhi = _mm_max_ps(vhi, y);
+      _mm_storeu_ps(col_lo + u, _mm_min_ps(_mm_loadu_ps(col_lo + u), x));
+      _mm_storeu_ps(col_hi + u, _mm_max_ps(_mm_loadu_ps(col_hi + u), x));
+      // Finite: v * 0 == 0 (NaN and infinities give NaN); in front: z > 0.
+      const __m128 fin = _mm_and_ps(_mm_cmpeq_ps(_mm_mul_ps(x, zero), zero),
+                                    _mm_cmpeq_ps(_mm_mul_ps(y, zero), zero));
+      ok = _mm_and_ps(ok, _mm_and_ps(fin, _mm_cmpgt_ps(z, zero)));  // z > 0 fails for NaN, inf ok
+      ok = _mm_and_ps(ok, _mm_cmpeq_ps(_mm_mul_ps(z, zero), zero));
+    }
+    alignas(16) float l4[4], h4[4];
+    _mm_store_ps(l4, vlo);
+    _mm_store_ps(h4, vhi);
+    lo = std::min({l4[0], l4[1], l4[2], l4[3]});
+    hi = std::max({h4[0], h4[1], h4[2], h4[3]});
+    clean = clean && _mm_movemask_ps(ok) == 0xf;
+#endif
+    for (; u < nu; ++u) {
+      const float x = xr[u], y = yr[u], z = zr[u];
+      lo = std::min(lo, y), hi = std::max(hi, y);
+      col_lo[u] = std::min(col_lo[u], x), col_hi[u] = std::max(col_hi[u], x);
+      clean = clean && std::isfinite(x) && std::isfinite(y) && std::isfinite(z) && z > 0.0f;
+    }
+    row_lo[v] = lo, row_hi[v] = hi;
+  }
+  return clean;
+}
+
+// Edge-function set-up of one triangle of a micropolygon (vertices a, b, c of the grid); false
+// when it is degenerate (zero or non-finite area).
+bool SampleBuffer::setup_triangle(const float* X, const float* Y, int a, int b, int c,
+                                  Triangle& t) {
+  t.v[0] = a;
+  t.v[1] = b;
+  t.v[2] = c;
+  const double ax = X[a], ay = Y[a];
+  const double area =
+      (double(X[b]) - ax) * (double(Y[c]) - ay) - (double(Y[b]) - ay) * (double(X[c]) - ax);
+  if (area == 0.0 || !std::isfinite(area)) return false;
+  if (area < 0) std::swap(t.v[1], t.v[2]);
+  t.inv_area = 1.0 / std::fabs(area);
+  t.bx0 = t.bx1 = X[t.v[0]];
+  t.by0 = t.by1 = Y[t.v[0]];
+  for (int e = 0; e < 3; ++e) {
+    const int p = t.v[e], q = t.v[(e + 1) % 3];
+    const float px = X[p], py = Y[p], qx = X[q], qy = Y[q];
+    t.bx0 = std::min(t.bx0, px);
+    t.bx1 = std::max(t.bx1, px);
+    t.by0 = std::min(t.by0, py);
+    t.by1 = std::max(t.by1, py);
+    const bool canonical = (px < qx) | ((px == qx) & (py < qy));
+    const float cx0 = canonical ? px : qx, cy0 = canonical ? py : qy;
+    const float cx1 = canonical ? qx : px, cy1 = canonical ? qy : py;
+    t.ex[e] = cx0;
+    t.ey[e] = cy0;
+    t.edx[e] = double(cx1) - double(cx0);
+    t.edy[e] = double(cy1) - double(cy0);
+    t.sign[e] = canonical ? 1.0 : -1.0;
+    const float dx = qx - px, dy = qy - py;
+    t.owns[e] = dy < 0.0f || (dy == 0.0f && dx > 0.0f);
+  }
+  return true;
+}
+
+void SampleBuffer::insert_quad(int i00, int i10, int i11, int i01, const MicroGrid& grid,
+                               const int* aov_map) {
+  const float* X = grid.x;
+  const float* Y = grid.y;
   const float* Z = grid.z;
-  const int a = t.v[0], b = t.v[1], c = t.v[2];
-  // The per-sample test is branch-free (the bound and all three edges are evaluated, then
-  // combined), two samples at a time in SSE2 doubles where available: the same predicate and
-  // the same IEEE operations, so the same numbers, as testing them one by one, without the
-  // mispredicted branches that dominated sampling.
-  const float bx0 = t.bx0, bx1 = t.bx1, by0 = t.by0, by1 = t.by1;
-  const double ex0 = t.ex[0], ex1 = t.ex[1], ex2 = t.ex[2];
-  const double ey0 = t.ey[0], ey1 = t.ey[1], ey2 = t.ey[2];
-  const double dx0 = t.edx[0], dx1 = t.edx[1], dx2 = t.edx[2];
-  const double dy0 = t.edy[0], dy1 = t.edy[1], dy2 = t.edy[2];
-  const double sg0 = t.sign[0], sg1 = t.sign[1], sg2 = t.sign[2];
-  const bool own0 = t.owns[0], own1 = t.owns[1], own2 = t.owns[2];
-  const double inv_area = t.inv_area;
+  // Two triangles sharing the diagonal i00-i11.
+  Triangle tri[2];
+  int ntri = 0;
+  if (setup_triangle(X, Y, i00, i10, i11, tri[ntri])) ++ntri;
+  if (setup_triangle(X, Y, i00, i11, i01, tri[ntri])) ++ntri;
+  if (ntri == 0) return;
+  float bx0 = tri[0].bx0, bx1 = tri[0].bx1, by0 = tri[0].by0, by1 = tri[0].by1;
+  if (ntri == 2) {
+    bx0 = std::min(bx0, tri[1].bx0), bx1 = std::max(bx1, tri[1].bx1);
+    by0 = std::min(by0, tri[1].by0), by1 = std::max(by1, tri[1].by1);
+  }
+  // The samples that can lie in the bound: sample (i, j) of pixel (px, py) lies in the stratum
+  // px + [i, i+1)/xs, py + [j, j+1)/ys (up to float rounding, hence the tolerance), so only the
+  // strata the bound reaches are visited, not every sample of every pixel it touches.
+  int gx0, gx1, gy0, gy1;
+  if (!strata_in(bx0, bx1, sample_pixels_.x0, sample_pixels_.x1, xs_, gx0, gx1) ||
+      !strata_in(by0, by1, sample_pixels_.y0, sample_pixels_.y1, ys_, gy0, gy1))
+    return;
+  // Candidates: the samples of those strata inside the bound, gathered without branching, then
+  // the coverage test over them, then the hits' deposits; a chunk at a time (a micropolygon
+  // may be large).
+  constexpr int kChunk = 64;
+  std::uint32_t cs[kChunk];
+  float cx[kChunk], cy[kChunk];
+  Hit hits[2 * kChunk];
+  int n = 0;
   std::uint64_t tests = 0;
-  auto hit = [&](size_t s, double e0, double e1, double e2) {
-    // Barycentric weights: the edge opposite a vertex gives its weight.
-    const float w0 = float(e1 * inv_area), w1 = float(e2 * inv_area);
-    const float w2 = float(e0 * inv_area);
-    const float z = w0 * Z[a] + w1 * Z[b] + w2 * Z[c];
-    deposit(s, z, w0, w1, w2, a, b, c, t.flat_vertex, grid, aov_map);
+  auto flush = [&] {
+    const int nh = cover(tri, ntri, cs, cx, cy, n, hits, tests);
+    for (int h = 0; h < nh; ++h) {
+      const Hit& t = hits[h];
+      const float z = t.w0 * Z[t.a] + t.w1 * Z[t.b] + t.w2 * Z[t.c];
+      deposit(t.s, z, t.w0, t.w1, t.w2, t.a, t.b, t.c, i00, grid, aov_map);
+    }
+    n = 0;
   };
-  auto one = [&](size_t s) {
-    const float sxf = sx_[s], syf = sy_[s];
-    const bool in_bound = (sxf >= bx0) & (sxf <= bx1) & (syf >= by0) & (syf <= by1);
-    tests += in_bound;
-    const double X = sxf, Y = syf;
-    const double e0 = sg0 * (dx0 * (Y - ey0) - dy0 * (X - ex0));
-    const double e1 = sg1 * (dx1 * (Y - ey1) - dy1 * (X - ex1));
-    const double e2 = sg2 * (dx2 * (Y - ey2) - dy2 * (X - ex2));
-    const bool inside = in_bound & ((e0 > 0.0) | ((e0 == 0.0) & own0)) &
-                        ((e1 > 0.0) | ((e1 == 0.0) & own1)) & ((e2 > 0.0) | ((e2 == 0.0) & own2));
-    if (inside) hit(s, e0, e1, e2);
-  };
-#if defined(__SSE2__)
-  const __m128 vbx0 = _mm_set1_ps(bx0), vbx1 = _mm_set1_ps(bx1);
-  const __m128 vby0 = _mm_set1_ps(by0), vby1 = _mm_set1_ps(by1);
-  const __m128d vex0 = _mm_set1_pd(ex0), vex1 = _mm_set1_pd(ex1), vex2 = _mm_set1_pd(ex2);
-  const __m128d vey0 = _mm_set1_pd(ey0), vey1 = _mm_set1_pd(ey1), vey2 = _mm_set1_pd(ey2);
-  const __m128d vdx0 = _mm_set1_pd(dx0), vdx1 = _mm_set1_pd(dx1), vdx2 = _mm_set1_pd(dx2);
-  const __m128d vdy0 = _mm_set1_pd(dy0), vdy1 = _mm_set1_pd(dy1), vdy2 = _mm_set1_pd(dy2);
-  const __m128d vsg0 = _mm_set1_pd(sg0), vsg1 = _mm_set1_pd(sg1), vsg2 = _mm_set1_pd(sg2);
-  const __m128d all = _mm_castsi128_pd(_mm_set1_epi32(-1)), none = _mm_setzero_pd();
-  const __m128d vown0 = own0 ? all : none, vown1 = own1 ? all : none, vown2 = own2 ? all : none;
-  const __m128d zero = _mm_setzero_pd();
-  auto passes = [&](__m128d e, __m128d own) {
-    return _mm_or_pd(_mm_cmpgt_pd(e, zero), _mm_and_pd(_mm_cmpeq_pd(e, zero), own));
-  };
-#endif
-  for (int py = py0; py <= py1; ++py) {
-    for (int px = px0; px <= px1; ++px) {
-      const size_t base = (size_t(py - spy0) * size_t(pw) + size_t(px - spx0)) * size_t(spp);
-      int k = 0;
-#if defined(__SSE2__)
-      for (; k + 2 <= spp; k += 2) {
-        const size_t s = base + size_t(k);
-        const __m128 fx = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(&sx_[s])));
-        const __m128 fy = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(&sy_[s])));
-        const __m128 inb = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(fx, vbx0), _mm_cmple_ps(fx, vbx1)),
-                                      _mm_and_ps(_mm_cmpge_ps(fy, vby0), _mm_cmple_ps(fy, vby1)));
-        const int bound = _mm_movemask_ps(inb) & 3;
-        if (!bound) continue;
-        tests += unsigned(bound & 1) + unsigned(bound >> 1);
-        const __m128d X = _mm_cvtps_pd(fx), Y = _mm_cvtps_pd(fy);
-        const __m128d e0 = _mm_mul_pd(vsg0, _mm_sub_pd(_mm_mul_pd(vdx0, _mm_sub_pd(Y, vey0)),
-                                                       _mm_mul_pd(vdy0, _mm_sub_pd(X, vex0))));
-        const __m128d e1 = _mm_mul_pd(vsg1, _mm_sub_pd(_mm_mul_pd(vdx1, _mm_sub_pd(Y, vey1)),
-                                                       _mm_mul_pd(vdy1, _mm_sub_pd(X, vex1))));
-        const __m128d e2 = _mm_mul_pd(vsg2, _mm_sub_pd(_mm_mul_pd(vdx2, _mm_sub_pd(Y, vey2)),
-                                                       _mm_mul_pd(vdy2, _mm_sub_pd(X, vex2))));
-        const int inside =
-            bound & _mm_movemask_pd(_mm_and_pd(_mm_and_pd(passes(e0, vown0), passes(e1, vown1)),
-                                               passes(e2, vown2)));
-        if (!inside) continue;
-        alignas(16) double E0[2], E1[2], E2[2];
-        _mm_store_pd(E0, e0);
-        _mm_store_pd(E1, e1);
-        _mm_store_pd(E2, e2);
-        if (inside & 1) hit(s, E0[0], E1[0], E2[0]);
-        if (inside & 2) hit(s + 1, E0[1], E1[1], E2[1]);
-      }
-#endif
-      for (; k < spp; ++k) one(base + size_t(k));
+  const int spp = xs_ * ys_;
+  const size_t row_samples = size_t(sample_pixels_.width()) * size_t(spp);
+  const int px0 = gx0 / xs_, i0 = gx0 % xs_;
+  for (int gy = gy0; gy <= gy1; ++gy) {
+    const size_t row = size_t(gy / ys_) * row_samples + size_t(gy % ys_) * size_t(xs_);
+    size_t pixel = row + size_t(px0) * size_t(spp);
+    int sub = i0;
+    for (int gx = gx0; gx <= gx1; ++gx) {
+      const size_t si = pixel + size_t(sub);
+      if (++sub == xs_) sub = 0, pixel += size_t(spp);
+      const float x = sx_[si], y = sy_[si];
+      cs[n] = std::uint32_t(si), cx[n] = x, cy[n] = y;
+      n += (x >= bx0) & (x <= bx1) & (y >= by0) & (y <= by1);
+      if (n == kChunk) flush();
     }
   }
+  if (n > 0) flush();
   stats_.sample_tests += tests;
+}
+
+// The exact coverage test of a micropolygon's triangles (at most two) over n candidate samples
+// (index, x, y): the hits in candidate order (for one sample, the first triangle first), with
+// the barycentric weights of the triangle's vertices; `tests` counts candidates inside each
+// triangle's bound. With SSE2 both triangles are tested at once (one per double lane: the same
+// IEEE operations as one by one), without branches.
+int SampleBuffer::cover(const Triangle* tri, int ntri, const std::uint32_t* cs, const float* cx,
+                        const float* cy, int n, Hit* hits, std::uint64_t& tests) {
+  int nh = 0;
+#if defined(__SSE2__)
+  // Lane i = triangle i; a missing second triangle gets an empty bound (never inside).
+  Triangle none{};
+  none.bx0 = none.by0 = std::numeric_limits<float>::infinity();
+  none.bx1 = none.by1 = -std::numeric_limits<float>::infinity();
+  const Triangle& t0 = tri[0];
+  const Triangle& t1 = ntri > 1 ? tri[1] : none;
+  const __m128 b_lo = _mm_set_ps(0, 0, t1.bx0, t0.bx0), b_hi = _mm_set_ps(0, 0, t1.bx1, t0.bx1);
+  const __m128 c_lo = _mm_set_ps(0, 0, t1.by0, t0.by0), c_hi = _mm_set_ps(0, 0, t1.by1, t0.by1);
+  __m128d ex[3], ey[3], dx[3], dy[3], sg[3], own[3];
+  const __m128d all = _mm_castsi128_pd(_mm_set1_epi32(-1)), zero = _mm_setzero_pd();
+  for (int e = 0; e < 3; ++e) {
+    ex[e] = _mm_set_pd(t1.ex[e], t0.ex[e]);
+    ey[e] = _mm_set_pd(t1.ey[e], t0.ey[e]);
+    dx[e] = _mm_set_pd(t1.edx[e], t0.edx[e]);
+    dy[e] = _mm_set_pd(t1.edy[e], t0.edy[e]);
+    sg[e] = _mm_set_pd(t1.sign[e], t0.sign[e]);
+    own[e] = _mm_and_pd(all, _mm_castsi128_pd(_mm_set_epi64x(t1.owns[e] ? -1 : 0, t0.owns[e] ? -1 : 0)));
+  }
+  const __m128d inv = _mm_set_pd(t1.inv_area, t0.inv_area);
+  for (int i = 0; i < n; ++i) {
+    const __m128 fx = _mm_set1_ps(cx[i]), fy = _mm_set1_ps(cy[i]);
+    const int bound = _mm_movemask_ps(_mm_and_ps(_mm_and_ps(_mm_cmpge_ps(fx, b_lo), _mm_cmple_ps(fx, b_hi)),
+                                                 _mm_and_ps(_mm_cmpge_ps(fy, c_lo), _mm_cmple_ps(fy, c_hi)))) & 3;
+    tests += unsigned(bound & 1) + unsigned(bound >> 1);
+    const __m128d X = _mm_set1_pd(double(cx[i])), Y = _mm_set1_pd(double(cy[i]));
+    __m128d ev[3], pass = all;
+    for (int e = 0; e < 3; ++e) {
+      ev[e] = _mm_mul_pd(sg[e], _mm_sub_pd(_mm_mul_pd(dx[e], _mm_sub_pd(Y, ey[e])),
+                                           _mm_mul_pd(dy[e], _mm_sub_pd(X, ex[e]))));
+      pass = _mm_and_pd(pass, _mm_or_pd(_mm_cmpgt_pd(ev[e], zero),
+                                        _mm_and_pd(_mm_cmpeq_pd(ev[e], zero), own[e])));
+    }
+    const int inside = bound & _mm_movemask_pd(pass);
+    // Barycentric weights: the edge opposite a vertex gives its weight.
+    alignas(16) float w0[4], w1[4], w2[4];
+    _mm_store_ps(w0, _mm_cvtpd_ps(_mm_mul_pd(ev[1], inv)));
+    _mm_store_ps(w1, _mm_cvtpd_ps(_mm_mul_pd(ev[2], inv)));
+    _mm_store_ps(w2, _mm_cvtpd_ps(_mm_mul_pd(ev[0], inv)));
+    for (int k = 0; k < 2; ++k) {
+      const Triangle& t = k == 0 ? t0 : t1;
+      Hit& h = hits[nh];
+      h.s = cs[i], h.a = t.v[0], h.b = t.v[1], h.c = t.v[2];
+      h.w0 = w0[k], h.w1 = w1[k], h.w2 = w2[k];
+      nh += (inside >> k) & 1;
+    }
+  }
+#else
+  for (int i = 0; i < n; ++i) {
+    const float sxf = cx[i], syf = cy[i];
+    for (int k = 0; k < ntri; ++k) {
+      const Triangle& t = tri[k];
+      const bool in_bound = (sxf >= t.bx0) & (sxf <= t.bx1) & (syf >= t.by0) & (syf <= t.by1);
+      tests += in_bound;
+      const double sx = sxf, sy = syf;
+      const double e0 = t.sign[0] * (t.edx[0] * (sy - t.ey[0]) - t.edy[0] * (sx - t.ex[0]));
+      const double e1 = t.sign[1] * (t.edx[1] * (sy - t.ey[1]) - t.edy[1] * (sx - t.ex[1]));
+      const double e2 = t.sign[2] * (t.edx[2] * (sy - t.ey[2]) - t.edy[2] * (sx - t.ex[2]));
+      const bool inside = in_bound & ((e0 > 0.0) | ((e0 == 0.0) & t.owns[0])) &
+                          ((e1 > 0.0) | ((e1 == 0.0) & t.owns[1])) &
+                          ((e2 > 0.0) | ((e2 == 0.0) & t.owns[2]));
+      if (!inside) continue;
+      Hit& h = hits[nh++];
+      h.s = cs[i], h.a = t.v[0], h.b = t.v[1], h.c = t.v[2];
+      h.w0 = float(e1 * t.inv_area), h.w1 = float(e2 * t.inv_area), h.w2 = float(e0 * t.inv_area);
+    }
+  }
+#endif
+  return nh;
 }
 
 }  // namespace dice

@@ -121,7 +121,20 @@ class SampleBuffer {
                  std::vector<std::int32_t>& order) const;
   // Appends the sample's visible CSG hits nearer than zo to `order` (sorted among themselves).
   void csg_survivors(size_t s, float zo, std::vector<std::int32_t>& order) const;
-  void insert_triangle(const Triangle& t, const MicroGrid& grid, const int* aov_map);
+  // The static sampler (sample_buffer.cpp): one micropolygon (its corner vertices), the
+  // coverage set-up of one of its triangles, the extents of a grid's vertex rows and columns
+  // (false when a vertex is not finite or not in front of the eye).
+  void insert_quad(int i00, int i10, int i11, int i01, const MicroGrid& grid, const int* aov_map);
+  struct Hit {  // a covered sample and its weights on three grid vertices
+    std::uint32_t s;
+    int a, b, c;
+    float w0, w1, w2;
+  };
+  static int cover(const Triangle* tri, int ntri, const std::uint32_t* cs, const float* cx,
+                   const float* cy, int n, Hit* hits, std::uint64_t& tests);
+  static bool setup_triangle(const float* X, const float* Y, int a, int b, int c, Triangle& t);
+  static bool vertex_extents(const float* X, const float* Y, const float* Z, int nu, int nv,
+                             float* col_lo, float* col_hi, float* row_lo, float* row_hi);
   void layout_time_and_lens();
   // Lens stratum -> point on the unit disk (jitter ju, jv in [0,1)), and the stratum's bound
   // (u0, u1, v0, v1) over every jitter.
@@ -161,6 +174,13 @@ class SampleBuffer {
   std::vector<Fragment> fragments_;
   std::vector<float> fragment_aovs_;  // aov_floats_ per fragment
   HiderStats stats_;
+  // insert() scratch: vertex column then row extents, micropolygon columns meeting the region.
+  std::vector<float> edge_lo_, edge_hi_;
+  std::vector<std::uint8_t> meets_;
+  // resolve() scratch: composited samples, their AOVs, separable filter weights.
+  mutable std::vector<SampleValue> resolve_values_;
+  mutable std::vector<float> resolve_aovs_, resolve_wx_, resolve_wy_;
+  mutable std::vector<std::int32_t> resolve_order_;
 };
 
 }  // namespace dice
