@@ -30,6 +30,12 @@ class QuietSink : public ribparse::DiagnosticSink {
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+double cpu_s() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
 double rss_mb() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -107,14 +113,14 @@ void run(const char* what, dice::ShaderLibrary& lib, QuietSink& sink, bool subdi
   r.prepare();
   dice::Framebuffer fb(scenes.back().options.hider, {});
   dice::RenderOptions ro;
-  double t2 = now();
+  double t2 = now(), c2 = cpu_s();
   r.render(fb, ro);
-  double t3 = now();
+  double t3 = now(), c3 = cpu_s();
   const auto& st = r.stats();
   fmt::print(
-      "{:<28} build {:6.2f} s  render {:7.2f} s  grids {:>9}  micropolys {:>10}  "
+      "{:<28} build {:6.2f} s  render {:7.2f} s (CPU {:7.2f} s)  grids {:>9}  micropolys {:>10}  "
       "RSS after build {:7.1f} MB  peak RSS {:7.1f} MB  peak grid MB {:6.2f}\n",
-      what, t1 - t0, t3 - t2, st.grids, st.micropolygons, rss_built, rss_mb(),
+      what, t1 - t0, t3 - t2, c3 - c2, st.grids, st.micropolygons, rss_built, rss_mb(),
       double(st.peak_grid_bytes) / 1048576.0);
 }
 }  // namespace
