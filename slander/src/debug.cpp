@@ -66,35 +66,53 @@ struct Execution::State : detail::DebugHook {
   mutable detail::Exec cond_exec;  // compiled breakpoint conditions run here
   std::vector<std::vector<float>> saved;  // grid globals at construction
   bool prepared = false;
+  // This run's light cache (ctx.lights points here, so Executions sharing an engine never
+  // share lights), and the light running under the hook (-1: none).
+  std::vector<detail::LightResult> lights;
+  int sub = -1;
+  bool sub_at_block_end = false;  // it started at the end of an illuminance body
+  bool after_light = false;       // the shader resumes at the instruction that ran the light
   // hook state
   StepMode mode = StepMode::Instruction;
   const std::function<bool(const Execution&)>* pred = nullptr;
   int steps = 0;
   int start_line = 0, start_file = -1, start_depth = 0;
+  const detail::Exec* start_exec = nullptr;
   int target_line = 0;
   std::string target_file;
   int prev_pc = -1;
+  const detail::Exec* prev_exec = nullptr;
   bool first = true;
   bool entry = true;  // nothing has run since the start (reset)
   bool track = false;  // fault tracking
   detail::FaultTracker tracker;
   StopReason reason = StopReason::Step;
 
-  bool line_event(int pc) const {
-    if (prev_pc < 0) return true;
-    CodeLocation a = x.prog->location(pc), b = x.prog->location(prev_pc);
+  const detail::Exec& cur() const { return sub >= 0 ? *lights[static_cast<std::size_t>(sub)].exec : x; }
+  const detail::EngineCtx& cur_ctx() const { return sub >= 0 ? *lights[static_cast<std::size_t>(sub)].ctx : ctx; }
+
+  // Inlined-call depth over the shader and the light running inside it.
+  int depth_of(const detail::Exec& ex) const {
+    int d = detail::exec_fn_depth(x);
+    return &ex == &x ? d : d + 1 + detail::exec_fn_depth(ex);
+  }
+
+  bool line_event(const detail::Exec& ex, int pc) const {
+    if (prev_pc < 0 || prev_exec != &ex) return true;
+    CodeLocation a = ex.prog->location(pc), b = ex.prog->location(prev_pc);
     return a.line != b.line || a.file != b.file || pc != prev_pc + 1;
   }
 
   bool before(detail::Exec& ex) override {
+    const bool own = &ex == &x;
     int pc = ex.pc;
     bool skip_checks = first;
     first = false;
-    if (track && tracker.after(ex) && mode == StepMode::ToFault) {
+    if (own && track && tracker.after(ex) && mode == StepMode::ToFault) {
       reason = StopReason::Fault;
       return true;  // just after the instruction that produced it
     }
-    bool ev = line_event(pc);
+    bool ev = line_event(ex, pc);
     CodeLocation loc = ex.prog->location(pc);
     bool stop = false;
     if (!skip_checks) {
@@ -102,11 +120,12 @@ struct Execution::State : detail::DebugHook {
         case StepMode::Instruction: stop = true; break;
         case StepMode::LineInto:
         case StepMode::LineOver: {
-          bool depth_ok = mode == StepMode::LineInto || detail::exec_fn_depth(ex) <= start_depth;
-          stop = ev && depth_ok && (loc.line != start_line || loc.file != start_file || pc <= prev_pc);
+          bool depth_ok = mode == StepMode::LineInto || depth_of(ex) <= start_depth;
+          stop = ev && depth_ok &&
+                 (&ex != start_exec || loc.line != start_line || loc.file != start_file || pc <= prev_pc);
           break;
         }
-        case StepMode::Out: stop = detail::exec_fn_depth(ex) < start_depth; break;
+        case StepMode::Out: stop = depth_of(ex) < start_depth; break;
         case StepMode::ToLine: {
           if (ev && loc.line == target_line && loc.file >= 0) {
             std::vector<int> pcs = ex.prog->pcs_for_line(target_file, target_line);
@@ -125,8 +144,11 @@ struct Execution::State : detail::DebugHook {
       }
       if (stop) reason = mode == StepMode::Until ? StopReason::Predicate : StopReason::Step;
     }
+    // Back at the instruction that ran a light: its breakpoints counted when it was reached.
+    const bool returning = own && after_light;
+    after_light = false;
     // breakpoints count every arrival at their line (also the first instruction of a call)
-    if (!stop && ev && loc.file >= 0) {
+    if (!stop && ev && loc.file >= 0 && !returning) {
       for (auto& bp : owner->breakpoints_) {
         if (!bp.enabled || bp.line != loc.line) continue;
         std::vector<int> pcs = ex.prog->pcs_for_line(bp.file, bp.line);
@@ -146,17 +168,49 @@ struct Execution::State : detail::DebugHook {
       }
     }
     if (stop) return true;
-    if (track) tracker.before(ex);
+    if (own && run_lights(false)) return true;
+    if (own && track) tracker.before(ex);
+    prev_exec = &ex;
     prev_pc = pc;
     return false;
+  }
+
+  bool before_block_end(detail::Exec& ex) override { return &ex == &x && run_lights(true); }
+
+  // Runs, under this hook, each light the shader's next step would run (detail::pending_light).
+  // True when one paused (the shader then pauses too, before its instruction or block end).
+  bool run_lights(bool block_end) {
+    for (;;) {
+      const detail::PendingLight pl = detail::pending_light(x, block_end);
+      if (pl.light < 0) return false;
+      detail::LightResult* lr = detail::begin_light_run(x, pl.light, pl.pos[0], pl.pos[1], pl.pos[2], pl.pstep_v);
+      if (!lr) return false;
+      sub = pl.light;
+      sub_at_block_end = block_end;
+      if (lr->exec->failed) {
+        finish_light(false);
+        continue;
+      }
+      const detail::RunResult r = detail::exec_run(*lr->exec, this);
+      if (r == detail::RunResult::Paused) return true;
+      finish_light(r == detail::RunResult::Done);
+      if (x.failed) return false;  // the shader's instruction stops on it
+    }
+  }
+
+  void finish_light(bool ok) {
+    detail::LightResult& lr = lights[static_cast<std::size_t>(sub)];
+    sub = -1;
+    detail::end_light_run(x, lr, ok);
   }
 
   // Binds a compiled expression program's shader symbols to the running shader's storage (by
   // name) and runs it over the current mask. False (and why) when it cannot.
   bool run_bound(const Program& cp, std::string& why) const {
+    const detail::Exec& e = cur();
     detail::Exec& ce = cond_exec;
-    detail::exec_bind_storage(ce, cp, x.n, x.stride, x.nu, x.nv);
-    ce.ctx = const_cast<detail::EngineCtx*>(&ctx);
+    detail::exec_bind_storage(ce, cp, e.n, e.stride, e.nu, e.nv);
+    ce.ctx = const_cast<detail::EngineCtx*>(&cur_ctx());
     ce.budget = 1000000;
     const auto& syms = cp.symbols();
     for (std::size_t s = 0; s < syms.size(); ++s) {
@@ -164,28 +218,28 @@ struct Execution::State : detail::DebugHook {
       // `$bound:NAME` (giles' watches: a temporary a source name is bound to) binds to NAME.
       std::string_view name = syms[s].name;
       if (name.rfind("$bound:", 0) == 0) name.remove_prefix(7);
-      int m = x.prog->find_symbol(name);
-      if (m < 0 && syms[s].kind == SymKind::Global && ctx.grid) {
-        ce.data[s] = ctx.grid->comp(static_cast<Global>(syms[s].global), 0);
+      int m = e.prog->find_symbol(name);
+      if (m < 0 && syms[s].kind == SymKind::Global && cur_ctx().grid) {
+        ce.data[s] = cur_ctx().grid->comp(static_cast<Global>(syms[s].global), 0);
         continue;
       }
       if (m < 0) {
         why = "'" + syms[s].name + "' is not a variable of the running shader";
         return false;
       }
-      const Symbol& ms = x.prog->symbols()[m];
+      const Symbol& ms = e.prog->symbols()[m];
       if (!(ms.type == syms[s].type) || ms.varying != syms[s].varying) {
         why = "'" + syms[s].name + "' does not match the running shader's variable";
         return false;
       }
       if (ms.type.base == BaseType::String) {
-        ce.str[s] = x.str[m];
+        ce.str[s] = e.str[m];
       } else {
-        ce.data[s] = x.data[m];
-        ce.cstep[s] = x.cstep[m];
+        ce.data[s] = e.data[m];
+        ce.cstep[s] = e.cstep[m];
       }
     }
-    exec_start_masked(ce, cp.main_begin(), cp.main_end(), x.mask ? x.mask : x.full_mask.data());
+    exec_start_masked(ce, cp.main_begin(), cp.main_end(), e.mask ? e.mask : e.full_mask.data());
     if (detail::exec_run(ce, nullptr) != detail::RunResult::Done) {
       why = ce.errors.empty() ? "the expression did not run to its end" : ce.errors.front().message;
       return false;
@@ -195,6 +249,7 @@ struct Execution::State : detail::DebugHook {
 
   // Runs a compiled condition program over the current mask.
   bool compiled_condition_holds(const BreakCondition& c) const {
+    const detail::Exec& e = cur();
     const Program& cp = *c.program;
     int res = cp.find_symbol(c.result);
     if (res < 0 || cp.symbols()[res].type.base != BaseType::Float) return false;
@@ -202,10 +257,10 @@ struct Execution::State : detail::DebugHook {
     if (!run_bound(cp, why)) return false;
     const auto& syms = cp.symbols();
     const float* p = cond_exec.data[res];
-    int cnt = syms[res].varying ? x.n : 1;
+    int cnt = syms[res].varying ? e.n : 1;
     bool any = false, all = true;
     for (int i = 0; i < cnt; ++i) {
-      if (cnt > 1 && !x.active(i)) continue;
+      if (cnt > 1 && !e.active(i)) continue;
       bool h = p[i] != 0.0f;
       any |= h;
       all &= h;
@@ -215,6 +270,7 @@ struct Execution::State : detail::DebugHook {
 
   bool condition_holds(const BreakCondition& c) const {
     if (c.program) return compiled_condition_holds(c);
+    const detail::Exec& e = cur();
     std::string name = c.symbol;
     int comp = 0;
     std::size_t br = name.find('[');
@@ -227,15 +283,15 @@ struct Execution::State : detail::DebugHook {
       comp = k == 'x' || k == 'r' ? 0 : k == 'y' || k == 'g' ? 1 : 2;
       name = name.substr(0, dot);
     }
-    int s = x.prog->find_symbol(name);
+    int s = e.prog->find_symbol(name);
     if (s < 0) return false;
-    const Symbol& sy = x.prog->symbols()[s];
+    const Symbol& sy = e.prog->symbols()[s];
     if (sy.type.base == BaseType::String || comp < 0 || comp >= sy.type.ncomp() * sy.type.elements()) return false;
-    const float* p = x.data[s] + comp * x.cstep[s];
-    int cnt = sy.varying ? x.n : 1;
+    const float* p = e.data[s] + comp * e.cstep[s];
+    int cnt = sy.varying ? e.n : 1;
     bool any = false, all = true;
     for (int i = 0; i < cnt; ++i) {
-      if (cnt > 1 && !x.active(i)) continue;
+      if (cnt > 1 && !e.active(i)) continue;
       float v = p[i];
       bool h = false;
       switch (c.cmp) {
@@ -279,15 +335,12 @@ void Execution::reset() {
     int n = global_varying(gl) ? grid_.npoints() : 1;
     for (int c = 0; c < nc; ++c) std::memcpy(grid_.comp(gl, c), s.saved[g].data() + c * n, sizeof(float) * n);
   }
-  auto& im = engine_.impl();
-  if (group_) {
-    im.lights.resize(group_->lights.size());
-    for (std::size_t i = 0; i < group_->lights.size(); ++i) {
-      im.lights[i].light = group_->lights[i];
-      im.lights[i].valid = false;
-    }
-  } else {
-    im.lights.clear();
+  s.sub = -1;
+  s.after_light = false;
+  s.lights.resize(group_ ? group_->lights.size() : 0);
+  for (std::size_t i = 0; i < s.lights.size(); ++i) {
+    s.lights[i].light = group_->lights[i];
+    s.lights[i].valid = false;
   }
   if (shader_.program && shader_.program->type() == ShaderType::Surface) {
     grid_.fill(Global::Ci, 0.0f, 0.0f, 0.0f);
@@ -295,9 +348,11 @@ void Execution::reset() {
   }
   std::uint64_t budget = s.x.budget;
   detail::init_ctx(s.ctx, engine_, grid_, shader_, group_);
+  s.ctx.lights = &s.lights;
   s.prepared = shader_.program && detail::prepare_exec(s.x, s.ctx, grid_, shader_, budget);
   if (!s.prepared && shader_.program) s.x.failed = true;
   s.prev_pc = -1;
+  s.prev_exec = nullptr;
   s.first = true;
   s.entry = true;
   s.tracker.reset(s.x);
@@ -310,10 +365,23 @@ StopReason Execution::advance(StepMode mode, const std::function<bool(const Exec
   s.mode = mode;
   s.pred = pred;
   s.first = true;
-  CodeLocation loc = s.x.prog->location(s.x.pc);
+  const detail::Exec& at = s.cur();
+  CodeLocation loc = at.prog->location(at.pc);
   s.start_line = loc.line;
   s.start_file = loc.file;
-  s.start_depth = detail::exec_fn_depth(s.x);
+  s.start_exec = &at;
+  s.start_depth = s.depth_of(at);
+  if (s.sub >= 0) {
+    // Inside a light: it goes on first; the shader resumes where it ran the light.
+    const detail::RunResult lr = detail::exec_run(*s.lights[static_cast<std::size_t>(s.sub)].exec, &s);
+    if (lr == detail::RunResult::Paused) {
+      s.entry = false;
+      return s.reason;
+    }
+    s.finish_light(lr == detail::RunResult::Done);
+    if (s.x.failed) return StopReason::Error;
+    s.after_light = true;
+  }
   detail::RunResult r = detail::exec_run(s.x, &s);
   s.entry = false;
   if (r == detail::RunResult::Error) return StopReason::Error;
@@ -364,24 +432,30 @@ void Execution::clear_breakpoints() { breakpoints_.clear(); }
 
 bool Execution::finished() const { return state_->x.done; }
 bool Execution::failed() const { return state_->x.failed; }
-int Execution::pc() const { return state_->x.pc; }
-CodeLocation Execution::location() const { return state_->x.prog ? state_->x.prog->location(state_->x.pc) : CodeLocation{}; }
-std::string Execution::location_text() const { return state_->x.prog ? state_->x.prog->location_text(state_->x.pc) : ""; }
+int Execution::pc() const { return state_->cur().pc; }
+CodeLocation Execution::location() const {
+  const detail::Exec& x = state_->cur();
+  return x.prog ? x.prog->location(x.pc) : CodeLocation{};
+}
+std::string Execution::location_text() const {
+  const detail::Exec& x = state_->cur();
+  return x.prog ? x.prog->location_text(x.pc) : "";
+}
 
-std::vector<StackFrame> Execution::call_stack() const {
-  const detail::Exec& x = state_->x;
-  std::vector<StackFrame> out;
-  if (!x.prog) return out;
-  // innermost first: the current location, then each inlined call site outwards
+namespace {
+
+// One Exec's inlined frames, innermost first, from `pc` (the current pc or a call's).
+void exec_frames(const detail::Exec& x, int pc, int light, std::vector<StackFrame>& out) {
   std::vector<const detail::Frame*> fns;
   for (const auto& f : x.frames)
     if (f.kind == detail::FrameKind::Func) fns.push_back(&f);
-  int pc = x.pc;
   for (int k = static_cast<int>(fns.size()) - 1; k >= 0; --k) {
     StackFrame sf;
     sf.function = x.prog->code()[fns[k]->op_pc].str;
     sf.pc = pc;
     sf.location = x.prog->location(pc);
+    sf.program = x.prog;
+    sf.light = light;
     out.push_back(sf);
     pc = fns[k]->op_pc;
   }
@@ -389,13 +463,35 @@ std::vector<StackFrame> Execution::call_stack() const {
   top.function = "";
   top.pc = pc;
   top.location = x.prog->location(pc);
+  top.program = x.prog;
+  top.light = light;
   out.push_back(top);
+}
+
+}  // namespace
+
+std::vector<StackFrame> Execution::call_stack() const {
+  const State& s = *state_;
+  const detail::Exec& x = s.x;
+  std::vector<StackFrame> out;
+  if (!x.prog) return out;
+  int pc = x.pc;
+  if (s.sub >= 0) {
+    exec_frames(*s.lights[static_cast<std::size_t>(s.sub)].exec, s.cur().pc, s.sub, out);
+    // The shader stands at the instruction that runs the light, or at the end of the
+    // illuminance body whose loop moves on to it: that illuminance.
+    if (s.sub_at_block_end && !x.frames.empty()) pc = x.frames.back().op_pc;
+  }
+  exec_frames(x, pc, -1, out);
   return out;
 }
 
+int Execution::current_light() const { return state_->sub; }
+const Program& Execution::current_program() const { return *state_->cur().prog; }
+
 int Execution::npoints() const { return grid_.npoints(); }
 std::span<const std::uint8_t> Execution::mask() const {
-  const detail::Exec& x = state_->x;
+  const detail::Exec& x = state_->cur();
   if (x.done || !x.mask) return {x.full_mask.data(), static_cast<std::size_t>(x.n)};
   return {x.mask, static_cast<std::size_t>(x.n)};
 }
@@ -406,7 +502,7 @@ int Execution::active_count() const {
 }
 
 std::optional<SymbolValues> Execution::values(std::string_view name) const {
-  const detail::Exec& x = state_->x;
+  const detail::Exec& x = state_->cur();
   if (!x.prog) return std::nullopt;
   int s = x.prog->find_symbol(name);
   if (s < 0) return std::nullopt;
@@ -430,7 +526,8 @@ std::optional<SymbolValues> Execution::values(std::string_view name) const {
 
 std::optional<SymbolValues> Execution::evaluate(const Program& cp, std::string_view result, std::string& error) const {
   const State& st = *state_;
-  if (!st.x.prog || !st.prepared) {
+  const detail::Exec& ex = st.cur();
+  if (!ex.prog || !st.prepared) {
     error = "the shader is not running";
     return std::nullopt;
   }
@@ -446,7 +543,7 @@ std::optional<SymbolValues> Execution::evaluate(const Program& cp, std::string_v
   v.name = sy.name;
   v.type = sy.type;
   v.varying = sy.varying;
-  v.npoints = sy.varying ? st.x.n : 1;
+  v.npoints = sy.varying ? ex.n : 1;
   if (sy.type.base == BaseType::String) {
     v.strings = ce.str[res];
     return v;
@@ -457,10 +554,10 @@ std::optional<SymbolValues> Execution::evaluate(const Program& cp, std::string_v
     v.floats.insert(v.floats.end(), p, p + v.npoints);
   }
   // Points outside the mask were not computed: 0, not stale values.
-  if (v.npoints > 1 && !st.x.done && st.x.mask && !st.x.all_on)
+  if (v.npoints > 1 && !ex.done && ex.mask && !ex.all_on)
     for (int c = 0; c < comps; ++c)
       for (int i = 0; i < v.npoints; ++i)
-        if (!st.x.mask[i]) v.floats[static_cast<std::size_t>(c) * v.npoints + i] = 0.0f;
+        if (!ex.mask[i]) v.floats[static_cast<std::size_t>(c) * v.npoints + i] = 0.0f;
   return v;
 }
 
@@ -481,14 +578,29 @@ int owning_function(const Program& p, int pc) {
 
 std::vector<ScopeVariable> Execution::visible_variables(int frame) const {
   std::vector<ScopeVariable> out;
-  const detail::Exec& x = state_->x;
+  const State& st = *state_;
+  // Frames 0.. of a running light are the light's, the rest the shader's.
+  const detail::Exec* xp = &st.x;
+  int at_pc = st.x.pc;
+  if (st.sub >= 0) {
+    const detail::Exec& le = st.cur();
+    const int light_frames = detail::exec_fn_depth(le) + 1;
+    if (frame < light_frames) {
+      xp = &le;
+      at_pc = le.pc;
+    } else {
+      frame -= light_frames;
+      if (st.sub_at_block_end && !st.x.frames.empty()) at_pc = st.x.frames.back().op_pc;
+    }
+  }
+  const detail::Exec& x = *xp;
   if (!x.prog) return out;
   const Program& p = *x.prog;
   // The frame's pc and the fnenter that opened its function.
   std::vector<const detail::Frame*> fns;
   for (const auto& f : x.frames)
     if (f.kind == detail::FrameKind::Func) fns.push_back(&f);
-  int pc = x.done ? p.main_end() : x.pc;
+  int pc = x.done ? p.main_end() : at_pc;
   int owner = fns.empty() ? -1 : fns.back()->op_pc;
   for (int k = static_cast<int>(fns.size()) - 1, f = 0; k >= 0 && f < frame; --k, ++f) {
     pc = fns[k]->op_pc;

@@ -278,28 +278,30 @@ void report_errors(const Exec& x, DiagnosticSink& sink) {
   for (const auto& e : x.errors) sink.report(e);
 }
 
-// Runs light li of the group on x's grid for the given positions, or returns the cached result.
-LightResult* light_result(Exec& x, int li, const float* px, const float* py, const float* pz, int pv) {
+bool light_cached(const Exec& x, int li, const float* px, const float* py, const float* pz, int pv) {
+  if (!x.ctx || !x.ctx->lights || li < 0 || li >= static_cast<int>(x.ctx->lights->size())) return false;
+  const LightResult& lr = (*x.ctx->lights)[li];
+  const int n = x.n;
+  if (!lr.valid || static_cast<int>(lr.pos.size()) != 3 * n) return false;
+  const float* pp[3] = {px, py, pz};
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < n; ++i)
+      if (lr.pos[c * n + i] != pp[c][pv ? i : 0]) return false;
+  return true;
+}
+
+LightResult* begin_light_run(Exec& x, int li, const float* px, const float* py, const float* pz, int pv) {
   if (!x.ctx || !x.ctx->lights || li < 0 || li >= static_cast<int>(x.ctx->lights->size())) return nullptr;
   LightResult& lr = (*x.ctx->lights)[li];
+  if (!lr.light || !lr.light->program) return nullptr;
   int n = x.n;
   const float* pp[3] = {px, py, pz};
-  if (lr.valid && static_cast<int>(lr.pos.size()) == 3 * n) {
-    bool same = true;
-    for (int c = 0; c < 3 && same; ++c)
-      for (int i = 0; i < n; ++i)
-        if (lr.pos[c * n + i] != pp[c][pv ? i : 0]) {
-          same = false;
-          break;
-        }
-    if (same) return &lr;
-  }
-  if (!lr.light || (!lr.light->program && !lr.light->host_light)) return nullptr;
   ShadingGrid& grid = *x.ctx->grid;
   if (lr.stride != x.stride || !lr.buf) {
     lr.stride = x.stride;
     lr.buf = make_aligned_floats(static_cast<std::size_t>(15) * x.stride);
   }
+  lr.valid = false;
   lr.pos.resize(3 * n);
   for (int c = 0; c < 3; ++c)
     for (int i = 0; i < n; ++i) {
@@ -314,7 +316,59 @@ LightResult* light_result(Exec& x, int li, const float* px, const float* py, con
     std::fill(lr.Ol(c), lr.Ol(c) + lr.stride, 1.0f);
     std::fill(lr.L(0) + (12 + c) * lr.stride, lr.L(0) + (13 + c) * lr.stride, s2c[3][c]);  // P: light origin
   }
+  if (!lr.exec) lr.exec = std::make_unique<Exec>();
+  if (!lr.ctx) lr.ctx = std::make_shared<EngineCtx>();
+  EngineCtx& lc = *lr.ctx;
+  init_ctx(lc, *x.ctx->engine, grid, *lr.light, x.ctx->group);
+  lc.lights = nullptr;
+  lc.is_light = true;
+  lc.light_out = &lr;
+  if (!prepare_exec(*lr.exec, lc, grid, *lr.light, x.budget)) lr.exec->failed = true;
+  return &lr;
+}
+
+void end_light_run(Exec& x, LightResult& lr, bool ok) {
+  Exec& le = *lr.exec;
+  if (!ok && x.ctx->sink) report_errors(le, *x.ctx->sink);
+  if (!ok && le.out_of_budget) {
+    // A runaway light stops the surface that called it: its grid cannot be finished either.
+    x.error("a light shader ran out of its instruction budget");
+    x.out_of_budget = true;
+  }
+  lr.ambient = true;
+  for (const auto& in : lr.light->program->code())
+    if (op_flags(in.op) & OPF_LIGHT) lr.ambient = false;
+  lr.lit.assign(x.stride, 0);
+  if (lr.ambient) std::fill(lr.lit.begin(), lr.lit.begin() + x.n, 1);
+  else std::copy(le.lit.begin(), le.lit.begin() + x.n, lr.lit.begin());
+  lr.valid = true;
+}
+
+// Runs light li of the group on x's grid for the given positions, or returns the cached result.
+LightResult* light_result(Exec& x, int li, const float* px, const float* py, const float* pz, int pv) {
+  if (!x.ctx || !x.ctx->lights || li < 0 || li >= static_cast<int>(x.ctx->lights->size())) return nullptr;
+  LightResult& lr = (*x.ctx->lights)[li];
+  if (light_cached(x, li, px, py, pz, pv)) return &lr;
+  if (!lr.light || (!lr.light->program && !lr.light->host_light)) return nullptr;
   if (lr.light->host_light) {
+    int n = x.n;
+    const float* pp[3] = {px, py, pz};
+    if (lr.stride != x.stride || !lr.buf) {
+      lr.stride = x.stride;
+      lr.buf = make_aligned_floats(static_cast<std::size_t>(15) * x.stride);
+    }
+    lr.pos.resize(3 * n);
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < n; ++i) {
+        float v = pp[c][pv ? i : 0];
+        lr.pos[c * n + i] = v;
+        lr.L(0)[(9 + c) * lr.stride + i] = v;  // Ps
+      }
+    for (int c = 0; c < 3; ++c) {
+      std::fill(lr.L(c), lr.L(c) + lr.stride, 0.0f);
+      std::fill(lr.Cl(c), lr.Cl(c) + lr.stride, 0.0f);
+      std::fill(lr.Ol(c), lr.Ol(c) + lr.stride, 1.0f);
+    }
     // The host's light: the same arrays a light shader's run fills (L stored light -> surface).
     lr.lit.assign(x.stride, 0);
     HostLightQuery q;
@@ -335,28 +389,10 @@ LightResult* light_result(Exec& x, int li, const float* px, const float* py, con
     lr.valid = true;
     return &lr;
   }
-  if (!lr.exec) lr.exec = std::make_unique<Exec>();
-  if (!lr.ctx) lr.ctx = std::make_shared<EngineCtx>();
-  EngineCtx& lc = *lr.ctx;
-  init_ctx(lc, *x.ctx->engine, grid, *lr.light, x.ctx->group);
-  lc.lights = nullptr;
-  lc.is_light = true;
-  lc.light_out = &lr;
+  begin_light_run(x, li, px, py, pz, pv);
   Exec& le = *lr.exec;
-  bool ok = prepare_exec(le, lc, grid, *lr.light, x.budget) && exec_run(le, nullptr) == RunResult::Done;
-  if (!ok && x.ctx->sink) report_errors(le, *x.ctx->sink);
-  if (!ok && le.out_of_budget) {
-    // A runaway light stops the surface that called it: its grid cannot be finished either.
-    x.error("a light shader ran out of its instruction budget");
-    x.out_of_budget = true;
-  }
-  lr.ambient = true;
-  for (const auto& in : lr.light->program->code())
-    if (op_flags(in.op) & OPF_LIGHT) lr.ambient = false;
-  lr.lit.assign(x.stride, 0);
-  if (lr.ambient) std::fill(lr.lit.begin(), lr.lit.begin() + n, 1);
-  else std::copy(le.lit.begin(), le.lit.begin() + n, lr.lit.begin());
-  lr.valid = true;
+  const bool ok = !le.failed && exec_run(le, nullptr) == RunResult::Done;
+  end_light_run(x, lr, ok);
   return &lr;
 }
 

@@ -61,5 +61,23 @@ void report_once(Exec& x, const std::string& message);
 // component step), running it if needed.
 LightResult* light_result(Exec& x, int li, const float* px, const float* py, const float* pz, int pstep_v);
 int light_count(const Exec& x);
+// light_result in two halves, for the debugger (which runs the light under its hook between
+// them): whether light li's cached result is for these positions; begin: the light's arrays and
+// its Exec prepared at its first instruction (null: not a light shader); end: after its run
+// (ok = it ran to its end), the result cached as light_result caches it.
+bool light_cached(const Exec& x, int li, const float* px, const float* py, const float* pz, int pstep_v);
+LightResult* begin_light_run(Exec& x, int li, const float* px, const float* py, const float* pz, int pstep_v);
+void end_light_run(Exec& x, LightResult& lr, bool ok);
+
+// The light shader the next advance of x would run (a light query not answered by the cache):
+// before the instruction at x.pc (an illuminance or a light-summing built-in), or (block_end)
+// at the end of an illuminance body, where the loop moves on to its next light. `light` -1:
+// none. Predicts exactly the lights light_result would run, in the same order.
+struct PendingLight {
+  int light = -1;
+  const float* pos[3] = {nullptr, nullptr, nullptr};
+  int pstep_v = 1;
+};
+PendingLight pending_light(Exec& x, bool block_end);
 
 }  // namespace slander::detail

@@ -23,6 +23,9 @@ struct Exec;
 struct DebugHook {
   virtual ~DebugHook() = default;
   virtual bool before(Exec& x) = 0;  // true: pause before the instruction at x.pc
+  // At the end of an illuminance body, before the loop moves on to its next light (the
+  // debugger runs that light under its hook here). true: pause (x.pc stays at the block end).
+  virtual bool before_block_end(Exec&) { return false; }
 };
 
 enum class FrameKind : std::uint8_t { Root, IfThen, IfElse, LoopCond, LoopBody, LoopStep, Func,

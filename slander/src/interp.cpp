@@ -432,6 +432,7 @@ RunResult exec_run(Exec& x, DebugHook* hook) {
   const auto& code = x.prog->code();
   while (!x.done) {
     if (x.pc >= x.frames.back().end) {
+      if (hook && x.frames.back().kind == FrameKind::Illuminance && hook->before_block_end(x)) return RunResult::Paused;
       end_block(x);
       if (x.budget && x.executed > x.budget) {
         x.error("instruction budget of " + std::to_string(x.budget) + " exceeded (runaway loop?)");

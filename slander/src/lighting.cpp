@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "builtins_common.h"
+#include "builtin_table.h"
 #include "lighting.h"
 
 namespace slander::detail {
@@ -60,35 +61,55 @@ bool category_match(const std::string& want, const std::string& have) {
 
 int light_count(const Exec& x) { return x.ctx && x.ctx->lights ? static_cast<int>(x.ctx->lights->size()) : 0; }
 
-bool illuminance_next(Exec& x, Frame& f) {
-  const Instruction& in = x.prog->code()[f.op_pc];
+namespace {
+
+// Which of `run`'s points light lr reaches inside the illuminance's cone (into `out`); 0 when it
+// takes no part in the loop (ambient, another category, or no point).
+int illuminance_points(Exec& x, const Instruction& in, LightResult* lr, const std::uint8_t* run,
+                       std::uint8_t* out) {
   int pos_arg = (in.op == Op::op_illuminance_cat || in.op == Op::op_illuminance_cat_cone) ? 1 : 0;
   bool cone = in.op == Op::op_illuminance_cone || in.op == Op::op_illuminance_cat_cone;
-  int ps = in.args[pos_arg];
   std::string cat = pos_arg == 1 ? sval(x, in.args[0]) : std::string();
+  if (!lr || lr->ambient) return 0;
+  if (!cat.empty() && !category_match(cat, light_category(lr->light))) return 0;
+  View axis, angle;
+  if (cone) {
+    axis = view(x, in.args[pos_arg + 1]);
+    angle = view(x, in.args[pos_arg + 2]);
+  }
+  int act = 0;
+  for (int i = 0; i < x.n; ++i) {
+    std::uint8_t on = run[i] & lr->lit[i];
+    if (on && cone) {
+      V3 Ls(-lr->L(0)[i], -lr->L(1)[i], -lr->L(2)[i]);
+      float a = angle.f(i);
+      if (a < 3.14159f) on = norm(Ls).dot(norm(axis.t(i))) >= std::cos(a);
+    }
+    out[i] = on;
+    act += on;
+  }
+  return act;
+}
+
+int illuminance_position(const Instruction& in) {
+  return in.args[(in.op == Op::op_illuminance_cat || in.op == Op::op_illuminance_cat_cone) ? 1 : 0];
+}
+
+bool is_illuminance(Op op) {
+  return op == Op::op_illuminance || op == Op::op_illuminance_cone || op == Op::op_illuminance_cat ||
+         op == Op::op_illuminance_cat_cone;
+}
+
+}  // namespace
+
+bool illuminance_next(Exec& x, Frame& f) {
+  const Instruction& in = x.prog->code()[f.op_pc];
+  int ps = illuminance_position(in);
   int nl = light_count(x);
   ShadingGrid& g = *x.ctx->grid;
   for (int li = f.light + 1; li < nl; ++li) {
     LightResult* lr = light_result(x, li, x.d(ps), x.d(ps) + x.cs(ps), x.d(ps) + 2 * x.cs(ps), x.v(ps) ? 1 : 0);
-    if (!lr || lr->ambient) continue;
-    if (!cat.empty() && !category_match(cat, light_category(lr->light))) continue;
-    View axis, angle;
-    if (cone) {
-      axis = view(x, in.args[pos_arg + 1]);
-      angle = view(x, in.args[pos_arg + 2]);
-    }
-    int act = 0;
-    for (int i = 0; i < x.n; ++i) {
-      std::uint8_t on = f.run[i] & lr->lit[i];
-      if (on && cone) {
-        V3 Ls(-lr->L(0)[i], -lr->L(1)[i], -lr->L(2)[i]);
-        float a = angle.f(i);
-        if (a < 3.14159f) on = norm(Ls).dot(norm(axis.t(i))) >= std::cos(a);
-      }
-      f.mask[i] = on;
-      act += on;
-    }
-    if (act == 0) continue;
+    if (illuminance_points(x, in, lr, f.run, f.mask) == 0) continue;
     for (int c = 0; c < 3; ++c) {
       float* L = g.comp(Global::L, c);
       float* Cl = g.comp(Global::Cl, c);
@@ -105,6 +126,66 @@ bool illuminance_next(Exec& x, Frame& f) {
   x.ctx->current_light = -1;
   f.light = nl;
   return false;
+}
+
+PendingLight pending_light(Exec& x, bool block_end) {
+  PendingLight out;
+  if (!x.ctx || !x.ctx->lights || x.frames.empty()) return out;
+  const int nl = light_count(x);
+  const auto& code = x.prog->code();
+  auto needs_run = [&](int li) {
+    const LightResult& lr = (*x.ctx->lights)[li];
+    return lr.light && lr.light->program && !light_cached(x, li, out.pos[0], out.pos[1], out.pos[2], out.pstep_v);
+  };
+  const Frame* f = nullptr;
+  int first = 0;
+  const std::uint8_t* run = nullptr;
+  const Instruction* in = nullptr;
+  if (block_end) {
+    f = &x.frames.back();
+    if (f->kind != FrameKind::Illuminance) return out;
+    in = &code[f->op_pc];
+    run = f->run;
+    first = f->light + 1;
+    int alive = 0;
+    for (int i = 0; i < x.n; ++i) alive += run[i];
+    if (alive == 0) return out;
+  } else {
+    if (x.pc < 0 || x.pc >= static_cast<int>(code.size())) return out;
+    in = &code[x.pc];
+    if (in->op == Op::op_call && in->builtin >= 0 && (builtin_rows()[in->builtin].flags & BF_LIGHTS)) {
+      // ambient/diffuse/specular/phong: every light, at P
+      ShadingGrid& g = *x.ctx->grid;
+      for (int c = 0; c < 3; ++c) out.pos[c] = g.comp(Global::P, c);
+      out.pstep_v = 1;
+      for (int li = 0; li < nl; ++li)
+        if (needs_run(li)) {
+          out.light = li;
+          return out;
+        }
+      return out;
+    }
+    if (!is_illuminance(in->op)) return out;
+    run = x.frames.back().mask;
+  }
+  const int ps = illuminance_position(*in);
+  for (int c = 0; c < 3; ++c) out.pos[c] = x.d(ps) + c * x.cs(ps);
+  out.pstep_v = x.v(ps) ? 1 : 0;
+  std::vector<std::uint8_t> scratch(static_cast<std::size_t>(x.n));
+  for (int li = first; li < nl; ++li) {
+    LightResult& lr = (*x.ctx->lights)[li];
+    if (!lr.light) continue;
+    if (needs_run(li)) {
+      out.light = li;
+      return out;
+    }
+    if (!lr.light->program && !light_cached(x, li, out.pos[0], out.pos[1], out.pos[2], out.pstep_v)) {
+      if (lr.light->host_light) return out;  // computed when the loop gets there (no source to step into)
+      continue;                              // nothing to run: the loop skips it
+    }
+    if (illuminance_points(x, *in, &lr, run, scratch.data()) > 0) return out;  // the loop stops here
+  }
+  return out;
 }
 
 void light_body_begin(Exec& x, Frame& f, const Instruction& in) {

@@ -51,9 +51,13 @@ enum class StepMode {
 };
 
 struct StackFrame {
-  std::string function;   // "" for the shader body (the outermost frame), else the user function
+  std::string function;   // "" for a shader body, else the user function
   CodeLocation location;  // current location in that frame (call site for outer frames)
   int pc = 0;
+  // The shader the frame runs in (its files give location.file): the Execution's own shader,
+  // or, for the innermost frames while a light runs under the debugger, that light.
+  const Program* program = nullptr;
+  int light = -1;  // index into the group's lights; -1: the Execution's own shader
 };
 
 // A variable as the source names it, visible in one frame of the call stack.
@@ -196,7 +200,17 @@ class Execution {
   std::uint64_t executed() const;  // instructions executed so far
   void set_instruction_budget(std::uint64_t n);
   const std::vector<Diagnostic>& errors() const;
-  const Program& program() const;
+  const Program& program() const;  // the Execution's own shader
+  // Lights run under the debugger: when the shader is about to query a light that is not cached
+  // for its positions (illuminance, ambient, diffuse, specular, phong, or an illuminance loop
+  // moving on to its next light), that light runs as part of this Execution, on this grid, at
+  // the surface's positions, in the order the VM would run it: stepping into such a line enters
+  // the light's source, step over steps over it, step out returns to the surface, breakpoints in
+  // the light's file stop there. While it runs, location(), call_stack(), mask(), values(),
+  // visible_variables(), evaluate() and stats() are the light's (call_stack(): the light's
+  // frames first, then the shader's at the call). Fault tracking covers the shader itself.
+  int current_light() const;                 // the light running now, -1: the shader itself
+  const Program& current_program() const;    // the program of the innermost frame
   ShadingGrid& grid() { return grid_; }
 
   struct State;
