@@ -28,6 +28,7 @@ set(DICE_RENDER_SOURCES
   src/shading.cpp
   src/shader_search.cpp
   src/renderer.cpp
+  src/object_shading.cpp
   src/frame.cpp
   src/tile.cpp
   src/tile_file.cpp

@@ -4,6 +4,8 @@
 // a finished bucket is resolved and the Imager shader (if any) runs over its pixels.
 #include "dice/renderer.h"
 
+#include "dice/object_shading.h"
+
 #include <fmt/format.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -87,7 +89,7 @@ struct ShadedGrid {
   }
 };
 
-struct Renderer::Impl {
+struct Renderer::Impl : detail::StageHost {
   const Scene& scene;
   ribparse::DiagnosticSink& sink;
   detail::SharedSink shared_sink;
@@ -220,56 +222,13 @@ struct Renderer::Impl {
     return w;
   }
 
-  // time, dtime (the shutter interval) and dPdtime (P's change over the motion samples per unit
-  // time) for a moving grid; static grids keep 0.
-  void fill_motion_globals(const Grid& g, slander::ShadingGrid& sg) const {
-    using slander::Global;
-    const HiderOptions& h = scene.options.hider;
-    sg.fill(Global::time, h.shutter_open);
-    sg.fill(Global::dtime, h.shutter_close - h.shutter_open);
-    const float span = g.motion_times.back() - g.motion_times.front();
-    if (!(span > 0)) return;
-    const Vec3Array& last = g.motion_P.back();
-    for (int c = 0; c < 3; ++c) {
-      const std::vector<float>& a = c == 0 ? g.P.x : c == 1 ? g.P.y : g.P.z;
-      const std::vector<float>& b = c == 0 ? last.x : c == 1 ? last.y : last.z;
-      float* out = sg.comp(Global::dPdtime, c);
-      for (size_t i = 0; i < g.size(); ++i) out[i] = (b[i] - a[i]) / span;
-    }
-  }
-
-  // Sides 1, per micropolygon: its geometric normal (the cross product of its mean u and v
-  // edges, oriented as the grid's Ng is to dPdu x dPdv) must face the eye at its centre. Fills
-  // `hidden` (one flag per micropolygon, left empty when every one is visible); false when every
-  // micropolygon faces away (the grid is culled).
-  bool sides_cull(const Grid& g, std::vector<std::uint8_t>& hidden) const {
-    const int nu = g.nu, nv = g.nv;
-    if (nu < 2 || nv < 2) return false;
-    // The grid's orientation (flipped or not), decided by all its points so poles do not matter.
-    double orient = 0;
-    for (size_t i = 0; i < g.size(); ++i) orient += double((g.dPdu.get(i) % g.dPdv.get(i)) ^ g.Ng.get(i));
-    const float sign = orient < 0 ? -1.0f : 1.0f;
-    const bool persp = scene.camera.perspective();
-    hidden.assign(size_t(nu - 1) * size_t(nv - 1), 0);
-    size_t visible = 0;
-    for (int v = 0; v + 1 < nv; ++v)
-      for (int u = 0; u + 1 < nu; ++u) {
-        const size_t i00 = g.index(u, v), i10 = i00 + 1, i01 = i00 + size_t(nu), i11 = i01 + 1;
-        const V3 p00 = g.P.get(i00), p10 = g.P.get(i10), p01 = g.P.get(i01), p11 = g.P.get(i11);
-        const V3 n = ((p10 - p00) + (p11 - p01)) % ((p01 - p00) + (p11 - p10)) * sign;
-        const V3 eye = persp ? (p00 + p10 + p01 + p11) * 0.25f : V3(0, 0, 1);
-        const bool front = (n ^ eye) <= 0;
-        hidden[size_t(v) * size_t(nu - 1) + size_t(u)] = front ? 0 : 1;
-        visible += front;
-      }
-    if (visible == hidden.size()) hidden.clear();
-    return visible > 0;
-  }
-
+  // StageHost (GridShading's view of the renderer).
+  const Scene& stage_scene() const override { return scene; }
+  const detail::ShaderSet& stage_shaders(uint32_t object) const override { return set_for(scene.objects[object]); }
   // After a failed stage run: if the shader ran out of its instruction budget, it is flagged so
   // that no later grid runs it this frame (reported once). True when it was a runaway.
-  bool note_runaway(Worker& w, const slander::ShaderInstance& inst, std::atomic<bool>& flag) {
-    if (!w.engine->last_run_out_of_budget()) return false;
+  bool note_runaway(bool out_of_budget, const slander::ShaderInstance& inst, std::atomic<bool>& flag) override {
+    if (!out_of_budget) return false;
     if (!flag.exchange(true)) {
       slander::Diagnostic d;
       d.severity = slander::Severity::Warning;
@@ -283,62 +242,22 @@ struct Renderer::Impl {
     return true;
   }
 
-  // Shades the diced grid; null when culled (Sides 1 and facing away after displacement).
+  // Shades the diced grid through its stages (GridShading, as the debugger does); null when
+  // culled (Sides 1 and facing away after displacement).
   std::shared_ptr<ShadedGrid> shade(Worker& w, const Primitive& p, Grid& g) {
-    const Object& obj = scene.objects[p.object];
-    const detail::ShaderSet& set = set_for(obj);
-    const Attributes& a = *obj.attributes;
-    slander::ShadingGrid sg(g.nu, g.nv);
-    uint32_t id = p.object + 1;
-    detail::fill_shading_grid(g, obj, scene.camera.perspective(), id, p.key, sg);
-    size_t n = g.size();
-    using slander::Global;
-    const bool moving = g.motion_times.size() >= 2 && g.motion_P.size() + 1 == g.motion_times.size();
-    if (moving) fill_motion_globals(g, sg);
-    Vec3Array undisplaced;
-    if (moving && set.group.displacement) undisplaced = g.P;
-    if (set.group.displacement && !set.displacement_runaway.load(std::memory_order_relaxed)) {
-      if (!w.engine->run_displacement(sg, set.group))
-        note_runaway(w, *set.group.displacement, set.displacement_runaway);
-      // The displaced P, re-snapped at the grid's edges so neighbours still meet.
-      for (size_t i = 0; i < n; ++i) {
-        g.P.x[i] = sg.comp(Global::P, 0)[i];
-        g.P.y[i] = sg.comp(Global::P, 1)[i];
-        g.P.z[i] = sg.comp(Global::P, 2)[i];
-      }
-      g.snap_edges();
-      std::memcpy(sg.comp(Global::P, 0), g.P.x.data(), n * sizeof(float));
-      std::memcpy(sg.comp(Global::P, 1), g.P.y.data(), n * sizeof(float));
-      std::memcpy(sg.comp(Global::P, 2), g.P.z.data(), n * sizeof(float));
-      if (scene.camera.perspective()) {
-        std::memcpy(sg.comp(Global::I, 0), g.P.x.data(), n * sizeof(float));
-        std::memcpy(sg.comp(Global::I, 1), g.P.y.data(), n * sizeof(float));
-      }
-      std::memcpy(sg.comp(Global::I, 2), g.P.z.data(), n * sizeof(float));
-      // The displacement (computed once, at shutter open) moves every motion sample alike.
-      if (moving)
-        for (Vec3Array& pk : g.motion_P)
-          for (size_t i = 0; i < n; ++i) {
-            pk.x[i] += g.P.x[i] - undisplaced.x[i];
-            pk.y[i] += g.P.y[i] - undisplaced.y[i];
-            pk.z[i] += g.P.z[i] - undisplaced.z[i];
-          }
-    }
-    std::vector<std::uint8_t> hidden;
-    if (a.sides == 1 && !sides_cull(g, hidden)) {
+    GridShading gs(*this, p, g);
+    while (gs.stage() != Stage::Done) gs.run(*w.engine);
+    if (gs.culled()) {
       culled.fetch_add(1);
       return nullptr;
     }
-    if (set.group.surface && !set.surface_runaway.load(std::memory_order_relaxed)) {
-      if (!w.engine->run_surface(sg, set.group) &&
-          note_runaway(w, *set.group.surface, set.surface_runaway))
-        detail::default_surface(sg);
-    } else {
-      detail::default_surface(sg);
-    }
-    if (set.group.atmosphere && !set.atmosphere_runaway.load(std::memory_order_relaxed))
-      if (!w.engine->run_atmosphere(sg, set.group))
-        note_runaway(w, *set.group.atmosphere, set.atmosphere_runaway);
+    const Object& obj = scene.objects[p.object];
+    const Attributes& a = *obj.attributes;
+    slander::ShadingGrid& sg = gs.shading();
+    const uint32_t id = gs.object_id();
+    const size_t n = g.size();
+    const bool moving = gs.moving();
+    using slander::Global;
 
     auto out = std::make_shared<ShadedGrid>();
     out->key = p.key;
@@ -348,7 +267,7 @@ struct Renderer::Impl {
     out->flat = !a.smooth_shading;
     out->csg_node = obj.csg_node;
     out->lod_lo = a.lod_lo, out->lod_hi = a.lod_hi;
-    out->hidden = std::move(hidden);
+    out->hidden = std::move(gs.hidden());
     out->x.resize(n), out->y.resize(n), out->z.resize(n);
     const Camera& cam = scene.camera;
     for (size_t i = 0; i < n; ++i) {
@@ -500,7 +419,7 @@ struct Renderer::Impl {
     if (imager && !imager_runaway.load(std::memory_order_relaxed))
       hook = [this, &w](PixelBlock& block) {
         detail::run_imager(*w.engine, *imager, block, scene.camera.xres(), scene.camera.yres());
-        if (w.engine->last_run_out_of_budget()) note_runaway(w, *imager, imager_runaway);
+        if (w.engine->last_run_out_of_budget()) note_runaway(true, *imager, imager_runaway);
       };
     finish_bucket(*w.samples, hook, fb, w.scratch);
   }
@@ -595,7 +514,10 @@ bool Renderer::prepare() {
       set->group.atmosphere = set->atmosphere.get();
       set->default_surface = !set->surface;
       for (uint32_t l : a->lights)
-        if (l < m.lights.size() && m.lights[l]) set->group.lights.push_back(m.lights[l].get());
+        if (l < m.lights.size() && m.lights[l]) {
+          set->group.lights.push_back(m.lights[l].get());
+          set->light_names.push_back({scene_.lights[l].shader.name, scene_.lights[l].handle});
+        }
       m.sets[a] = std::move(set);
     }
     // Displacement bound: a sphere radius in its space, as camera-space length.
@@ -683,7 +605,9 @@ bool Renderer::render(Framebuffer& fb, const RenderOptions& ro) {
   return m.shared_sink.errors() == 0;
 }
 
-bool Renderer::grids_of_object(uint32_t id, const GridCallback& cb) {
+// The object's pieces split and diced with the render's decisions, in its order; `cb` gets each
+// diced grid (valid during the call) and returns false to stop.
+bool Renderer::walk_object(uint32_t id, const std::function<bool(const Primitive&, Grid&)>& cb) {
   Impl& m = *impl_;
   const Object* obj = scene_.object_by_id(id);
   if (!obj) return false;
@@ -695,7 +619,6 @@ bool Renderer::grids_of_object(uint32_t id, const GridCallback& cb) {
   m.nby = std::max(1, (m.crop.height() + m.bh - 1) / m.bh);
   m.margin_x = SampleBuffer::margin(o.hider.filter.xwidth);
   m.margin_y = SampleBuffer::margin(o.hider.filter.ywidth);
-  const detail::ShaderSet& set = m.set_for(*obj);
   Grid grid;
   std::vector<PrimitivePtr> children;
   for (const auto& root : obj->primitives) {
@@ -713,19 +636,56 @@ bool Renderer::grids_of_object(uint32_t id, const GridCallback& cb) {
         continue;
       }
       if (!p->dice(m.settings_for(*p), pl.estimate, grid)) continue;
-      grid.project(scene_.camera);
-      slander::ShadingGrid sg(grid.nu, grid.nv);
-      detail::fill_shading_grid(grid, *obj, scene_.camera.perspective(), id, p->key, sg);
-      DebugGrid dg;
-      dg.object_id = id;
-      dg.key = p->key;
-      dg.grid = &grid;
-      dg.shading = &sg;
-      dg.shaders = &set.group;
-      if (!cb(dg)) return true;
+      if (!cb(*p, grid)) return true;
     }
   }
   return true;
+}
+
+bool Renderer::grids_of_object(uint32_t id, const GridCallback& cb) {
+  Impl& m = *impl_;
+  return walk_object(id, [&](const Primitive& p, Grid& grid) {
+    grid.project(scene_.camera);
+    GridShading gs(m, p, grid);
+    DebugGrid dg;
+    dg.object_id = id;
+    dg.key = p.key;
+    dg.grid = &grid;
+    dg.shading = &gs.shading();
+    dg.shaders = &gs.group();
+    return cb(dg);
+  });
+}
+
+std::vector<std::unique_ptr<GridShading>> Renderer::shade_object_grids(uint32_t id, Stage up_to, ShadingHook* hook,
+                                                                       size_t max_grids,
+                                                                       slander::ShadingEngine* engine) {
+  Impl& m = *impl_;
+  std::vector<std::unique_ptr<GridShading>> out;
+  std::unique_ptr<slander::ShadingEngine> own;
+  if (!engine && up_to != Stage::Displacement) {
+    own = make_shading_engine();
+    engine = own.get();
+  }
+  walk_object(id, [&](const Primitive& p, Grid& grid) {
+    auto copy = std::make_unique<Grid>(grid);
+    Grid& g = *copy;
+    auto gs = std::make_unique<GridShading>(m, p, g, std::move(copy));
+    if (hook && !hook->grid(*gs)) return false;
+    while (gs->stage() < up_to && gs->stage() != Stage::Done)
+      if (!hook || !hook->stage(*gs)) gs->run(*engine);
+    if (!gs->culled()) out.push_back(std::move(gs));
+    return out.size() < max_grids;
+  });
+  return out;
+}
+
+std::unique_ptr<slander::ShadingEngine> Renderer::make_shading_engine(buffy::DiagnosticSink* sink) {
+  Impl& m = *impl_;
+  if (m.displacement_pad.size() != scene_.objects.size()) prepare();
+  auto e = std::make_unique<slander::ShadingEngine>(m.services.get(), sink ? sink : &m.shared_sink);
+  e->set_instruction_budget(scene_.options.shader_instructions);
+  return e;
 }
 
 void Renderer::raster_positions(const slander::ShadingGrid& g, std::vector<float>& x,

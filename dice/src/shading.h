@@ -10,6 +10,7 @@
 #include <mutex>
 #include <vector>
 
+#include "dice/object_shading.h"
 #include "dice/output/pixel_block.h"
 #include "dice/renderer.h"
 #include "dice/scene.h"
@@ -26,6 +27,17 @@ struct ShaderSet {
   // frame (it would be on every grid). Shared by the render threads.
   mutable std::atomic<bool> surface_runaway{false}, displacement_runaway{false},
       atmosphere_runaway{false};
+  std::vector<GridLight> light_names;  // parallel to group.lights
+};
+
+// What a GridShading needs of its renderer (Renderer::Impl): the scene, each object's shaders,
+// and the once-per-frame report of a shader that ran out of its budget (true: it did, and is
+// flagged in `flag` so no later grid runs it).
+struct StageHost {
+  virtual ~StageHost() = default;
+  virtual const Scene& stage_scene() const = 0;
+  virtual const ShaderSet& stage_shaders(uint32_t object) const = 0;
+  virtual bool note_runaway(bool out_of_budget, const slander::ShaderInstance& inst, std::atomic<bool>& flag) = 0;
 };
 
 // Thread-safe forwarding of slander diagnostics into the RIB-side sink, with a cap so a shader

@@ -36,9 +36,16 @@ void draw_object_tab(AppState& app) {
   ImGui::Spacing();
   if (s.debugging()) {
     ImGui::Text("%s at %s:%d", stop_reason_name(s.stop_reason()), s.location().file.c_str(), s.location().line);
+    if (const std::string where = s.where(); !where.empty()) ImGui::TextColored(colours::kAccent, "in %s", where.c_str());
     if (!s.call_stack().empty()) {
       ImGui::TextColored(colours::kDim, "call stack (innermost first):");
-      for (auto it = s.call_stack().begin(); it != s.call_stack().end(); ++it) ImGui::BulletText("%s", it->c_str());
+      const auto& shaders = s.stack_shaders();
+      for (std::size_t k = 0; k < s.call_stack().size(); ++k) {
+        if (k < shaders.size() && !shaders[k].empty())
+          ImGui::BulletText("%s    [%s]", s.call_stack()[k].c_str(), shaders[k].c_str());
+        else
+          ImGui::BulletText("%s", s.call_stack()[k].c_str());
+      }
     }
     if (const auto& f = s.fault()) {
       ImGui::TextColored(colours::kError, "%s produced at line %d by %s (%s)", f->nan ? "NaN" : "Inf", f->line,

@@ -72,7 +72,7 @@ bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
     case ScriptOp::Break:
       if (!cmd.name.empty() && !s.selected())
         return fail(cmd, "pick an object before setting a conditional breakpoint");
-      s.set_breakpoint(cmd.target_line, cmd.name);
+      s.set_breakpoint(cmd.target_line, cmd.name, 0, cmd.path);
       app.changed();
       return true;
     case ScriptOp::Delete:

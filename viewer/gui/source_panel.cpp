@@ -40,15 +40,17 @@ std::string expand_tabs(std::string_view line) {
   return out;
 }
 
-const Breakpoint* breakpoint_at(const DebugSession& s, int line) {
+const Breakpoint* breakpoint_at(const DebugSession& s, int line, const std::string& file) {
   for (const Breakpoint& b : s.breakpoints())
-    if (b.line == line) return &b;
+    if (b.line == line && b.file == file) return &b;
   return nullptr;
 }
 
 void draw_viewer(AppState& app) {
   DebugSession& s = app.session;
-  const std::vector<std::string_view> lines = split_lines(s.source_text());
+  // Inside a light, the displacement or the atmosphere: that shader's source (read-only).
+  const std::string file = s.shown_file();
+  const std::vector<std::string_view> lines = split_lines(s.shown_text());
   const float line_h = ImGui::GetTextLineHeight() + 2.0f;
   const float digit_w = ImGui::CalcTextSize("0").x;
   const float gutter_w = 30.0f + digit_w * 4.0f + 10.0f;  // [breakpoint][arrow][number]
@@ -81,7 +83,7 @@ void draw_viewer(AppState& app) {
       // Gutter: click to toggle a breakpoint.
       ImGui::PushID(line);
       ImGui::InvisibleButton("##gutter", ImVec2(gutter_w - 6, line_h));
-      if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) s.toggle_breakpoint(line), ++app.version;
+      if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) s.toggle_breakpoint(line, file), ++app.version;
       const bool gutter_right = ImGui::IsItemClicked(ImGuiMouseButton_Right);
       ImGui::SameLine(0, 6);
       const std::string text = expand_tabs(lines[i]);
@@ -94,11 +96,11 @@ void draw_viewer(AppState& app) {
       if (ImGui::BeginPopup("##line_menu")) {
         ImGui::TextColored(colours::kDim, "line %d", line);
         if (ImGui::MenuItem("Run to here", "Ctrl+F10")) app.perform(Action::RunToCursor);
-        if (ImGui::MenuItem("Toggle breakpoint", "F9")) s.toggle_breakpoint(line), ++app.version;
+        if (ImGui::MenuItem("Toggle breakpoint", "F9")) s.toggle_breakpoint(line, file), ++app.version;
         ImGui::Separator();
         ImGui::TextUnformatted("Break when (SL expression):");
         if (app.condition_line != line) {
-          const Breakpoint* b = breakpoint_at(s, line);
+          const Breakpoint* b = breakpoint_at(s, line, file);
           std::snprintf(app.condition_buffer, sizeof app.condition_buffer, "%s", b ? b->condition.c_str() : "");
           app.condition_line = line;
         }
@@ -106,7 +108,7 @@ void draw_viewer(AppState& app) {
         const bool enter = ImGui::InputText("##cond", app.condition_buffer, sizeof app.condition_buffer,
                                             ImGuiInputTextFlags_EnterReturnsTrue);
         if (ImGui::Button("Set conditional breakpoint") || enter) {
-          s.set_breakpoint(line, app.condition_buffer);
+          s.set_breakpoint(line, app.condition_buffer, 0, file);
           ++app.version;
           ImGui::CloseCurrentPopup();
         }
@@ -114,7 +116,7 @@ void draw_viewer(AppState& app) {
       }
       ImGui::PopID();
       // Gutter marks and the line text.
-      if (const Breakpoint* b = breakpoint_at(s, line))
+      if (const Breakpoint* b = breakpoint_at(s, line, file))
         draw->AddCircleFilled(ImVec2(p.x + 8, p.y + line_h * 0.5f), 5.0f,
                               b->condition.empty() ? colours::kBreakpoint : colours::kConditional);
       const std::string number = std::to_string(line);
@@ -149,9 +151,18 @@ void draw_source_panel(AppState& app, PanelRect rect) {
     ImGui::End();
     return;
   }
-  ImGui::TextColored(colours::kAccent, "%s", s.shader_name().empty() ? "(no surface shader)" : s.shader_name().c_str());
-  ImGui::SameLine();
-  ImGui::TextColored(colours::kDim, "%s", s.source_path().c_str());
+  const std::string shown = s.shown_file();
+  if (shown.empty()) {
+    ImGui::TextColored(colours::kAccent, "%s", s.shader_name().empty() ? "(no surface shader)" : s.shader_name().c_str());
+    ImGui::SameLine();
+    ImGui::TextColored(colours::kDim, "%s", s.source_path().c_str());
+  } else {
+    // Stepping inside another shader of the object: which one, and its file.
+    const std::string inner = s.stack_shaders().empty() ? std::string() : s.stack_shaders().front();
+    ImGui::TextColored(colours::kAccent, "%s", inner.c_str());
+    ImGui::SameLine();
+    ImGui::TextColored(colours::kDim, "%s (read-only)", shown.c_str());
+  }
   const float button_w = 100.0f;
   ImGui::SameLine(std::max(ImGui::GetWindowContentRegionMax().x - button_w * 2 - 8, 260.0f));
   if (!app.editing) {
@@ -173,7 +184,7 @@ void draw_source_panel(AppState& app, PanelRect rect) {
     ImGui::TextColored(colours::kError, "%zu compile error(s): fix them and press Recompile",
                        s.compile_errors().size());
   ImGui::PushFont(app.fonts.mono);
-  if (app.editing) {
+  if (app.editing && shown.empty()) {
     ImGui::InputTextMultiline("##edit", &app.edit_buffer, ImVec2(-1, -1), ImGuiInputTextFlags_AllowTabInput);
   } else {
     draw_viewer(app);

@@ -243,9 +243,16 @@ std::vector<json> DapServer::handle(const json& m) {
   const int base = lines_from_1_ ? 0 : 1;  // session lines are 1-based
   if (cmd == "setBreakpoints") {
     const std::string path = args.contains("source") ? args["source"].value("path", std::string()) : std::string();
-    const bool ours = file_name(path) == file_name(session_->source_path());
+    const bool surface = file_name(path) == file_name(session_->source_path());
+    // Another shader of the object (a light, the displacement, the atmosphere): its own file.
+    bool other = false;
+    if (!surface && session_->selected())
+      for (const ShaderRef& sh : session_->selected()->shaders)
+        other |= !sh.source_path.empty() && file_name(sh.source_path) == file_name(path);
+    const bool ours = surface || other;
+    const std::string bp_file = surface ? std::string() : path;
     json list = json::array();
-    if (ours) session_->clear_breakpoints();
+    if (ours) session_->clear_breakpoints_in(bp_file);
     if (args.contains("breakpoints") && args["breakpoints"].is_array())
       for (const json& b : args["breakpoints"]) {
         const int line = b.value("line", 0) + base;
@@ -255,9 +262,9 @@ std::vector<json> DapServer::handle(const json& m) {
           const std::size_t digit = h.find_first_of("0123456789");
           if (digit != std::string::npos) hits = std::atoi(h.c_str() + digit);
         }
-        if (ours && line > 0) session_->set_breakpoint(line, b.value("condition", std::string()), hits);
+        if (ours && line > 0) session_->set_breakpoint(line, b.value("condition", std::string()), hits, bp_file);
         json r = {{"verified", ours && line > 0}, {"line", line - base}};
-        if (!ours) r["message"] = "not the debugged shader's source (" + file_name(session_->source_path()) + ")";
+        if (!ours) r["message"] = "not a source of the debugged object's shaders (" + file_name(session_->source_path()) + ")";
         list.push_back(r);
       }
     out.push_back(response(m, true, {{"breakpoints", list}}));
@@ -312,9 +319,20 @@ std::vector<json> DapServer::handle(const json& m) {
     const std::vector<FrameInfo> fs = session_->frames();
     for (std::size_t k = 0; k < fs.size(); ++k) {
       const std::string path = fs[k].file.empty() ? session_->source_path() : fs[k].file;
+      // Frames of the surface being debugged keep their function's name; those of its other
+      // shaders say which: a shader's body by the shader ("distantlight light 'key'"), a
+      // function by itself and its shader ("bands (dented displacement)"). source.origin
+      // names every frame's shader.
+      const std::string& shader = fs[k].shader;
+      const bool surface = shader.empty() || shader == session_->shader_name() + " surface";
+      const std::string name = surface                                   ? fs[k].function
+                               : shader.rfind(fs[k].function + " ", 0) == 0 ? shader
+                                                                          : fs[k].function + " (" + shader + ")";
+      json source = {{"name", file_name(path)}, {"path", path}};
+      if (!shader.empty()) source["origin"] = shader;
       frames.push_back({{"id", int(k)},
-                        {"name", fs[k].function},
-                        {"source", {{"name", file_name(path)}, {"path", path}}},
+                        {"name", name},
+                        {"source", source},
                         {"line", fs[k].line - base},
                         {"column", lines_from_1_ ? 1 : 0}});
     }

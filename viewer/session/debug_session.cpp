@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fmt/format.h>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 namespace buffy::viewer {
 
@@ -106,6 +109,8 @@ std::vector<FrameInfo> DebugSession::frames() {
       const std::size_t colon = f.rfind(':');
       fi.file = f.substr(f.find_last_of(' ') + 1, colon - f.find_last_of(' ') - 1);
       fi.line = colon == std::string::npos ? 0 : std::atoi(f.c_str() + colon + 1);
+      const std::size_t k = out.size();
+      if (k < stack_shaders_.size()) fi.shader = stack_shaders_[k];
       out.push_back(fi);
     }
     return out;
@@ -158,6 +163,7 @@ bool DebugSession::begin_debug(const std::string& source) {
   debugging_ = true;
   location_ = engine_->location();
   stack_ = engine_->call_stack();
+  update_stack_shaders();
   fault_.reset();
   uninit_.clear();
   history_.clear();
@@ -208,6 +214,7 @@ bool DebugSession::move(SessionEngine::Step kind, int target_line) {
   stop_ = reason;
   location_ = engine_->location();
   stack_ = engine_->call_stack();
+  update_stack_shaders();
   fault_ = reason == StopReason::Fault ? engine_->fault() : std::nullopt;
   uninit_ = engine_->uninitialised_reads();
   refresh_inspectors();
@@ -254,27 +261,66 @@ std::vector<VariableInfo> DebugSession::variables_in_frame(int frame) {
   return engine_->variables_in_frame(frame);
 }
 
-void DebugSession::set_breakpoint(int line, const std::string& condition, int hit_target) {
+void DebugSession::set_breakpoint(int line, const std::string& condition, int hit_target, const std::string& file) {
   for (Breakpoint& b : breakpoints_)
-    if (b.line == line) {
+    if (b.line == line && b.file == file) {
       b.condition = condition;
       b.hit_target = hit_target;
       return;
     }
-  breakpoints_.push_back({line, condition, hit_target});
+  breakpoints_.push_back({line, condition, hit_target, file});
   std::sort(breakpoints_.begin(), breakpoints_.end(),
-            [](const Breakpoint& a, const Breakpoint& b) { return a.line < b.line; });
+            [](const Breakpoint& a, const Breakpoint& b) { return std::tie(a.file, a.line) < std::tie(b.file, b.line); });
 }
 
-void DebugSession::clear_breakpoint(int line) {
-  std::erase_if(breakpoints_, [&](const Breakpoint& b) { return b.line == line; });
+void DebugSession::clear_breakpoints_in(const std::string& file) {
+  std::erase_if(breakpoints_, [&](const Breakpoint& b) { return b.file == file; });
 }
 
-void DebugSession::toggle_breakpoint(int line) {
+void DebugSession::clear_breakpoint(int line, const std::string& file) {
+  std::erase_if(breakpoints_, [&](const Breakpoint& b) { return b.line == line && b.file == file; });
+}
+
+std::string DebugSession::shown_file() const {
+  if (!debugging_ || location_.file.empty() || source_path_.empty()) return {};
+  const auto name = [](const std::string& p) { return p.substr(p.find_last_of('/') + 1); };
+  return name(location_.file) == name(source_path_) ? std::string() : location_.file;
+}
+
+const std::string& DebugSession::shown_text() {
+  const std::string file = shown_file();
+  if (file.empty()) return source_text_;
+  if (file != shown_path_) {
+    shown_path_ = file;
+    shown_text_.clear();
+    std::ifstream in(file, std::ios::binary);
+    shown_text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  return shown_text_;
+}
+
+void DebugSession::update_stack_shaders() {
+  stack_shaders_.clear();
+  for (const FrameInfo& f : engine_->frames()) stack_shaders_.push_back(f.shader);
+}
+
+std::string DebugSession::where() const {
+  if (!debugging_ || stack_shaders_.empty()) return {};
+  std::string out;
+  std::string last;
+  for (auto it = stack_shaders_.rbegin(); it != stack_shaders_.rend(); ++it) {
+    if (it->empty() || *it == last) continue;
+    out += (out.empty() ? "" : " > ") + *it;
+    last = *it;
+  }
+  return fmt::format("{} (line {})", out, location_.line);
+}
+
+void DebugSession::toggle_breakpoint(int line, const std::string& file) {
   const bool had = std::any_of(breakpoints_.begin(), breakpoints_.end(),
-                               [&](const Breakpoint& b) { return b.line == line; });
-  if (had) clear_breakpoint(line);
-  else set_breakpoint(line);
+                               [&](const Breakpoint& b) { return b.line == line && b.file == file; });
+  if (had) clear_breakpoint(line, file);
+  else set_breakpoint(line, {}, 0, file);
 }
 
 Inspector& DebugSession::add_inspector(const std::string& var) {
@@ -311,6 +357,7 @@ void DebugSession::record_stop() {
   stop.status = stop_reason_name(stop_);
   stop.reason = int(stop_);
   stop.stack = stack_;
+  stop.stack_shaders = stack_shaders_;
   stop.variables = recorded_variables();
   history_.record(std::move(stop));
 }
@@ -321,6 +368,7 @@ void DebugSession::show_recorded() {
   location_ = {stop->file, stop->line};
   stop_ = StopReason(stop->reason);
   stack_ = stop->stack;
+  stack_shaders_ = stop->stack_shaders;
   for (Inspector& in : inspectors_) {
     in.grids.clear();
     in.stats = GridStats{};
@@ -370,7 +418,7 @@ bool DebugSession::make_filmstrip(const std::string& var, int line, int max_fram
   }
   const int resume = stop_ != StopReason::Finished && stop_ != StopReason::NotStarted ? location_.line : 0;
   const std::vector<Breakpoint> saved = breakpoints_;
-  breakpoints_ = {Breakpoint{line, {}}};
+  breakpoints_ = {Breakpoint{line, {}, 0, {}}};
   Filmstrip strip;
   strip.var = var;
   strip.line = line;
@@ -510,8 +558,14 @@ std::string DebugSession::state_json() const {
   j["debugging"] = debugging_;
   j["grids"] = grid_count_;
   j["stack"] = stack_;
+  j["stack_shaders"] = stack_shaders_;
+  j["where"] = where();
   nlohmann::json bps = nlohmann::json::array();
-  for (const Breakpoint& b : breakpoints_) bps.push_back({{"line", b.line}, {"condition", b.condition}});
+  for (const Breakpoint& b : breakpoints_) {
+    nlohmann::json bp = {{"line", b.line}, {"condition", b.condition}};
+    if (!b.file.empty()) bp["file"] = b.file;
+    bps.push_back(bp);
+  }
   j["breakpoints"] = bps;
   nlohmann::json errors = nlohmann::json::array();
   for (const CompileError& e : compile_errors_)

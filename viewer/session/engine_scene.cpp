@@ -5,13 +5,18 @@
 //                 with that surface on a sphere goes the same way)
 //   start_render: a worker thread renders into a dice::Framebuffer; its bucket callback copies
 //                 each finished bucket into `frame_` under a mutex, which the GUI snapshots
-//   begin_debug:  Renderer::grids_of_object re-dices the object as the render did; each grid is
-//                 copied into a ShadingGrid we own, displaced, and gets a slander::Execution of
-//                 the surface shader (or of a program recompiled from edited source)
-//   step:         the same step on every grid's Execution; the first unfinished grid's location
-//                 is where the session stands
+//   begin_debug:  Renderer::shade_object_grids(id, Stage::Displacement) re-dices the object as
+//                 the render did and fills each grid's globals (dice::GridShading, the render's
+//                 own shading path); each grid's stages (displacement, surface, atmosphere) then
+//                 run one after the other under a slander::Execution, and GridShading::complete
+//                 does what the render does between them (P copied back, edges snapped, I,
+//                 Sides culling); lights run inside the surface's Execution when it queries them
+//   step:         the same step on every grid's Execution (a stage that ends moves its grid on
+//                 to the next stage); the first unfinished grid's location is where the
+//                 session stands
 //   read:         Execution::values → GridValues (+ mask, + raster positions of the grid)
 #include <buffy/read_file.h>
+#include <dice/object_shading.h>
 #include <dice/output/framebuffer.h>
 #include <dice/renderer.h>
 #include <dice/scene_builder.h>
@@ -90,27 +95,16 @@ CompileError to_compile_error(const giles::Diagnostic& d) {
   return CompileError{d.loc.line, d.loc.col, text};
 }
 
-// One grid of the object under the debugger: our copy of the shading grid, its Execution.
+// One grid of the object under the debugger: its shading (globals, stages, as the render
+// shades it), the Execution of the stage it stands in (kept after the last one finished, for
+// reading), and the raster positions of its points (after displacement).
 struct DebugGridState {
-  std::unique_ptr<slander::ShadingGrid> grid;
-  slander::ShaderGroup group;
+  std::unique_ptr<dice::GridShading> shading;
   std::unique_ptr<slander::Execution> exec;
-  std::vector<float> raster;  // x, y per point (after displacement)
+  dice::Stage stage = dice::Stage::Done;  // exec's stage
+  std::vector<float> raster;              // x, y per point
+  bool done() const { return shading->stage() == dice::Stage::Done; }
 };
-
-std::unique_ptr<slander::ShadingGrid> copy_grid(const slander::ShadingGrid& from) {
-  auto to = std::make_unique<slander::ShadingGrid>(from.nu(), from.nv());
-  for (int g = 0; g < slander::kGlobalCount; ++g) {
-    const auto global = static_cast<slander::Global>(g);
-    const int ncomp = slander::global_type(global) == slander::BaseType::Float ? 1 : 3;
-    const int n = slander::global_varying(global) ? from.npoints() : 1;
-    for (int c = 0; c < ncomp; ++c) std::copy_n(from.comp(global, c), n, to->comp(global, c));
-  }
-  to->primvars = from.primvars;
-  to->id = from.id;
-  to->object_to_current = from.object_to_current;
-  return to;
-}
 
 // "name", "name[2]", "name.x" (x y z, r g b): the symbol, and the element/component chosen.
 struct SymbolRef {
@@ -295,41 +289,28 @@ class SceneEngine : public SessionEngine {
       slc_text_.clear();
       source_text_ = source_path_.empty() ? std::string() : read_file(source_path_);
     }
-    shading_ = std::make_unique<slander::ShadingEngine>(nullptr, &vm_sink_);
-    bool surface_found = false;
-    renderer_->grids_of_object(id, [&](dice::DebugGrid& dg) {
-      if (!dg.shading || !dg.shaders || !dg.shaders->surface) return true;
-      surface_found = true;
-      DebugGridState state;
-      state.grid = copy_grid(*dg.shading);
-      state.group = *dg.shaders;
-      grids_.push_back(std::move(state));
-      return grids_.size() < kMaxGrids;
-    });
-    if (grids_.empty()) {
-      error = surface_found ? "the object has no grids to shade"
-                            : fmt::format("object {} has no visible grids (or no surface shader)", out_name(*info));
+    // The render's own engine (its services: spaces, textures, rays) and its grids.
+    shading_ = renderer_->make_shading_engine(&vm_sink_);
+    auto grids = renderer_->shade_object_grids(id, dice::Stage::Displacement, nullptr, kMaxGrids, shading_.get());
+    const bool surface_found = !grids.empty() && grids.front()->group().surface;
+    if (grids.empty() || !surface_found) {
+      error = fmt::format("object {} has no visible grids (or no surface shader)", out_name(*info));
       return false;
     }
-    const slander::ShaderInstance* base = grids_.front().group.surface;
+    const slander::ShaderInstance* base = grids.front()->group().surface;
     if (edited) {
       edited_instance_ = std::make_unique<slander::ShaderInstance>(edited);
       edited_instance_->params = base->params;
       edited_instance_->shader_to_current = base->shader_to_current;
     }
-    for (DebugGridState& g : grids_) {
-      if (g.group.displacement) shading_->run_displacement(*g.grid, g.group);
-      std::vector<float> xs, ys;
-      renderer_->raster_positions(*g.grid, xs, ys);
-      g.raster.resize(xs.size() * 2);
-      for (std::size_t i = 0; i < xs.size(); ++i) g.raster[i * 2] = xs[i], g.raster[i * 2 + 1] = ys[i];
-      const slander::ShaderInstance& surface = edited_instance_ ? *edited_instance_ : *g.group.surface;
-      g.exec = std::make_unique<slander::Execution>(*shading_, *g.grid, surface, &g.group);
-      g.exec->set_instruction_budget(kInstructionBudget);
-      g.exec->set_fault_tracking(true);
-      g.exec->reset();  // tracking starts from the first instruction
+    surface_program_ = edited_instance_ ? edited_instance_->program.get() : base->program.get();
+    for (auto& gs : grids) {
+      DebugGridState state;
+      state.shading = std::move(gs);
+      grids_.push_back(std::move(state));
     }
-    program_ = &grids_.front().exec->program();
+    for (DebugGridState& g : grids_) start_stage(g);
+    program_ = surface_program_;
     shader_name_ = program_->name();
     installed_.clear();
     return true;
@@ -349,20 +330,33 @@ class SceneEngine : public SessionEngine {
     if (!install_breakpoints(breakpoints, error)) return StopReason::Error;
     fault_.reset();
     const std::string file = main_file();
+    const bool single_step = kind == Step::Instruction || kind == Step::Line || kind == Step::Over || kind == Step::Out;
     bool any_breakpoint = false;
     for (DebugGridState& g : grids_) {
-      slander::Execution& x = *g.exec;
-      if (x.finished()) continue;
+      if (g.done()) continue;
       slander::StopReason r = slander::StopReason::Finished;
-      switch (kind) {
-        case Step::Instruction: r = x.step_instruction(); break;
-        case Step::Line: r = x.step_line(); break;
-        case Step::Over: r = x.step_over(); break;
-        case Step::Out: r = x.step_out(); break;
-        case Step::Continue: r = x.run(); break;
-        case Step::RunToLine: r = x.run_to_line(file, target_line); break;
-        case Step::Fault: r = x.run_to_fault(); break;
+      for (;;) {
+        slander::Execution& x = *g.exec;
+        switch (kind) {
+          case Step::Instruction: r = x.step_instruction(); break;
+          case Step::Line: r = x.step_line(); break;
+          case Step::Over: r = x.step_over(); break;
+          case Step::Out: r = x.step_out(); break;
+          case Step::Continue: r = x.run(); break;
+          case Step::RunToLine: r = x.run_to_line(file, target_line); break;
+          case Step::Fault: r = x.run_to_fault(); break;
+        }
+        if (r != slander::StopReason::Finished) break;
+        // The stage ran to its end: the grid moves on to its next stage as the render does; a
+        // single step stops at the next stage's first instruction.
+        finish_stage(g);
+        if (g.done()) break;
+        if (single_step) {
+          r = slander::StopReason::Step;
+          break;
+        }
       }
+      slander::Execution& x = *g.exec;
       if (r == slander::StopReason::Error) {
         std::string text;
         for (const auto& d : x.errors()) text += slander::format_diagnostic(d);
@@ -395,21 +389,15 @@ class SceneEngine : public SessionEngine {
     const slander::Execution* x = current();
     if (!x) return {};
     const slander::CodeLocation loc = x->location();
-    const auto& files = x->program().files();
+    const auto& files = x->current_program().files();
     return {loc.file >= 0 && loc.file < int(files.size()) ? files[loc.file] : std::string(), loc.line};
   }
 
+  // "function  file:line" per frame, innermost first (frames() also says which shader).
   std::vector<std::string> call_stack() override {
     std::vector<std::string> out;
-    const slander::Execution* x = current();
-    if (!x) return out;
-    const auto& files = x->program().files();
-    for (const slander::StackFrame& f : x->call_stack()) {
-      const std::string file = f.location.file >= 0 && f.location.file < int(files.size())
-                                   ? fs::path(files[f.location.file]).filename().string()
-                                   : std::string("?");
-      out.push_back(fmt::format("{}  {}:{}", f.function.empty() ? shader_name_ : f.function, file, f.location.line));
-    }
+    for (const FrameInfo& f : frames())
+      out.push_back(fmt::format("{}  {}:{}", f.function, f.file.empty() ? std::string("?") : fs::path(f.file).filename().string(), f.line));
     return out;
   }
 
@@ -419,7 +407,7 @@ class SceneEngine : public SessionEngine {
     std::vector<UninitInfo> out;
     for (const DebugGridState& g : grids_)
       for (const slander::UninitRead& u : g.exec->uninitialised_reads()) {
-        const SourceLocation loc = source_location(u.location);
+        const SourceLocation loc = source_location(g.exec->program(), u.location);
         const std::string name = source_name(u.symbol);
         auto it = std::find_if(out.begin(), out.end(), [&](const UninitInfo& o) {
           return o.line == loc.line && o.variable == name && o.file == loc.file;
@@ -435,11 +423,12 @@ class SceneEngine : public SessionEngine {
 
   std::vector<FrameInfo> frames() override {
     std::vector<FrameInfo> out;
-    const slander::Execution* x = current();
-    if (!x) return out;
-    for (const slander::StackFrame& f : x->call_stack()) {
-      const SourceLocation loc = source_location(f.location);
-      out.push_back({f.function.empty() ? shader_name_ : f.function, loc.file, loc.line});
+    const DebugGridState* g = current_grid();
+    if (!g) return out;
+    for (const slander::StackFrame& f : g->exec->call_stack()) {
+      const slander::Program& prog = f.program ? *f.program : g->exec->program();
+      const SourceLocation loc = source_location(prog, f.location);
+      out.push_back({f.function.empty() ? prog.name() : f.function, loc.file, loc.line, shader_label(*g, f)});
     }
     return out;
   }
@@ -449,11 +438,12 @@ class SceneEngine : public SessionEngine {
   std::vector<VariableInfo> variables_in_frame(int frame) override {
     std::vector<VariableInfo> out;
     const slander::Execution* x = current();
-    if (!program_ || !x) return out;
+    const slander::Program* prog = frame_program(frame);
+    if (!prog || !x) return out;
     for (const slander::ScopeVariable& v : x->visible_variables(frame)) {
-      const int k = program_->find_symbol(v.symbol);
+      const int k = prog->find_symbol(v.symbol);
       if (k < 0) continue;
-      const slander::Symbol& s = program_->symbols()[k];
+      const slander::Symbol& s = prog->symbols()[k];
       if (s.type.base == slander::BaseType::String || s.type.base == slander::BaseType::Void) continue;
       if (s.type.base == slander::BaseType::Matrix) continue;
       const char* scope = v.kind == slander::SymKind::Param    ? "param"
@@ -468,6 +458,9 @@ class SceneEngine : public SessionEngine {
     return read_in_frame(name, out, error, 0);
   }
 
+  // Every grid's values of a variable of the shader the session stands in (frame `frame`);
+  // grids standing in another shader (ahead or behind, or culled after displacement) give
+  // their points as inactive zeros.
   bool read_in_frame(const std::string& name, std::vector<GridValues>& out, std::string& error, int frame) override {
     out.clear();
     const auto ref = parse_symbol_ref(name);
@@ -475,22 +468,31 @@ class SceneEngine : public SessionEngine {
       error = fmt::format("cannot inspect '{}': give a variable, name[i] or name.x", name);
       return false;
     }
+    const slander::Program* prog = frame_program(frame);
     const std::string symbol = resolve_symbol(ref->symbol, frame);
+    bool found = false;
     for (DebugGridState& g : grids_) {
-      const auto values = g.exec->values(symbol);
-      if (!values) {
-        error = fmt::format("no variable '{}' in shader {}", ref->symbol, shader_name_);
-        return false;
-      }
+      std::optional<slander::SymbolValues> values;
+      if (frame_program_of(g, frame) == prog) values = g.exec->values(symbol, frame);
       GridValues grid;
-      if (!to_grid(*values, *ref, g, grid, error)) return false;
+      if (!values) {
+        inactive_grid(g, grid);
+        out.push_back(std::move(grid));
+        continue;
+      }
+      found = true;
+      if (!to_grid(*values, *ref, g, grid, error, frame)) return false;
       out.push_back(std::move(grid));
+    }
+    if (!found) {
+      error = fmt::format("no variable '{}' in shader {}", ref->symbol, prog ? prog->name() : shader_name_);
+      return false;
     }
     return true;
   }
 
-  // A watch: any SL expression, compiled by giles against the shader's symbols with the names
-  // in scope at this stop, run by slander over each grid's current mask.
+  // A watch: any SL expression, compiled by giles against the symbols of the shader the session
+  // stands in with the names in scope at this stop, run by slander over each grid's current mask.
   bool evaluate(const std::string& expression, std::vector<GridValues>& out, std::string& error) override {
     out.clear();
     const slander::Execution* x = current();
@@ -498,16 +500,18 @@ class SceneEngine : public SessionEngine {
       error = "no shader running";
       return false;
     }
+    const slander::Program* prog = &x->current_program();
     std::vector<std::pair<std::string, std::string>> names;
     for (const slander::ScopeVariable& v : x->visible_variables(0))
       if (v.kind == slander::SymKind::Local && v.name != v.symbol) names.emplace_back(v.name, v.symbol);
-    std::string key = expression;
+    std::string key = prog->name() + "\n" + expression;
     for (const auto& [n, sym] : names) key += "\n" + n + "=" + sym;
     auto it = watch_cache_.find(key);
     if (it == watch_cache_.end()) {
       CompiledWatch compiled;
-      if (!shader_slc(error)) return false;
-      const giles::ExpressionResult r = giles::Compiler().compile_watch(slc_text_, expression, names);
+      const std::string* slc = slc_for(*prog, error);
+      if (!slc) return false;
+      const giles::ExpressionResult r = giles::Compiler().compile_watch(*slc, expression, names);
       if (!r.ok) {
         compiled.error = r.diagnostics_text();
         while (!compiled.error.empty() && compiled.error.back() == '\n') compiled.error.pop_back();
@@ -526,10 +530,15 @@ class SceneEngine : public SessionEngine {
     }
     const SymbolRef whole{};
     for (DebugGridState& g : grids_) {
+      GridValues grid;
+      if (frame_program_of(g, 0) != prog) {
+        inactive_grid(g, grid);
+        out.push_back(std::move(grid));
+        continue;
+      }
       const auto values = g.exec->evaluate(*w.program, w.result, error);
       if (!values) return false;
-      GridValues grid;
-      if (!to_grid(*values, whole, g, grid, error)) return false;
+      if (!to_grid(*values, whole, g, grid, error, 0)) return false;
       out.push_back(std::move(grid));
     }
     return true;
@@ -538,9 +547,71 @@ class SceneEngine : public SessionEngine {
  private:
   static constexpr std::size_t kMaxGrids = 4096;
 
-  SourceLocation source_location(const slander::CodeLocation& loc) const {
-    const auto& files = program_->files();
+  static SourceLocation source_location(const slander::Program& prog, const slander::CodeLocation& loc) {
+    const auto& files = prog.files();
     return {loc.file >= 0 && loc.file < int(files.size()) ? files[loc.file] : std::string(), loc.line};
+  }
+
+  // Runs the stage the grid's shading stands at under a new Execution (the edited surface, if
+  // any, in place of the surface), with the session's breakpoints and fault tracking.
+  void start_stage(DebugGridState& g) {
+    g.stage = g.shading->stage();
+    const slander::ShaderInstance* inst = g.shading->shader();
+    if (g.stage == dice::Stage::Surface && edited_instance_) inst = edited_instance_.get();
+    g.exec.reset();
+    g.exec = std::make_unique<slander::Execution>(*shading_, g.shading->shading(), *inst, &g.shading->group());
+    g.exec->set_instruction_budget(kInstructionBudget);
+    g.exec->set_fault_tracking(true);
+    g.exec->reset();  // tracking starts from the first instruction
+    apply_breakpoints(*g.exec);
+    g.shading->raster_positions(g.raster);
+  }
+
+  // The stage's Execution ran to its end: the grid moves on (GridShading::complete does what
+  // the render does after that stage), and its next stage, if any, starts.
+  void finish_stage(DebugGridState& g) {
+    g.shading->complete(true, false);
+    g.shading->raster_positions(g.raster);
+    if (!g.done()) start_stage(g);
+  }
+
+  const DebugGridState* current_grid() const {
+    for (const DebugGridState& g : grids_)
+      if (!g.done()) return &g;
+    return grids_.empty() ? nullptr : &grids_.front();
+  }
+
+  // "plastic surface", "dented displacement", "distantlight light 'key'".
+  static std::string shader_label(const DebugGridState& g, const slander::StackFrame& f) {
+    const slander::Program& prog = f.program ? *f.program : g.exec->program();
+    if (f.light >= 0) {
+      const auto& lights = g.shading->lights();
+      const std::string handle = std::size_t(f.light) < lights.size() ? lights[std::size_t(f.light)].handle : std::string("?");
+      return fmt::format("{} light '{}'", prog.name(), handle);
+    }
+    return fmt::format("{} {}", prog.name(), dice::stage_name(g.stage));
+  }
+
+  // The program frame `frame` of a grid's call stack runs in (null: no such frame).
+  static const slander::Program* frame_program_of(const DebugGridState& g, int frame) {
+    if (!g.exec) return nullptr;
+    const auto stack = g.exec->call_stack();
+    if (frame < 0 || frame >= int(stack.size())) return nullptr;
+    return stack[std::size_t(frame)].program;
+  }
+  const slander::Program* frame_program(int frame) const {
+    const DebugGridState* g = current_grid();
+    return g ? frame_program_of(*g, frame) : nullptr;
+  }
+
+  // A grid with no point at this stop: its size, zeros, nothing active.
+  static void inactive_grid(const DebugGridState& g, GridValues& grid) {
+    grid.nu = g.shading->shading().nu();
+    grid.nv = g.shading->shading().nv();
+    grid.channels = 1;
+    grid.data.assign(std::size_t(grid.npoints()), 0.0f);
+    grid.active.assign(std::size_t(grid.npoints()), 0);
+    grid.raster = g.raster;
   }
 
   // "x@half.2" -> "x" (the name as written); temporaries stay as they are.
@@ -552,7 +623,7 @@ class SceneEngine : public SessionEngine {
   FaultInfo to_fault(const DebugGridState& g, const slander::FaultReport& r) const {
     FaultInfo f;
     f.grid = int(&g - grids_.data());
-    const SourceLocation loc = source_location(r.location);
+    const SourceLocation loc = source_location(g.exec->program(), r.location);
     f.file = loc.file;
     f.line = loc.line;
     f.pc = r.pc;
@@ -576,7 +647,7 @@ class SceneEngine : public SessionEngine {
   // One grid's values of a symbol (element/component chosen by `ref`) as GridValues, with the
   // grid's running mask and raster positions.
   bool to_grid(const slander::SymbolValues& values, const SymbolRef& ref, const DebugGridState& g, GridValues& grid,
-               std::string& error) const {
+               std::string& error, int frame) const {
     const int ncomp = values.type.ncomp();
     const std::string& what = ref.symbol.empty() ? values.name : ref.symbol;
     if (values.type.base == slander::BaseType::String || (ncomp != 1 && ncomp != 3)) {
@@ -600,8 +671,8 @@ class SceneEngine : public SessionEngine {
       error = fmt::format("'{}' has no components", what);
       return false;
     }
-    grid.nu = g.grid->nu();
-    grid.nv = g.grid->nv();
+    grid.nu = g.shading->shading().nu();
+    grid.nv = g.shading->shading().nv();
     grid.channels = component >= 0 ? 1 : ncomp;
     const int n = grid.npoints();
     grid.data.resize(std::size_t(n) * grid.channels);
@@ -612,7 +683,7 @@ class SceneEngine : public SessionEngine {
         for (int c = 0; c < ncomp; ++c) grid.data[std::size_t(i) * ncomp + c] = values.at(p, c, element);
     }
     if (!g.exec->finished()) {
-      const auto mask = g.exec->mask();
+      const auto mask = g.exec->mask(frame);
       grid.active.assign(mask.begin(), mask.end());
       grid.active.resize(std::size_t(n), 0);
     } else if (!all_finished()) {
@@ -622,17 +693,33 @@ class SceneEngine : public SessionEngine {
     return true;
   }
 
-  // The shader's .slc text (for compiling conditions and watches); compiled lazily.
-  bool shader_slc(std::string& error) {
-    if (slc_text_.empty() && !source_path_.empty()) {
-      const giles::Result r = giles::Compiler().compile(source_path_);
-      if (r.ok) slc_text_ = r.slc;
+  // A shader's .slc text (for compiling conditions and watches), compiled lazily from its
+  // source: the surface's (or its edited text), or another shader of the object's (a light,
+  // the displacement) from the .sl its code names.
+  const std::string* slc_for(const slander::Program& prog, std::string& error) {
+    if (&prog == surface_program_ || &prog == program_) {
+      if (slc_text_.empty() && !source_path_.empty()) {
+        const giles::Result r = giles::Compiler().compile(source_path_);
+        if (r.ok) slc_text_ = r.slc;
+      }
+      if (!slc_text_.empty()) return &slc_text_;
+    } else {
+      auto it = other_slc_.find(&prog);
+      if (it == other_slc_.end()) {
+        std::string slc;
+        std::error_code ec;
+        for (const std::string& file : prog.files())
+          if (fs::path(file).extension() == ".sl" && fs::exists(file, ec)) {
+            const giles::Result r = giles::Compiler().compile(file);
+            if (r.ok) slc = r.slc;
+            break;
+          }
+        it = other_slc_.emplace(&prog, std::move(slc)).first;
+      }
+      if (!it->second.empty()) return &it->second;
     }
-    if (slc_text_.empty()) {
-      error = "the shader's compiled form is not available";
-      return false;
-    }
-    return true;
+    error = fmt::format("the compiled form of shader {} is not available", prog.name());
+    return nullptr;
   }
 
   static std::string out_name(const dice::ObjectInfo& info) {
@@ -695,11 +782,11 @@ class SceneEngine : public SessionEngine {
   bool install_breakpoints(const std::vector<Breakpoint>& breakpoints, std::string& error) {
     if (breakpoints.size() == installed_.size() &&
         std::equal(breakpoints.begin(), breakpoints.end(), installed_.begin(), [](const Breakpoint& a, const Breakpoint& b) {
-          return a.line == b.line && a.condition == b.condition && a.hit_target == b.hit_target;
+          return a.line == b.line && a.condition == b.condition && a.hit_target == b.hit_target && a.file == b.file;
         }))
       return true;
     const std::string file = main_file();
-    std::vector<std::tuple<int, int, std::optional<slander::BreakCondition>>> parsed;
+    std::vector<ParsedBreakpoint> parsed;
     for (const Breakpoint& b : breakpoints) {
       std::optional<slander::BreakCondition> condition;
       if (!b.condition.empty()) {
@@ -715,14 +802,18 @@ class SceneEngine : public SessionEngine {
         }
         condition->all_points = all;
       }
-      parsed.emplace_back(b.line, b.hit_target, condition);
+      // A breakpoint without a file is in the surface's source; others in any shader's file.
+      parsed.push_back({b.file.empty() ? file : b.file, b.line, b.hit_target, condition});
     }
-    for (DebugGridState& g : grids_) {
-      g.exec->clear_breakpoints();
-      for (const auto& [line, hits, condition] : parsed) g.exec->add_breakpoint(file, line, hits, condition);
-    }
+    breakpoints_ = std::move(parsed);
+    for (DebugGridState& g : grids_) apply_breakpoints(*g.exec);
     installed_ = breakpoints;
     return true;
+  }
+
+  void apply_breakpoints(slander::Execution& x) const {
+    x.clear_breakpoints();
+    for (const ParsedBreakpoint& b : breakpoints_) x.add_breakpoint(b.file, b.line, b.hits, b.condition);
   }
 
   // A name as written in the source: the variable in scope in `frame` (slander's
@@ -734,13 +825,15 @@ class SceneEngine : public SessionEngine {
       const std::string sym = x->resolve(name, frame);
       if (!sym.empty()) return sym;
     }
-    if (!program_ || program_->find_symbol(name) >= 0) return name;
+    const slander::Program* prog = frame_program(frame);
+    if (!prog) prog = program_;
+    if (!prog || prog->find_symbol(name) >= 0) return name;
     std::vector<std::string> functions;
     if (x)
       for (const slander::StackFrame& f : x->call_stack())
         if (!f.function.empty()) functions.push_back(f.function);
     std::string fallback;
-    for (const slander::Symbol& sym : program_->symbols()) {
+    for (const slander::Symbol& sym : prog->symbols()) {
       const std::size_t at = sym.name.find('@');
       if (at == std::string::npos || sym.name.compare(0, at, name) != 0 || at != name.size()) continue;
       const std::string owner = sym.name.substr(at + 1);
@@ -753,8 +846,9 @@ class SceneEngine : public SessionEngine {
 
   // A full SL expression: compiled by giles against the shader's symbols, loaded by slander.
   std::optional<slander::BreakCondition> compile_condition(const std::string& text, std::string& error) {
-    if (!shader_slc(error)) return std::nullopt;
-    const giles::ExpressionResult r = giles::Compiler().compile_expression(slc_text_, text);
+    const std::string* slc = program_ ? slc_for(*program_, error) : nullptr;
+    if (!slc) return std::nullopt;
+    const giles::ExpressionResult r = giles::Compiler().compile_expression(*slc, text);
     if (!r.ok) {
       error = r.diagnostics_text();
       while (!error.empty() && error.back() == '\n') error.pop_back();
@@ -773,21 +867,22 @@ class SceneEngine : public SessionEngine {
   }
 
   bool all_finished() const {
-    return std::all_of(grids_.begin(), grids_.end(), [](const DebugGridState& g) { return g.exec->finished(); });
+    return std::all_of(grids_.begin(), grids_.end(), [](const DebugGridState& g) { return g.done(); });
   }
 
   const slander::Execution* current() const {
-    for (const DebugGridState& g : grids_)
-      if (!g.exec->finished()) return g.exec.get();
-    return grids_.empty() ? nullptr : grids_.front().exec.get();
+    const DebugGridState* g = current_grid();
+    return g ? g->exec.get() : nullptr;
   }
 
   void end_debug() {
     grids_.clear();  // executions go before the engine and instances they point to
     edited_instance_.reset();
     shading_.reset();
-    program_ = nullptr;
+    program_ = surface_program_ = nullptr;
     installed_.clear();
+    breakpoints_.clear();
+    other_slc_.clear();
     watch_cache_.clear();
     fault_.reset();
   }
@@ -806,7 +901,16 @@ class SceneEngine : public SessionEngine {
   std::unique_ptr<slander::ShadingEngine> shading_;
   std::unique_ptr<slander::ShaderInstance> edited_instance_;
   std::vector<DebugGridState> grids_;
-  const slander::Program* program_ = nullptr;
+  const slander::Program* program_ = nullptr;          // the surface's (as debugged)
+  const slander::Program* surface_program_ = nullptr;
+  struct ParsedBreakpoint {
+    std::string file;
+    int line = 0;
+    int hits = 0;
+    std::optional<slander::BreakCondition> condition;
+  };
+  std::vector<ParsedBreakpoint> breakpoints_;            // as installed in every Execution
+  std::map<const slander::Program*, std::string> other_slc_;  // other shaders' .slc, lazily
   std::vector<Breakpoint> installed_;
   std::string shader_name_, source_path_, source_text_;
   std::string slc_text_;  // of the shader being debugged (for compiling conditions); lazily made

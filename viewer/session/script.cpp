@@ -112,8 +112,15 @@ std::optional<std::vector<ScriptCommand>> parse_script(std::string_view text,
         if (!expect(2, "pick X Y") || !int_arg(1, cmd.x) || !int_arg(2, cmd.y)) return std::nullopt;
         break;
       case ScriptOp::Break:
-        if (nargs < 1) return fail(words[0], "usage: break LINE [if EXPR]");
-        if (!int_arg(1, cmd.target_line)) return std::nullopt;
+        if (nargs < 1) return fail(words[0], "usage: break [FILE:]LINE [if EXPR]");
+        // FILE:LINE: a breakpoint in another shader's source (a light's, the displacement's).
+        if (const std::size_t colon = words[1].text.rfind(':'); colon != std::string::npos && colon > 0) {
+          cmd.path = words[1].text.substr(0, colon);
+          if (!parse_int(words[1].text.substr(colon + 1), cmd.target_line))
+            return fail(words[1], fmt::format("expected FILE:LINE, found '{}'", words[1].text));
+        } else if (!int_arg(1, cmd.target_line)) {
+          return std::nullopt;
+        }
         if (nargs > 1) {
           if (words[2].text != "if" || nargs < 3)
             return fail(words[2], "usage: break LINE [if EXPR]");

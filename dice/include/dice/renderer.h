@@ -8,11 +8,13 @@
 //              of this bucket and forwards it to the later buckets it overlaps, then resolves.
 //              Buckets run in anti-diagonal waves (every forward goes right/down), each bucket's
 //              inputs sorted by piece key, so the image is identical for any thread count.
-//   grids_of_object(): the debugger's entry: re-splits and re-dices one object with the same
-//              decisions and hands every shading-ready grid to a callback instead of shading it.
+//   shade_object_grids(): the debugger's entry: re-splits and re-dices one object with the
+//              same decisions and shades its grids up to a stage through GridShading, the code
+//              path render() shades with (object_shading.h).
 #pragma once
 
 #include <cstdint>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -28,9 +30,15 @@ namespace slander {
 class ShadingGrid;
 struct ShaderGroup;
 class ShaderInstance;
+class ShadingEngine;
 }  // namespace slander
 
 namespace dice {
+
+class GridShading;
+class ShadingHook;
+class Primitive;
+enum class Stage : std::uint8_t;
 
 struct RenderStats {
   uint64_t grids = 0;           // grids diced and shaded
@@ -86,6 +94,18 @@ class Renderer {
   // the call only. Returns false if the id is unknown. `cb` returns false to stop early.
   using GridCallback = std::function<bool(DebugGrid&)>;
   bool grids_of_object(uint32_t id, const GridCallback& cb);
+  // "The grids of object X shaded up to stage S": every grid of object `id` (at most
+  // `max_grids`), split and diced as rendering dices it, shaded by GridShading through the
+  // stages before `up_to` (Stage::Done: every stage) with `engine` (null: one made by
+  // make_shading_engine), `hook` (may be null) told of each grid and offered each stage.
+  // Culled grids are left out; empty for an unknown id.
+  std::vector<std::unique_ptr<GridShading>> shade_object_grids(uint32_t id, Stage up_to, ShadingHook* hook = nullptr,
+                                                               size_t max_grids = SIZE_MAX,
+                                                               slander::ShadingEngine* engine = nullptr);
+  // A shading engine as the render's threads have it: the renderer's services (coordinate
+  // systems, textures, rays, options), its instruction budget; messages go to `sink` (null:
+  // the renderer's).
+  std::unique_ptr<slander::ShadingEngine> make_shading_engine(buffy::DiagnosticSink* sink = nullptr);
   // Raster x, y of every point of a shading grid at its current P (e.g. after the debugger ran
   // the displacement shader), to splat a variable's values into the image.
   void raster_positions(const slander::ShadingGrid& g, std::vector<float>& x,
@@ -99,6 +119,7 @@ class Renderer {
   struct Impl;
 
  private:
+  bool walk_object(uint32_t id, const std::function<bool(const Primitive&, Grid&)>& cb);
   const Scene& scene_;
   ShaderLibrary& shaders_;
   ribparse::DiagnosticSink& sink_;

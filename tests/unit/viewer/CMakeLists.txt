@@ -9,9 +9,11 @@ gtest_discover_tests(viewer_unit_tests)
 
 # The session over the real engine (dice + slander + giles) on small shaders in data/.
 if(TARGET dice)
-  add_executable(viewer_scene_tests scene_session_test.cpp dap_test.cpp)
-  target_link_libraries(viewer_scene_tests PRIVATE buffy_session buffy_warnings GTest::gtest_main)
-  target_compile_definitions(viewer_scene_tests PRIVATE VIEWER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_executable(viewer_scene_tests scene_session_test.cpp dap_test.cpp stage_session_test.cpp)
+  target_link_libraries(viewer_scene_tests PRIVATE buffy_session buffy_warnings GTest::gtest_main PkgConfig::OIIO)
+  target_compile_definitions(viewer_scene_tests PRIVATE VIEWER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                             VIEWER_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}" BUFFY_EXE="$<TARGET_FILE:buffy>")
+  add_dependencies(viewer_scene_tests buffy)
   gtest_discover_tests(viewer_scene_tests DISCOVERY_TIMEOUT 60)
 endif()
 

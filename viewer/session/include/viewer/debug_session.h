@@ -51,13 +51,19 @@ struct Breakpoint {
   int line = 0;
   std::string condition;  // SL expression; empty = unconditional
   int hit_target = 0;     // stop at the N-th hit only (0 = every hit)
+  // The source file (a path or a file name) of another shader of the object (a light, the
+  // displacement, the atmosphere); empty: the surface's source being debugged.
+  std::string file;
 };
 
 // One frame of the inlined call stack, innermost first.
 struct FrameInfo {
-  std::string function;  // the shader's name for the outermost frame
+  std::string function;  // the shader's name for a shader's body
   std::string file;
   int line = 0;
+  // Which of the object's shaders the frame runs in: "plastic surface", "dented displacement",
+  // "distantlight light 'key'" (a light's frames come first while it runs from illuminance).
+  std::string shader;
 };
 
 struct CompileError {
@@ -145,7 +151,7 @@ class SessionEngine {
   virtual std::vector<FrameInfo> frames() {
     std::vector<FrameInfo> out;
     const SourceLocation at = location();
-    for (const std::string& f : call_stack()) out.push_back({f.substr(0, f.find(' ')), at.file, at.line});
+    for (const std::string& f : call_stack()) out.push_back({f.substr(0, f.find(' ')), at.file, at.line, {}});
     return out;
   }
   virtual std::vector<VariableInfo> variables() = 0;
@@ -241,17 +247,29 @@ class DebugSession {
   StopReason stop_reason() const { return stop_; }
   const SourceLocation& location() const { return location_; }
   const std::vector<std::string>& call_stack() const { return stack_; }
+  // Per call_stack() entry, the shader it runs in (FrameInfo::shader).
+  const std::vector<std::string>& stack_shaders() const { return stack_shaders_; }
+  // Where execution stands, outermost shader first: "plastic surface > distantlight light
+  // 'key' (line 12)"; empty when not debugging.
+  std::string where() const;
   std::vector<VariableInfo> variables();
   std::vector<VariableInfo> variables_in_frame(int frame);
 
-  void set_breakpoint(int line, const std::string& condition = {}, int hit_target = 0);
+  // `file` empty: the surface's source; else another shader's file (see Breakpoint::file).
+  void set_breakpoint(int line, const std::string& condition = {}, int hit_target = 0, const std::string& file = {});
   void clear_breakpoints() { breakpoints_.clear(); }
+  void clear_breakpoints_in(const std::string& file);  // only those of one file ("" = the surface's)
   // The call stack as frames (innermost first), for the debug adapter.
   std::vector<FrameInfo> frames();
   // Selects the object named `name` among those visible in the render.
   bool select_named(const std::string& name);
-  void clear_breakpoint(int line);
-  void toggle_breakpoint(int line);
+  void clear_breakpoint(int line, const std::string& file = {});
+  void toggle_breakpoint(int line, const std::string& file = {});
+  // The source to show where execution stands: "" while in the surface being debugged (its
+  // source_text()), else the file of the light, displacement or atmosphere shader it stands in
+  // (shown_text() reads it once).
+  std::string shown_file() const;
+  const std::string& shown_text();
   const std::vector<Breakpoint>& breakpoints() const { return breakpoints_; }
 
   // Inspectors refresh at every stop.
@@ -300,6 +318,7 @@ class DebugSession {
  private:
   bool move(SessionEngine::Step kind, int target_line);
   void record_stop();
+  void update_stack_shaders();
   void show_recorded();   // inspectors, location and stack from the viewed stop
   std::vector<RecordedVariable> recorded_variables() const;
   bool begin_debug(const std::string& source);
@@ -314,7 +333,9 @@ class DebugSession {
   StopReason stop_ = StopReason::NotStarted;
   SourceLocation location_;
   std::vector<std::string> stack_;
+  std::vector<std::string> stack_shaders_;
   std::vector<Breakpoint> breakpoints_;
+  std::string shown_path_, shown_text_;
   std::vector<Inspector> inspectors_;
   int grid_count_ = 0;
   int resume_line_ = 0;  // where a recompile re-runs to

@@ -30,6 +30,7 @@ struct RecordedStop {
   std::string status;  // stop reason name
   int reason = 0;      // the session's StopReason
   std::vector<std::string> stack;
+  std::vector<std::string> stack_shaders;  // per stack entry: the shader it runs in
   std::vector<RecordedVariable> variables;
   std::size_t bytes() const;
 };

@@ -48,7 +48,7 @@ struct ScriptCommand {
   int x = 0, y = 0;         // pick
   int target_line = 0;      // break, delete, until, filmstrip, inspect --at
   std::string name;         // inspect, overlay, save: variable; break: condition
-  std::string path;         // edit, screenshot, save, state
+  std::string path;         // edit, screenshot, save, state; break: FILE of FILE:LINE
   bool fixed_range = false; // inspect LO HI
   float lo = 0.0f, hi = 1.0f;
 };
