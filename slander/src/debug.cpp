@@ -91,6 +91,12 @@ struct Execution::State : detail::DebugHook {
   const detail::Exec& cur() const { return sub >= 0 ? *lights[static_cast<std::size_t>(sub)].exec : x; }
   const detail::EngineCtx& cur_ctx() const { return sub >= 0 ? *lights[static_cast<std::size_t>(sub)].ctx : ctx; }
 
+  // The Exec that frame `frame` of call_stack() runs in: the light's first frames, then ours.
+  const detail::Exec& exec_of_frame(int frame) const {
+    if (sub < 0) return x;
+    return frame <= detail::exec_fn_depth(cur()) ? cur() : x;
+  }
+
   // Inlined-call depth over the shader and the light running inside it.
   int depth_of(const detail::Exec& ex) const {
     int d = detail::exec_fn_depth(x);
@@ -490,8 +496,8 @@ int Execution::current_light() const { return state_->sub; }
 const Program& Execution::current_program() const { return *state_->cur().prog; }
 
 int Execution::npoints() const { return grid_.npoints(); }
-std::span<const std::uint8_t> Execution::mask() const {
-  const detail::Exec& x = state_->cur();
+std::span<const std::uint8_t> Execution::mask(int frame) const {
+  const detail::Exec& x = state_->exec_of_frame(frame);
   if (x.done || !x.mask) return {x.full_mask.data(), static_cast<std::size_t>(x.n)};
   return {x.mask, static_cast<std::size_t>(x.n)};
 }
@@ -501,8 +507,8 @@ int Execution::active_count() const {
   return c;
 }
 
-std::optional<SymbolValues> Execution::values(std::string_view name) const {
-  const detail::Exec& x = state_->cur();
+std::optional<SymbolValues> Execution::values(std::string_view name, int frame) const {
+  const detail::Exec& x = state_->exec_of_frame(frame);
   if (!x.prog) return std::nullopt;
   int s = x.prog->find_symbol(name);
   if (s < 0) return std::nullopt;

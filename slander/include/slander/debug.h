@@ -179,9 +179,12 @@ class Execution {
   std::vector<StackFrame> call_stack() const;  // innermost first
 
   int npoints() const;
-  std::span<const std::uint8_t> mask() const;  // running mask (1 = active)
+  // The running mask (1 = active) and a symbol's values in frame `frame` of call_stack(): the
+  // innermost by default, an outer one reads the shader the frame runs in (the shader that
+  // called a light sees its own mask and variables at the call).
+  std::span<const std::uint8_t> mask(int frame = 0) const;
   int active_count() const;
-  std::optional<SymbolValues> values(std::string_view symbol) const;
+  std::optional<SymbolValues> values(std::string_view symbol, int frame = 0) const;
   // The variables visible in frame `frame` of call_stack() (0 = innermost): the shader's
   // parameters and globals, then that frame's locals and formals by their source names, using
   // the program's variable scopes (Program::var_scopes; an inner block's variable shadows an
