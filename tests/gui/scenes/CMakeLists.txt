@@ -30,3 +30,7 @@ scene_test(debugger_tools past.png tools.png)
 gui_test(NAME nan_hunt
   COMMAND $<TARGET_FILE:buffy> view ${CMAKE_SOURCE_DIR}/tests/unit/viewer/data/dbg_nan.sl --script ${S}/nan_hunt.script
   EXPECT ${S}/nan_hunt.expect SHOTS nan.png)
+# Stepping into a light from illuminance (the session tests' scene: displacement, lights, atmosphere).
+gui_test(NAME scene_step_into_light
+  COMMAND $<TARGET_FILE:buffy> view ${PROJECT_SOURCE_DIR}/tests/unit/viewer/data/dbg_stages.rib --script ${S}/step_into_light.script
+  EXPECT ${S}/step_into_light.expect SHOTS light.png)

@@ -65,7 +65,6 @@ TEST(ViewerStages, StartsInTheDisplacementThenTheSurface) {
   EXPECT_EQ(sc.session.where(), "dbg_bumps displacement (line 3)");
   // h = Km * sin(s * freq * 2 pi) over the grid, from s read at the same stop.
   ASSERT_TRUE(sc.session.step_line());
-  ASSERT_TRUE(sc.session.step_line());
   EXPECT_EQ(sc.session.location().line, 4);
   const auto h = sc.read("h"), s = sc.read("s");
   int checked = 0;
@@ -76,10 +75,10 @@ TEST(ViewerStages, StartsInTheDisplacementThenTheSurface) {
       ++checked;
     }
   EXPECT_GT(checked, 100);
-  // Out of the displacement: the next stop is the surface's first line.
-  ASSERT_TRUE(sc.session.step_line());
-  ASSERT_TRUE(sc.session.step_line());
+  // Out of the displacement: a step at its end stops at the surface's first line.
+  for (int k = 0; k < 4 && sc.file() == "dbg_bumps.sl"; ++k) ASSERT_TRUE(sc.session.step_line());
   EXPECT_EQ(sc.file(), "dbg_lit.sl") << sc.session.location().file;
+  EXPECT_EQ(sc.session.location().line, 3);
   EXPECT_EQ(sc.session.stack_shaders().front(), "dbg_lit surface");
 }
 
@@ -92,9 +91,23 @@ TEST(ViewerStages, StepIntoTheLightFromIlluminance) {
   ASSERT_EQ(sc.file(), "dbg_lit.sl");
   ASSERT_EQ(sc.session.location().line, kLitIlluminance);
   const auto surface_P = sc.read("P");
-  // The ambient light has no illuminate (nothing to step in the loop); the key light opens.
+  // The loop runs the lights in order: the ambient light (handle 1) first (the VM runs it to
+  // learn it is ambient), then the key light.
   ASSERT_TRUE(sc.session.step_line()) << sc.log();
+  EXPECT_EQ(sc.file(), "ambientlight.sl");
+  ASSERT_FALSE(sc.session.stack_shaders().empty());
+  EXPECT_EQ(sc.session.stack_shaders().front(), "ambientlight light '1'");
+  // Its end returns to the illuminance line, and the next step enters the key light.
+  for (int k = 0; k < 10 && sc.file() != "dbg_key.sl"; ++k) {
+    ASSERT_TRUE(sc.session.step_line()) << sc.log();
+    if (sc.file() == "dbg_lit.sl") {
+      EXPECT_EQ(sc.session.location().line, kLitIlluminance);
+    } else if (sc.file() != "dbg_key.sl") {
+      EXPECT_EQ(sc.file(), "ambientlight.sl");
+    }
+  }
   ASSERT_EQ(sc.file(), "dbg_key.sl") << sc.session.location().file;
+  EXPECT_EQ(sc.session.location().line, 3);
   ASSERT_GE(sc.session.call_stack().size(), 2u);
   EXPECT_EQ(sc.session.stack_shaders()[0], "dbg_key light 'key'");
   EXPECT_EQ(sc.session.stack_shaders().back(), "dbg_lit surface");
@@ -107,22 +120,24 @@ TEST(ViewerStages, StepIntoTheLightFromIlluminance) {
   EXPECT_EQ(std::filesystem::path(frames.back().file).filename(), "dbg_lit.sl");
   EXPECT_EQ(frames.back().line, kLitIlluminance);
   // Run to Cl's line: d2 = L.L with L = Ps - from, Ps the surface's P, from the light's position.
-  ASSERT_TRUE(sc.session.run_to_line(kKeyCl) || sc.file() == "dbg_key.sl");
-  while (sc.file() == "dbg_key.sl" && sc.session.location().line < kKeyCl) ASSERT_TRUE(sc.session.step_line());
+  for (int k = 0; k < 4 && sc.file() == "dbg_key.sl" && sc.session.location().line < kKeyCl; ++k)
+    ASSERT_TRUE(sc.session.step_line());
   ASSERT_EQ(sc.file(), "dbg_key.sl");
   ASSERT_EQ(sc.session.location().line, kKeyCl);
-  const auto Ps = sc.read("Ps"), d2 = sc.read("d2"), from = sc.read("from");
+  // The light's L is Ps - from, Ps the surface's P at its illuminance (the light runs on the
+  // surface's grid); d2 = L.L.
+  const auto L = sc.read("L"), d2 = sc.read("d2"), from = sc.read("from");
   const auto outer_P = sc.read("P", int(sc.session.call_stack().size()) - 1);  // the surface frame
-  ASSERT_EQ(Ps.size(), surface_P.size());
+  ASSERT_EQ(L.size(), surface_P.size());
   int checked = 0;
-  for (std::size_t g = 0; g < Ps.size(); ++g)
-    for (int i = 0; i < Ps[g].npoints(); ++i) {
+  for (std::size_t g = 0; g < L.size(); ++g)
+    for (int i = 0; i < L[g].npoints(); ++i) {
       if (!d2[g].is_active(i)) continue;
       float ref = 0;
       for (int c = 0; c < 3; ++c) {
-        EXPECT_EQ(Ps[g].value(i, c), surface_P[g].value(i, c)) << "grid " << g << " point " << i;
         EXPECT_EQ(outer_P[g].value(i, c), surface_P[g].value(i, c));
-        const float l = Ps[g].value(i, c) - from[g].value(from[g].npoints() == 1 ? 0 : i, c);
+        const float l = surface_P[g].value(i, c) - from[g].value(from[g].npoints() == 1 ? 0 : i, c);
+        EXPECT_NEAR(L[g].value(i, c), l, 1e-5f) << "grid " << g << " point " << i;
         ref += l * l;
       }
       EXPECT_NEAR(d2[g].value(i, 0), ref, 1e-5f * ref) << "grid " << g << " point " << i;
@@ -211,6 +226,7 @@ TEST(ViewerStages, OutputReadAtTheEndEqualsTheRenderedAov) {
   ASSERT_FALSE(lit.empty());
   int compared = 0;
   double worst = 0;
+  float lo = 1e30f, hi = -1e30f;
   for (int py = 20; py < 100; py += 7)
     for (int px = 40; px < 120; px += 7) {
       const float x = float(px) + 0.5f, y = float(py) + 0.5f;
@@ -248,9 +264,11 @@ TEST(ViewerStages, OutputReadAtTheEndEqualsTheRenderedAov) {
       const float rendered = aov[(std::size_t(py) * spec.width + px) * spec.nchannels];
       EXPECT_NEAR(rendered, value, 1e-6f) << "pixel " << px << " " << py;
       worst = std::max(worst, double(std::fabs(rendered - value)));
+      lo = std::min(lo, value), hi = std::max(hi, value);
       ++compared;
     }
   EXPECT_GT(compared, 50);
+  EXPECT_GT(hi - lo, 0.2f) << "the key light must light the ball unevenly for the comparison to mean something";
   RecordProperty("pixels_compared", compared);
   RecordProperty("worst_difference", std::to_string(worst));
 }
