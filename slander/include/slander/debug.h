@@ -51,9 +51,13 @@ enum class StepMode {
 };
 
 struct StackFrame {
-  std::string function;   // "" for the shader body (the outermost frame), else the user function
+  std::string function;   // "" for a shader body, else the user function
   CodeLocation location;  // current location in that frame (call site for outer frames)
   int pc = 0;
+  // The shader the frame runs in (its files give location.file): the Execution's own shader,
+  // or, for the innermost frames while a light runs under the debugger, that light.
+  const Program* program = nullptr;
+  int light = -1;  // index into the group's lights; -1: the Execution's own shader
 };
 
 // A variable as the source names it, visible in one frame of the call stack.
@@ -175,9 +179,12 @@ class Execution {
   std::vector<StackFrame> call_stack() const;  // innermost first
 
   int npoints() const;
-  std::span<const std::uint8_t> mask() const;  // running mask (1 = active)
+  // The running mask (1 = active) and a symbol's values in frame `frame` of call_stack(): the
+  // innermost by default, an outer one reads the shader the frame runs in (the shader that
+  // called a light sees its own mask and variables at the call).
+  std::span<const std::uint8_t> mask(int frame = 0) const;
   int active_count() const;
-  std::optional<SymbolValues> values(std::string_view symbol) const;
+  std::optional<SymbolValues> values(std::string_view symbol, int frame = 0) const;
   // The variables visible in frame `frame` of call_stack() (0 = innermost): the shader's
   // parameters and globals, then that frame's locals and formals by their source names, using
   // the program's variable scopes (Program::var_scopes; an inner block's variable shadows an
@@ -196,7 +203,17 @@ class Execution {
   std::uint64_t executed() const;  // instructions executed so far
   void set_instruction_budget(std::uint64_t n);
   const std::vector<Diagnostic>& errors() const;
-  const Program& program() const;
+  const Program& program() const;  // the Execution's own shader
+  // Lights run under the debugger: when the shader is about to query a light that is not cached
+  // for its positions (illuminance, ambient, diffuse, specular, phong, or an illuminance loop
+  // moving on to its next light), that light runs as part of this Execution, on this grid, at
+  // the surface's positions, in the order the VM would run it: stepping into such a line enters
+  // the light's source, step over steps over it, step out returns to the surface, breakpoints in
+  // the light's file stop there. While it runs, location(), call_stack(), mask(), values(),
+  // visible_variables(), evaluate() and stats() are the light's (call_stack(): the light's
+  // frames first, then the shader's at the call). Fault tracking covers the shader itself.
+  int current_light() const;                 // the light running now, -1: the shader itself
+  const Program& current_program() const;    // the program of the innermost frame
   ShadingGrid& grid() { return grid_; }
 
   struct State;

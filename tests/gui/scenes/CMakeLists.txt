@@ -39,3 +39,7 @@ gui_test(NAME image_grade
   COMMAND $<TARGET_FILE:buffy> view --image ${IMG}/grade.sl -i ${IMG}/ref/clouds.png --param exposure 1
           --script ${S}/image_grade.script
   EXPECT ${S}/image_grade.expect SHOTS break.png strip.png)
+# Stepping into a light from illuminance (the session tests' scene: displacement, lights, atmosphere).
+gui_test(NAME scene_step_into_light
+  COMMAND $<TARGET_FILE:buffy> view ${PROJECT_SOURCE_DIR}/tests/unit/viewer/data/dbg_stages.rib --script ${S}/step_into_light.script
+  EXPECT ${S}/step_into_light.expect SHOTS light.png)
