@@ -3,50 +3,20 @@
 // every time sample and grown by its largest circle of confusion; each sample in that bound
 // places the four vertices at its own time (linear between the two surrounding motion times) and
 // lens point (shifted by the circle of confusion of each vertex's depth), and then runs the same
-// exact coverage test as the static sampler: two triangles split along (u,v)-(u+1,v+1), edge
-// functions in double from float positions with the endpoints in canonical order and the same
-// tie rule. Neighbouring micropolygons compute their shared vertices with the same arithmetic,
-// so they stay watertight at every time and lens point. Shading is not repeated: colours and
-// opacities are the grid's (shaded once, at shutter open), interpolated by the barycentrics.
+// exact coverage test as the static sampler on the bilinear patch of those corners
+// (bilinear_quad.h: outline edge functions in double from float positions with the endpoints in
+// canonical order and the same tie rule, or the inversion's roots where the patch folds).
+// Neighbouring micropolygons compute their shared vertices with the same arithmetic, so they
+// stay watertight at every time and lens point. Shading is not repeated: colours and opacities
+// are the grid's (shaded once, at shutter open), interpolated bilinearly at the sample's (u, v).
 #include <algorithm>
 #include <cmath>
 
 #include "dice/output/sample_buffer.h"
+#include "bilinear_quad.h"
 #include "sample_deposit.h"
 
 namespace dice {
-
-namespace {
-
-// Exact point-in-triangle with the static sampler's edge rule. Vertices (x[i], y[i]); returns
-// the barycentric weights of the three vertices in the order given.
-bool covers(const float* x, const float* y, float sx, float sy, float w[3]) {
-  int v[3] = {0, 1, 2};
-  const double area = (double(x[1]) - x[0]) * (double(y[2]) - y[0]) -
-                      (double(y[1]) - y[0]) * (double(x[2]) - x[0]);
-  if (area == 0.0 || !std::isfinite(area)) return false;
-  if (area < 0) std::swap(v[1], v[2]);
-  double e[3];
-  for (int i = 0; i < 3; ++i) {
-    const float px = x[v[i]], py = y[v[i]], qx = x[v[(i + 1) % 3]], qy = y[v[(i + 1) % 3]];
-    const bool canonical = px < qx || (px == qx && py < qy);
-    const float cx0 = canonical ? px : qx, cy0 = canonical ? py : qy;
-    const float cx1 = canonical ? qx : px, cy1 = canonical ? qy : py;
-    const double val = (double(cx1) - cx0) * (double(sy) - cy0) - (double(cy1) - cy0) * (double(sx) - cx0);
-    e[i] = canonical ? val : -val;
-    const float dx = qx - px, dy = qy - py;
-    const bool owns = dy < 0.0f || (dy == 0.0f && dx > 0.0f);
-    if (!(e[i] > 0.0 || (e[i] == 0.0 && owns))) return false;
-  }
-  const double inv = 1.0 / std::fabs(area);
-  // Edge i (v[i] -> v[i+1]) is opposite v[i+2].
-  w[v[2]] = float(e[0] * inv);
-  w[v[0]] = float(e[1] * inv);
-  w[v[1]] = float(e[2] * inv);
-  return true;
-}
-
-}  // namespace
 
 void SampleBuffer::insert_blurred(const MicroGrid& grid, const int* aov_map) {
   const bool moving = grid.ntimes >= 2 && grid.times && grid.tx && grid.ty && grid.tz;
@@ -191,16 +161,21 @@ void SampleBuffer::insert_blurred(const MicroGrid& grid, const int* aov_map) {
                 Y[c] += lv * d;
               }
             }
-            // Two triangles sharing the diagonal i00-i11 (corners 0, 2).
-            static constexpr int kTris[2][3] = {{0, 1, 2}, {0, 2, 3}};
-            for (const auto& tr : kTris) {
-              const float tx[3] = {X[tr[0]], X[tr[1]], X[tr[2]]};
-              const float ty[3] = {Y[tr[0]], Y[tr[1]], Y[tr[2]]};
-              float w[3];
-              if (!covers(tx, ty, sxf, syf, w)) continue;
-              const float z = w[0] * Z[tr[0]] + w[1] * Z[tr[1]] + w[2] * Z[tr[2]];
-              deposit(s, z, w[0], w[1], w[2], idx[tr[0]], idx[tr[1]], idx[tr[2]], i00, grid,
-                      aov_map);
+            output_detail::BilinearQuad q;
+            if (!output_detail::setup_quad(X, Y, q)) continue;
+            float us[2], vs[2];
+            int n = 0;
+            if (q.folds) {
+              n = output_detail::folded_uv(q, sxf, syf, us, vs);
+            } else if (output_detail::outline_covers(q, sxf, syf)) {
+              output_detail::quad_uv(q, sxf, syf, us[0], vs[0]);
+              n = 1;
+            }
+            for (int r = 0; r < n; ++r) {
+              float w[4];
+              output_detail::quad_weights(us[r], vs[r], w);
+              const float z = w[0] * Z[0] + w[1] * Z[1] + w[2] * Z[2] + w[3] * Z[3];
+              deposit(s, z, w, idx, i00, grid, aov_map);
             }
           }
       }

@@ -1,10 +1,12 @@
 // The stochastic hider's sampling half: sample positions and exact micropolygon coverage.
-// Each quad micropolygon is two triangles sharing its (u,v)-(u+1,v+1) diagonal. Coverage uses
-// edge functions evaluated in double from float inputs, always with the edge's endpoints in a
-// canonical (lexicographic) order, so the two triangles on either side of an edge compute the
-// very same number with opposite signs; a sample exactly on an edge (value 0) belongs to the
-// side whose directed edge satisfies the tie rule (dy < 0, or dy == 0 and dx > 0), which is the
-// same as nudging the sample by an infinitesimal (1, epsilon): never both sides, never neither.
+// Each quad micropolygon is the bilinear patch of its corners (bilinear_quad.h): a non-folding
+// one is covered inside its outline, by edge functions evaluated in double from float inputs,
+// always with the edge's endpoints in a canonical (lexicographic) order, so the micropolygons
+// on either side of an edge compute the very same number with opposite signs; a sample exactly
+// on an edge (value 0) belongs to the side whose directed edge satisfies the tie rule (dy < 0,
+// or dy == 0 and dx > 0), which is the same as nudging the sample by an infinitesimal
+// (1, epsilon): never both sides, never neither. A covered sample's (u, v) comes from inverting
+// the patch; depth and values are bilinear there. Folding patches are sampled by inversion.
 // Visible hits become fragments: an opaque one replaces the sample's opaque slot when nearer;
 // transparent ones go on the sample's list (composited in resolve.cpp).
 #include <algorithm>
@@ -14,6 +16,7 @@
 #endif
 
 #include "dice/output/sample_buffer.h"
+#include "bilinear_quad.h"
 #include "sample_deposit.h"
 #include "sample_hash.h"
 
@@ -32,17 +35,6 @@ void HiderStats::add(const HiderStats& o) {
   fragments += o.fragments;
   culled_micropolygons += o.culled_micropolygons;
 }
-
-struct SampleBuffer::Triangle {
-  int v[3];  // grid vertex indices, counter-clockwise in the edge-function sense (area > 0)
-  double ex[3], ey[3];     // canonical base point of edge i (edge i goes v[i] -> v[(i+1)%3])
-  double edx[3], edy[3];   // canonical direction
-  double sign[3];          // +1 if canonical == directed, -1 otherwise
-  bool owns[3];            // tie rule for the directed edge
-  double inv_area;
-  int flat_vertex;
-  float bx0, by0, bx1, by1;  // bound
-};
 
 SampleBuffer::SampleBuffer(const HiderOptions& options, std::vector<AovSpec> aovs)
     : options_(options), aovs_(std::move(aovs)) {
@@ -291,81 +283,72 @@ void SampleBuffer::insert(const MicroGrid& grid) {
         ++stats_.culled_micropolygons;
         continue;
       }
-      // Two triangles sharing the diagonal i00-i11.
-      const int tris[2][3] = {{i00, i10, i11}, {i00, i11, i01}};
-      for (const auto& tv : tris) {
-        Triangle t;
-        t.v[0] = tv[0];
-        t.v[1] = tv[1];
-        t.v[2] = tv[2];
-        t.flat_vertex = i00;
-        const double ax = X[t.v[0]], ay = Y[t.v[0]];
-        const double area = (double(X[t.v[1]]) - ax) * (double(Y[t.v[2]]) - ay) -
-                            (double(Y[t.v[1]]) - ay) * (double(X[t.v[2]]) - ax);
-        if (area == 0.0 || !std::isfinite(area)) continue;
-        if (area < 0) std::swap(t.v[1], t.v[2]);
-        t.inv_area = 1.0 / std::fabs(area);
-        t.bx0 = t.bx1 = X[t.v[0]];
-        t.by0 = t.by1 = Y[t.v[0]];
-        for (int e = 0; e < 3; ++e) {
-          const int p = t.v[e], q = t.v[(e + 1) % 3];
-          const float px = X[p], py = Y[p], qx = X[q], qy = Y[q];
-          t.bx0 = std::min(t.bx0, px);
-          t.bx1 = std::max(t.bx1, px);
-          t.by0 = std::min(t.by0, py);
-          t.by1 = std::max(t.by1, py);
-          const bool canonical = (px < qx) | ((px == qx) & (py < qy));
-          const float cx0 = canonical ? px : qx, cy0 = canonical ? py : qy;
-          const float cx1 = canonical ? qx : px, cy1 = canonical ? qy : py;
-          t.ex[e] = cx0;
-          t.ey[e] = cy0;
-          t.edx[e] = double(cx1) - double(cx0);
-          t.edy[e] = double(cy1) - double(cy0);
-          t.sign[e] = canonical ? 1.0 : -1.0;
-          const float dx = qx - px, dy = qy - py;
-          t.owns[e] = dy < 0.0f || (dy == 0.0f && dx > 0.0f);
-        }
-        insert_triangle(t, grid, aov_map);
-      }
+      const float qx[4] = {X[i00], X[i10], X[i11], X[i01]};
+      const float qy[4] = {Y[i00], Y[i10], Y[i11], Y[i01]};
+      output_detail::BilinearQuad q;
+      if (!output_detail::setup_quad(qx, qy, q)) continue;
+      insert_quad(q, idx, grid, aov_map);
     }
   }
 }
 
-void SampleBuffer::insert_triangle(const Triangle& t, const MicroGrid& grid, const int* aov_map) {
+void SampleBuffer::insert_quad(const output_detail::BilinearQuad& q, const int* vi,
+                               const MicroGrid& grid, const int* aov_map) {
   const int spx0 = sample_pixels_.x0, spy0 = sample_pixels_.y0;
   const int pw = sample_pixels_.width();
   // Clamp in float first: raster bounds can be far beyond int range near the eye.
   auto to_pixel = [](float v, int lo, int hi) {
     return int(std::floor(std::clamp(v, float(lo), float(hi))));
   };
-  const int px0 = to_pixel(t.bx0, spx0, sample_pixels_.x1 - 1);
-  const int px1 = to_pixel(t.bx1, spx0, sample_pixels_.x1 - 1);
-  const int py0 = to_pixel(t.by0, spy0, sample_pixels_.y1 - 1);
-  const int py1 = to_pixel(t.by1, spy0, sample_pixels_.y1 - 1);
+  const int px0 = to_pixel(q.bx0, spx0, sample_pixels_.x1 - 1);
+  const int px1 = to_pixel(q.bx1, spx0, sample_pixels_.x1 - 1);
+  const int py0 = to_pixel(q.by0, spy0, sample_pixels_.y1 - 1);
+  const int py1 = to_pixel(q.by1, spy0, sample_pixels_.y1 - 1);
   if (px0 > px1 || py0 > py1) return;
   const int spp = xs_ * ys_;
   const float* Z = grid.z;
-  const int a = t.v[0], b = t.v[1], c = t.v[2];
-  // The per-sample test is branch-free (the bound and all three edges are evaluated, then
-  // combined), two samples at a time in SSE2 doubles where available: the same predicate and
-  // the same IEEE operations, so the same numbers, as testing them one by one, without the
-  // mispredicted branches that dominated sampling.
-  const float bx0 = t.bx0, bx1 = t.bx1, by0 = t.by0, by1 = t.by1;
-  const double ex0 = t.ex[0], ex1 = t.ex[1], ex2 = t.ex[2];
-  const double ey0 = t.ey[0], ey1 = t.ey[1], ey2 = t.ey[2];
-  const double dx0 = t.edx[0], dx1 = t.edx[1], dx2 = t.edx[2];
-  const double dy0 = t.edy[0], dy1 = t.edy[1], dy2 = t.edy[2];
-  const double sg0 = t.sign[0], sg1 = t.sign[1], sg2 = t.sign[2];
-  const bool own0 = t.owns[0], own1 = t.owns[1], own2 = t.owns[2];
-  const double inv_area = t.inv_area;
+  const float bx0 = q.bx0, bx1 = q.bx1, by0 = q.by0, by1 = q.by1;
   std::uint64_t tests = 0;
-  auto hit = [&](size_t s, double e0, double e1, double e2) {
-    // Barycentric weights: the edge opposite a vertex gives its weight.
-    const float w0 = float(e1 * inv_area), w1 = float(e2 * inv_area);
-    const float w2 = float(e0 * inv_area);
-    const float z = w0 * Z[a] + w1 * Z[b] + w2 * Z[c];
-    deposit(s, z, w0, w1, w2, a, b, c, t.flat_vertex, grid, aov_map);
+  auto hit_at = [&](size_t s, float u, float v) {
+    float w[4];
+    output_detail::quad_weights(u, v, w);
+    const float z = w[0] * Z[vi[0]] + w[1] * Z[vi[1]] + w[2] * Z[vi[2]] + w[3] * Z[vi[3]];
+    deposit(s, z, w, vi, vi[0], grid, aov_map);
   };
+  if (q.folds) {
+    // A folding patch: the roots of its inversion, both layers where it overlaps itself.
+    for (int py = py0; py <= py1; ++py)
+      for (int px = px0; px <= px1; ++px) {
+        const size_t base = (size_t(py - spy0) * size_t(pw) + size_t(px - spx0)) * size_t(spp);
+        for (int k = 0; k < spp; ++k) {
+          const size_t s = base + size_t(k);
+          const float sxf = sx_[s], syf = sy_[s];
+          if (sxf < bx0 || sxf > bx1 || syf < by0 || syf > by1) continue;
+          ++tests;
+          float us[2], vs[2];
+          const int n = output_detail::folded_uv(q, sxf, syf, us, vs);
+          for (int r = 0; r < n; ++r) hit_at(s, us[r], vs[r]);
+        }
+      }
+    stats_.sample_tests += tests;
+    return;
+  }
+  auto hit = [&](size_t s) {
+    float u, v;
+    output_detail::quad_uv(q, sx_[s], sy_[s], u, v);
+    hit_at(s, u, v);
+  };
+  // The per-sample outline test is branch-free (the bound and all four edges are evaluated,
+  // then combined), two samples at a time in SSE2 doubles where available: the same predicate
+  // and the same IEEE operations, so the same numbers, as testing them one by one. A dead
+  // (zero-length) edge always passes.
+  const double ex0 = q.ex[0], ex1 = q.ex[1], ex2 = q.ex[2], ex3 = q.ex[3];
+  const double ey0 = q.ey[0], ey1 = q.ey[1], ey2 = q.ey[2], ey3 = q.ey[3];
+  const double dx0 = q.edx[0], dx1 = q.edx[1], dx2 = q.edx[2], dx3 = q.edx[3];
+  const double dy0 = q.edy[0], dy1 = q.edy[1], dy2 = q.edy[2], dy3 = q.edy[3];
+  const double sg0 = q.sign[0], sg1 = q.sign[1], sg2 = q.sign[2], sg3 = q.sign[3];
+  const bool own0 = q.owns[0] | !q.live[0], own1 = q.owns[1] | !q.live[1];
+  const bool own2 = q.owns[2] | !q.live[2], own3 = q.owns[3] | !q.live[3];
   auto one = [&](size_t s) {
     const float sxf = sx_[s], syf = sy_[s];
     const bool in_bound = (sxf >= bx0) & (sxf <= bx1) & (syf >= by0) & (syf <= by1);
@@ -374,23 +357,36 @@ void SampleBuffer::insert_triangle(const Triangle& t, const MicroGrid& grid, con
     const double e0 = sg0 * (dx0 * (Y - ey0) - dy0 * (X - ex0));
     const double e1 = sg1 * (dx1 * (Y - ey1) - dy1 * (X - ex1));
     const double e2 = sg2 * (dx2 * (Y - ey2) - dy2 * (X - ex2));
+    const double e3 = sg3 * (dx3 * (Y - ey3) - dy3 * (X - ex3));
     const bool inside = in_bound & ((e0 > 0.0) | ((e0 == 0.0) & own0)) &
-                        ((e1 > 0.0) | ((e1 == 0.0) & own1)) & ((e2 > 0.0) | ((e2 == 0.0) & own2));
-    if (inside) hit(s, e0, e1, e2);
+                        ((e1 > 0.0) | ((e1 == 0.0) & own1)) & ((e2 > 0.0) | ((e2 == 0.0) & own2)) &
+                        ((e3 > 0.0) | ((e3 == 0.0) & own3));
+    if (inside) hit(s);
   };
 #if defined(__SSE2__)
   const __m128 vbx0 = _mm_set1_ps(bx0), vbx1 = _mm_set1_ps(bx1);
   const __m128 vby0 = _mm_set1_ps(by0), vby1 = _mm_set1_ps(by1);
   const __m128d vex0 = _mm_set1_pd(ex0), vex1 = _mm_set1_pd(ex1), vex2 = _mm_set1_pd(ex2);
+  const __m128d vex3 = _mm_set1_pd(ex3);
   const __m128d vey0 = _mm_set1_pd(ey0), vey1 = _mm_set1_pd(ey1), vey2 = _mm_set1_pd(ey2);
+  const __m128d vey3 = _mm_set1_pd(ey3);
   const __m128d vdx0 = _mm_set1_pd(dx0), vdx1 = _mm_set1_pd(dx1), vdx2 = _mm_set1_pd(dx2);
+  const __m128d vdx3 = _mm_set1_pd(dx3);
   const __m128d vdy0 = _mm_set1_pd(dy0), vdy1 = _mm_set1_pd(dy1), vdy2 = _mm_set1_pd(dy2);
+  const __m128d vdy3 = _mm_set1_pd(dy3);
   const __m128d vsg0 = _mm_set1_pd(sg0), vsg1 = _mm_set1_pd(sg1), vsg2 = _mm_set1_pd(sg2);
+  const __m128d vsg3 = _mm_set1_pd(sg3);
   const __m128d all = _mm_castsi128_pd(_mm_set1_epi32(-1)), none = _mm_setzero_pd();
   const __m128d vown0 = own0 ? all : none, vown1 = own1 ? all : none, vown2 = own2 ? all : none;
+  const __m128d vown3 = own3 ? all : none;
   const __m128d zero = _mm_setzero_pd();
   auto passes = [&](__m128d e, __m128d own) {
     return _mm_or_pd(_mm_cmpgt_pd(e, zero), _mm_and_pd(_mm_cmpeq_pd(e, zero), own));
+  };
+  auto edge = [&](__m128d X, __m128d Y, __m128d sg, __m128d dx, __m128d dy, __m128d ex,
+                  __m128d ey) {
+    return _mm_mul_pd(sg, _mm_sub_pd(_mm_mul_pd(dx, _mm_sub_pd(Y, ey)),
+                                     _mm_mul_pd(dy, _mm_sub_pd(X, ex))));
   };
 #endif
   for (int py = py0; py <= py1; ++py) {
@@ -408,22 +404,15 @@ void SampleBuffer::insert_triangle(const Triangle& t, const MicroGrid& grid, con
         if (!bound) continue;
         tests += unsigned(bound & 1) + unsigned(bound >> 1);
         const __m128d X = _mm_cvtps_pd(fx), Y = _mm_cvtps_pd(fy);
-        const __m128d e0 = _mm_mul_pd(vsg0, _mm_sub_pd(_mm_mul_pd(vdx0, _mm_sub_pd(Y, vey0)),
-                                                       _mm_mul_pd(vdy0, _mm_sub_pd(X, vex0))));
-        const __m128d e1 = _mm_mul_pd(vsg1, _mm_sub_pd(_mm_mul_pd(vdx1, _mm_sub_pd(Y, vey1)),
-                                                       _mm_mul_pd(vdy1, _mm_sub_pd(X, vex1))));
-        const __m128d e2 = _mm_mul_pd(vsg2, _mm_sub_pd(_mm_mul_pd(vdx2, _mm_sub_pd(Y, vey2)),
-                                                       _mm_mul_pd(vdy2, _mm_sub_pd(X, vex2))));
+        const __m128d e0 = edge(X, Y, vsg0, vdx0, vdy0, vex0, vey0);
+        const __m128d e1 = edge(X, Y, vsg1, vdx1, vdy1, vex1, vey1);
+        const __m128d e2 = edge(X, Y, vsg2, vdx2, vdy2, vex2, vey2);
+        const __m128d e3 = edge(X, Y, vsg3, vdx3, vdy3, vex3, vey3);
         const int inside =
             bound & _mm_movemask_pd(_mm_and_pd(_mm_and_pd(passes(e0, vown0), passes(e1, vown1)),
-                                               passes(e2, vown2)));
-        if (!inside) continue;
-        alignas(16) double E0[2], E1[2], E2[2];
-        _mm_store_pd(E0, e0);
-        _mm_store_pd(E1, e1);
-        _mm_store_pd(E2, e2);
-        if (inside & 1) hit(s, E0[0], E1[0], E2[0]);
-        if (inside & 2) hit(s + 1, E0[1], E1[1], E2[1]);
+                                               _mm_and_pd(passes(e2, vown2), passes(e3, vown3))));
+        if (inside & 1) hit(s);
+        if (inside & 2) hit(s + 1);
       }
 #endif
       for (; k < spp; ++k) one(base + size_t(k));

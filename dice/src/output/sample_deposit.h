@@ -13,11 +13,15 @@ namespace output_detail {
 constexpr size_t kMaxFragments = size_t(1) << 24;  // per bucket; beyond, transparent hits drop
 }
 
-[[gnu::always_inline]] inline void SampleBuffer::deposit(size_t s, float z, float w0, float w1,
-                                                         float w2, int a, int b, int c,
-                                                         int flat_vertex, const MicroGrid& grid,
+[[gnu::always_inline]] inline void SampleBuffer::deposit(size_t s, float z, const float* w,
+                                                         const int* vi, int flat_vertex,
+                                                         const MicroGrid& grid,
                                                          const int* aov_map) {
   using output_detail::kMaxFragments;
+  // The micropolygon's bilinear weights on its four corners.
+  auto lerp4 = [&](const float* d) {
+    return w[0] * d[vi[0]] + w[1] * d[vi[1]] + w[2] * d[vi[2]] + w[3] * d[vi[3]];
+  };
   if (!(z >= options_.near_clip && z <= options_.far_clip)) return;
   if (grid.lod_lo > 0.0f || grid.lod_hi < 1.0f) {
     const float l = lod_of_sample(s);
@@ -35,7 +39,7 @@ constexpr size_t kMaxFragments = size_t(1) << 24;  // per bucket; beyond, transp
       for (int ch = 0; ch < 3; ++ch) {
         const float* o = grid.oi[ch];
         const float ov =
-            !o ? 1.0f : (grid.flat ? o[flat_vertex] : w0 * o[a] + w1 * o[b] + w2 * o[c]);
+            !o ? 1.0f : (grid.flat ? o[flat_vertex] : lerp4(o));
         opaque = opaque && ov >= options_.opaque_threshold;
       }
       if (opaque) opaque_z2_[s] = z;
@@ -50,8 +54,8 @@ constexpr size_t kMaxFragments = size_t(1) << 24;  // per bucket; beyond, transp
       ci[ch] = cp ? cp[flat_vertex] : 0.0f;
       oi[ch] = op ? op[flat_vertex] : 1.0f;
     } else {
-      ci[ch] = cp ? w0 * cp[a] + w1 * cp[b] + w2 * cp[c] : 0.0f;
-      oi[ch] = op ? w0 * op[a] + w1 * op[b] + w2 * op[c] : 1.0f;
+      ci[ch] = cp ? lerp4(cp) : 0.0f;
+      oi[ch] = op ? lerp4(op) : 1.0f;
     }
   }
   // A solid's hit never hides anything by itself: whether it is visible is decided in composite.
@@ -105,7 +109,7 @@ constexpr size_t kMaxFragments = size_t(1) << 24;  // per bucket; beyond, transp
         const MicroGridAov& ga = grid.aovs[size_t(g)];
         const int gc = std::min(ch, std::max(ga.components, 1) - 1);
         const float* d = (gc < 3) ? ga.data[gc] : nullptr;
-        if (d) val = grid.flat ? d[flat_vertex] : w0 * d[a] + w1 * d[b] + w2 * d[c];
+        if (d) val = grid.flat ? d[flat_vertex] : lerp4(d);
       }
       *out++ = val;
     }

@@ -3,11 +3,12 @@
 //   reset(bucket)   lays out jittered stratified sample positions over the bucket's pixels plus
 //                   the filter margin (sample_region()); positions depend only on the pixel
 //                   coordinates and HiderOptions::seed, so output is independent of scheduling.
-//   insert(grid)    samples every micropolygon of a raster-space MicroGrid exactly: each quad is
-//                   split into two triangles along its (u,v)-(u+1,v+1) diagonal and tested with
-//                   exact-sign edge functions and a tie rule, so micropolygons sharing an edge
-//                   never double-cover a sample or leave a gap; z and (unless flat) Ci, Oi, AOVs
-//                   are interpolated; samples outside [near_clip, far_clip] are rejected, and a
+//   insert(grid)    samples every micropolygon of a raster-space MicroGrid exactly as the
+//                   bilinear patch of its corners (bilinear_quad.h): a non-folding one by its
+//                   outline's exact-sign edge functions and a tie rule, so micropolygons sharing
+//                   an edge never double-cover a sample or leave a gap, a folding one by the
+//                   roots of its inversion; z and (unless flat) Ci, Oi, AOVs are interpolated
+//                   bilinearly at the sample's (u, v); samples outside [near_clip, far_clip] are rejected, and a
 //                   micropolygon with a vertex at or behind the eye (z <= 0 or not finite) is
 //                   dropped (the scene side splits at the eye plane). Opaque fragments replace
 //                   what is behind them (early-out); transparent ones are kept in a depth list.
@@ -38,6 +39,10 @@
 #include "dice/output/pixel_block.h"
 
 namespace dice {
+
+namespace output_detail {
+struct BilinearQuad;
+}
 
 // A raster-space rectangle (floating-point pixels).
 struct RasterBox {
@@ -114,14 +119,16 @@ class SampleBuffer {
     std::int16_t csg;   // CSG primitive node, or -1
     std::int32_t next;  // next fragment of the same sample's transparent list, or -1
   };
-  struct Triangle;
   // Composites sample `sample` front to back into `out` and the picked fragment's AOVs into
   // aov_out (aov_floats_ values; zeros when nothing is picked). `order` is scratch space.
   void composite(size_t sample, SampleValue& out, float* aov_out,
                  std::vector<std::int32_t>& order) const;
   // Appends the sample's visible CSG hits nearer than zo to `order` (sorted among themselves).
   void csg_survivors(size_t s, float zo, std::vector<std::int32_t>& order) const;
-  void insert_triangle(const Triangle& t, const MicroGrid& grid, const int* aov_map);
+  // One micropolygon (a bilinear patch, output_detail::BilinearQuad) with grid vertices vi
+  // (corner loop order) over the samples in its bound.
+  void insert_quad(const output_detail::BilinearQuad& q, const int* vi, const MicroGrid& grid,
+                   const int* aov_map);
   void layout_time_and_lens();
   // Lens stratum -> point on the unit disk (jitter ju, jv in [0,1)), and the stratum's bound
   // (u0, u1, v0, v1) over every jitter.
@@ -129,10 +136,10 @@ class SampleBuffer {
   void lens_bound(int stratum, float out[4]) const;
   // Moving grids and depth of field (sample_blur.cpp).
   void insert_blurred(const MicroGrid& grid, const int* aov_map);
-  // Records a hit of sample s at depth z with barycentric weights on grid vertices a, b, c
-  // (defined in sample_deposit.h, shared by both samplers).
-  inline void deposit(size_t s, float z, float w0, float w1, float w2, int a, int b, int c,
-                      int flat_vertex, const MicroGrid& grid, const int* aov_map);
+  // Records a hit of sample s at depth z with bilinear weights w[0..3] on grid vertices
+  // vi[0..3] (defined in sample_deposit.h, shared by both samplers).
+  inline void deposit(size_t s, float z, const float* w, const int* vi, int flat_vertex,
+                      const MicroGrid& grid, const int* aov_map);
   float lod_of_sample(size_t s) const;
   size_t sample_index(int px, int py, int k) const {
     return (size_t(py - sample_pixels_.y0) * size_t(sample_pixels_.width()) +

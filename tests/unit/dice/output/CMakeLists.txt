@@ -8,6 +8,7 @@ add_executable(dice_output_tests
   blur_sample_test.cpp
   composite_test.cpp
   filter_test.cpp
+  bilinear_quad_test.cpp
 )
 target_link_libraries(dice_output_tests PRIVATE dice_output GTest::gtest_main buffy_warnings)
 gtest_discover_tests(dice_output_tests DISCOVERY_TIMEOUT 60)
