@@ -5,9 +5,9 @@ namespace dice::detail {
 
 PieceKey child_key(const PieceKey& k, int i, int n) {
   int bits = 0;
-  while ((1 << bits) < n) ++bits;
+  while ((int64_t(1) << bits) < int64_t(n)) ++bits;  // n < 2^31: at most 31 bits
   PieceKey c = k;
-  c.path = (k.path << bits) | uint64_t(i);
+  c.path = (k.path << bits) | PiecePath(i);
   return c;
 }
 

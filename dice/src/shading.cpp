@@ -189,10 +189,11 @@ void fill_shading_grid(const Grid& g, const Object& obj, bool perspective, uint3
   }
   // A stable seed per object and piece, so a debug session reproduces random().
   uint64_t h = 1469598103934665603ull;
-  for (uint64_t x : {uint64_t(object_id), key.root, key.path}) {
+  for (uint64_t x : {uint64_t(object_id), key.root, key.path_lo()}) {
     h ^= x;
     h *= 1099511628211ull;
   }
+  if (key.path_hi()) h = (h ^ key.path_hi()) * 1099511628211ull;  // beyond 63 levels
   sg.id = h;
   sg.object_to_current = obj.object_to_camera;
 }

@@ -19,13 +19,6 @@
 
 namespace dice {
 
-// The renderer-wide dicing parameters a primitive needs to choose its grid size.
-struct DiceSettings {
-  const Camera* camera = nullptr;
-  float shading_rate = 1.0f;  // micropolygon area in pixels (from the primitive's attributes)
-  int max_grid_size = 256;    // points per grid (Option "limits" "gridsize")
-};
-
 // A dicing decision: points per row / column, or "too big, split" (split_u tells which way).
 struct DiceEstimate {
   int nu = 0, nv = 0;
@@ -33,15 +26,47 @@ struct DiceEstimate {
   bool split_u = true;
 };
 
+class Primitive;
+
+// The renderer's decision for any piece (cull, split, or dice at `e`), the same one it takes
+// when it meets that piece. A surface piece asks it about the pieces of its own root across
+// its edges, so that grids split to different depths stitch their T-junctions (docs/dice.md).
+class SplitOracle {
+ public:
+  enum class Decision { Cull, Split, Dice };
+  virtual Decision decide(const Primitive& p, DiceEstimate& e) const = 0;
+
+ protected:
+  ~SplitOracle() = default;
+};
+
+// The renderer-wide dicing parameters a primitive needs to choose its grid size.
+struct DiceSettings {
+  const Camera* camera = nullptr;
+  float shading_rate = 1.0f;  // micropolygon area in pixels (from the primitive's attributes)
+  int max_grid_size = 256;    // points per grid (Option "limits" "gridsize")
+  const SplitOracle* oracle = nullptr;  // null: no stitching across split depths
+};
+
 // Deterministic identity of a piece: the primitive's sequence number in the scene and its
-// split path (one bit per binary split, from the root; depth counts the bits).
+// split path (one bit per binary split, from the root; depth counts the bits). The path is
+// 128 bits wide so that a group's halving (20 levels for a million items), nested procedurals
+// and the surface splits together have room for kMaxDepth levels.
+using PiecePath = unsigned __int128;
 struct PieceKey {
+  static constexpr int kMaxDepth = 127;  // bits below the leading 1
   uint64_t root = 0;
-  uint64_t path = 1;  // leading 1 marks the depth
+  PiecePath path = 1;  // leading 1 marks the depth
   bool operator<(const PieceKey& o) const { return root != o.root ? root < o.root : path < o.path; }
   bool operator==(const PieceKey& o) const { return root == o.root && path == o.path; }
-  PieceKey child(unsigned bit) const { return {root, (path << 1) | (bit & 1u)}; }
-  int depth() const { return 63 - __builtin_clzll(path); }
+  PieceKey child(unsigned bit) const { return {root, (path << 1) | PiecePath(bit & 1u)}; }
+  int depth() const {
+    const uint64_t hi = uint64_t(path >> 64), lo = uint64_t(path);
+    return hi ? 127 - __builtin_clzll(hi) : 63 - __builtin_clzll(lo);
+  }
+  // The low and high 64 bits (hashing; the high part is 0 below depth 64).
+  uint64_t path_lo() const { return uint64_t(path); }
+  uint64_t path_hi() const { return uint64_t(path >> 64); }
 };
 
 class Primitive {
