@@ -8,6 +8,7 @@ set(DICE_SCENE_SOURCES
   src/camera.cpp
   src/grid.cpp
   src/surface.cpp
+  src/stitch.cpp
   src/quadrics.cpp
   src/patches.cpp
   src/polygons.cpp

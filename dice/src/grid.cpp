@@ -18,6 +18,7 @@ void Grid::allocate(int nu_, int nv_) {
   motion_P.clear();
   has_N = false;
   std::fill(edge_segments, edge_segments + 4, 0);
+  for (auto& spans : edge_spans) spans.clear();
 }
 
 const GridVar* Grid::find_var(const std::string& name) const {
@@ -88,15 +89,21 @@ void Grid::snap_edges() {
     if (segments <= 0 || segments >= grid_segments) return 1;
     return std::max(1, grid_segments / segments);
   };
-  // top v=0 (row 0), bottom v=1 (last row), left u=0 (column 0), right u=1 (last column).
-  int su = step_of(edge_segments[0], nu);
-  snap_line(P, 0, 1, nu, su);
-  int sb = step_of(edge_segments[2], nu);
-  snap_line(P, index(0, nv - 1), 1, nu, sb);
-  int sl = step_of(edge_segments[3], nv);
-  snap_line(P, 0, size_t(nu), nv, sl);
-  int sr = step_of(edge_segments[1], nv);
-  snap_line(P, index(nu - 1, 0), size_t(nu), nv, sr);
+  // top v=0 (row 0), right u=1 (last column), bottom v=1 (last row), left u=0 (column 0).
+  const size_t start[4] = {0, index(nu - 1, 0), index(0, nv - 1), 0};
+  const size_t stride[4] = {1, size_t(nu), 1, size_t(nu)};
+  const int points[4] = {nu, nv, nu, nv};
+  for (int k = 0; k < 4; ++k) {
+    if (edge_spans[k].empty()) {
+      snap_line(P, start[k], stride[k], points[k], step_of(edge_segments[k], points[k]));
+      continue;
+    }
+    for (const EdgeSpan& sp : edge_spans[k]) {
+      if (sp.first < 0 || sp.count <= 0 || sp.first + sp.count > points[k] - 1) continue;
+      snap_line(P, start[k] + stride[k] * size_t(sp.first), stride[k], sp.count + 1,
+                step_of(sp.segments, sp.count + 1));
+    }
+  }
 }
 
 }  // namespace dice

@@ -24,7 +24,10 @@
 namespace dice {
 
 namespace {
-constexpr int kMaxSplitDepth = 40;
+// Split levels (bits of the piece key's path) before a piece is diced as it is: one child adds
+// at most 31 bits (child_key), so 96 keeps every key within PieceKey::kMaxDepth.
+constexpr int kMaxSplitDepth = 96;
+static_assert(kMaxSplitDepth + 31 <= PieceKey::kMaxDepth);
 constexpr int kMaxEyeSplitDepth = 24;
 
 // An AOV named after a shader's output variable: the surface's, else the atmosphere's, else the
@@ -196,11 +199,25 @@ struct Renderer::Impl {
     return pl;
   }
 
+  // place()'s decision for the pieces a surface piece stitches its edges to.
+  struct Oracle final : SplitOracle {
+    explicit Oracle(const Impl* i) : impl(i) {}
+    const Impl* impl;
+    Decision decide(const Primitive& p, DiceEstimate& e) const override {
+      const Placement pl = impl->place(p);
+      e = pl.estimate;
+      if (pl.decision == Impl::Decision::Cull) return Decision::Cull;
+      return pl.decision == Impl::Decision::Dice ? Decision::Dice : Decision::Split;
+    }
+  };
+  Oracle oracle{this};
+
   DiceSettings settings_for(const Primitive& p) const {
     DiceSettings ds;
     ds.camera = &scene.camera;
     ds.shading_rate = scene.objects[p.object].attributes->shading_rate;
     ds.max_grid_size = scene.options.grid_size;
+    ds.oracle = &oracle;
     return ds;
   }
 

@@ -145,8 +145,21 @@ void SurfacePiece::split(const DiceEstimate& hint, std::vector<PrimitivePtr>& ou
   out.push_back(std::move(b));
 }
 
+int SurfacePiece::natural_rate(const DiceSettings& s, const DiceEstimate& e, int k) const {
+  const float step = std::sqrt(std::max(s.shading_rate, 1e-4f));
+  const int su = std::max(1, std::max(2, e.nu) - 1), sv = std::max(1, std::max(2, e.nv) - 1);
+  switch (k) {
+    case 0: return pow2ceil(edge_length(s, true, v0_, u0_, u1_) / step, su);
+    case 1: return pow2ceil(edge_length(s, false, u1_, v0_, v1_) / step, sv);
+    case 2: return pow2ceil(edge_length(s, true, v1_, u0_, u1_) / step, su);
+    default: return pow2ceil(edge_length(s, false, u0_, v0_, v1_) / step, sv);
+  }
+}
+
 bool SurfacePiece::dice(const DiceSettings& s, const DiceEstimate& e, Grid& g) const {
   int nu = std::max(2, e.nu), nv = std::max(2, e.nv);
+  std::vector<Grid::EdgeSpan> spans[4];
+  const bool stitched = plan_stitch(s, e, nu, nv, spans);
   g.allocate(nu, nv);
   std::vector<float> us(static_cast<size_t>(nu)), vs(static_cast<size_t>(nv));
   for (int i = 0; i < nu; ++i) us[size_t(i)] = lerp_param(u0_, u1_, i, nu - 1);
@@ -182,16 +195,11 @@ bool SurfacePiece::dice(const DiceSettings& s, const DiceEstimate& e, Grid& g) c
   g.du = (u1_ - u0_) * (root_->gu1 - root_->gu0) / float(nu - 1);
   g.dv = (v1_ - v0_) * (root_->gv1 - root_->gv0) / float(nv - 1);
 
-  // Crack prevention: each boundary edge presents the rate its own geometry asks for.
-  float step = std::sqrt(std::max(s.shading_rate, 1e-4f));
-  int limit = std::max(1, nu - 1);
-  auto rate = [&](bool in_u, float fixed, float a, float b, int lim) {
-    return pow2ceil(edge_length(s, in_u, fixed, a, b) / step, lim);
-  };
-  g.edge_segments[0] = rate(true, v0_, u0_, u1_, limit);
-  g.edge_segments[2] = rate(true, v1_, u0_, u1_, limit);
-  g.edge_segments[3] = rate(false, u0_, v0_, v1_, std::max(1, nv - 1));
-  g.edge_segments[1] = rate(false, u1_, v0_, v1_, std::max(1, nv - 1));
+  // Crack prevention: each boundary edge presents the rate its own geometry asks for, and
+  // where a neighbour of another split depth meets it, the rate the two agree on (stitch.cpp).
+  for (int k = 0; k < 4; ++k) g.edge_segments[k] = natural_rate(s, e, k);
+  if (stitched)
+    for (int k = 0; k < 4; ++k) g.edge_spans[k] = spans[k];
   g.snap_edges();
 
   // Motion: the same (u, v) points at each later motion time, snapped at the same edge rates.
@@ -207,6 +215,7 @@ bool SurfacePiece::dice(const DiceSettings& s, const DiceEstimate& e, Grid& g) c
       for (int j = 0; j < nv; ++j) sk.eval_row(us.data(), nu, vs[size_t(j)], scratch, g.index(0, j));
       transform_points(scratch.P, root_->to_camera_at(k), n);
       std::copy(g.edge_segments, g.edge_segments + 4, scratch.edge_segments);
+      for (int side = 0; side < 4; ++side) scratch.edge_spans[side] = g.edge_spans[side];
       scratch.snap_edges();
       g.motion_P[size_t(k - 1)] = scratch.P;
     }

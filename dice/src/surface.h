@@ -123,6 +123,14 @@ class SurfacePiece : public Primitive {
  private:
   // Raster polyline length of an edge: along u at v (in_u) or along v at u.
   float edge_length(const DiceSettings& s, bool in_u, float fixed, float a, float b) const;
+  // Segments boundary side k (0 top v=v0, 1 right u=u1, 2 bottom v=v1, 3 left u=u0) asks for
+  // by its own geometry, at most the estimate's grid (the same number from either side).
+  int natural_rate(const DiceSettings& s, const DiceEstimate& e, int k) const;
+  // Stitching across split depths (stitch.cpp): asks s.oracle for the pieces of this root
+  // across each side, raises the grid (nu, nv points) where a finer neighbour needs it and
+  // fills each side's spans. False (nothing changed) when there is no oracle or nothing to do.
+  bool plan_stitch(const DiceSettings& s, const DiceEstimate& e, int& nu, int& nv,
+                   std::vector<Grid::EdgeSpan> spans[4]) const;
   void interpolate_vars(Grid& g, const std::vector<float>& us,
                         const std::vector<float>& vs) const;
   std::shared_ptr<const SurfaceRoot> root_;

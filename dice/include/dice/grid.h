@@ -69,6 +69,13 @@ struct Grid {
   // Segments each boundary edge presents to its neighbours (top v=0, right u=1, bottom v=1,
   // left u=0); 0 = no constraint. See docs/dice.md (cracks).
   int edge_segments[4] = {0, 0, 0, 0};
+  // Stitching across split depths: stretches of a boundary edge (grid segments [first, first +
+  // count) from its start) that present `segments` segments to the neighbour there. A side with
+  // spans uses them instead of edge_segments.
+  struct EdgeSpan {
+    int first = 0, count = 0, segments = 0;
+  };
+  std::vector<EdgeSpan> edge_spans[4];
 
   // Allocates every standard array for nu × nv points (no per-point allocation afterwards).
   void allocate(int nu_, int nv_);
@@ -78,8 +85,9 @@ struct Grid {
   // Ng = normalize(dPdu × dPdv) (flipped when `flip`), computed from the diced derivatives;
   // where they degenerate (a pole), from finite differences of P over the grid.
   void compute_geometric_normals(bool flip);
-  // Moves the points of each boundary edge whose edge_segments is coarser than the grid onto the
-  // coarse edge's polyline, so that the neighbour diced at that coarser rate meets it exactly.
+  // Moves the points of each boundary edge whose edge_segments (or span) is coarser than the
+  // grid onto the coarse edge's polyline, so that the neighbour diced at that coarser rate
+  // meets it exactly.
   void snap_edges();
   size_t micropolygons() const {
     return nu > 1 && nv > 1 ? size_t(nu - 1) * size_t(nv - 1) : 0;
