@@ -1,7 +1,7 @@
 // T-junctions between grids split to different depths: surfaces that split unevenly (a plane in
 // strong perspective, a sphere seen from close by with its pole in view), displaced so that
 // any crack opens wide, rendered over an empty background: no pixel may let the background
-// through (alpha < 1). Without stitching the plane leaks 36 pixels.
+// through (alpha < 1). (Neither scene was seen to leak without stitching either: they guard it.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,7 +51,7 @@ Leaks render_leaks(const std::string& rib) {
 TEST(DiceStitch, DisplacedPerspectivePlaneLeaksNoBackground) {
   // A plane receding from z = 1 to z = 100 fills the frame: near pieces split many more times
   // than far ones, small grids (gridsize 16) make many T-junctions, and the ripples move P by
-  // up to 0.4 along N. Without stitching 36 pixels let the background through.
+  // up to 0.4 along N.
   const Leaks l = render_leaks(R"(
     Format 96 72 1
     Projection "perspective" "fov" 60
