@@ -426,18 +426,44 @@ class SceneEngine : public SessionEngine {
     const std::string symbol = resolve_symbol(ref->symbol);
     bool any_breakpoint = false;
     for (DebugGridState& g : grids_) {
-      if (g.exec->finished()) continue;
-      RangeRun run = run_to_out_of_range(*g.exec, symbol, ref->index, ref->component, lo, hi, g.raster,
-                                         int(&g - grids_.data()));
-      if (run.error) {
-        error = run.message;
+      // The grid's stages in turn, as step() runs them: the check watches the stages whose shader
+      // has the variable; the others run to their end (or a breakpoint).
+      bool checked = false;
+      while (!g.done()) {
+        slander::Execution& x = *g.exec;
+        if (x.finished()) {
+          finish_stage(g);
+          continue;
+        }
+        if (!x.values(symbol)) {
+          const slander::StopReason r = x.run();
+          if (r == slander::StopReason::Breakpoint) {
+            any_breakpoint = true;
+            break;
+          }
+          if (r != slander::StopReason::Finished) break;
+          continue;
+        }
+        checked = true;
+        RangeRun run = run_to_out_of_range(x, symbol, ref->index, ref->component, lo, hi, g.raster,
+                                           int(&g - grids_.data()));
+        if (run.error) {
+          error = run.message;
+          return StopReason::Error;
+        }
+        any_breakpoint |= run.breakpoint;
+        if (run.hit) {
+          if (!fault_) fault_ = std::move(run.hit);
+          else if (run.hit->pc == fault_->pc)
+            fault_->raster.insert(fault_->raster.end(), run.hit->raster.begin(), run.hit->raster.end());
+          break;
+        }
+        if (!x.finished()) break;  // stopped at a breakpoint
+      }
+      if (!checked && !g.done() && !any_breakpoint && !fault_) {
+        error = fmt::format("no variable '{}' in the object's shaders", var);
         return StopReason::Error;
       }
-      any_breakpoint |= run.breakpoint;
-      if (!run.hit) continue;
-      if (!fault_) fault_ = std::move(run.hit);
-      else if (run.hit->pc == fault_->pc)
-        fault_->raster.insert(fault_->raster.end(), run.hit->raster.begin(), run.hit->raster.end());
     }
     if (fault_) return StopReason::Range;
     if (all_finished()) return StopReason::Finished;

@@ -145,7 +145,8 @@ std::vector<FrameInfo> GridDebugger::frames() const {
   if (!x) return out;
   for (const slander::StackFrame& f : x->call_stack()) {
     const SourceLocation loc = source_location(f.location);
-    out.push_back({f.function.empty() ? shader_name_ : f.function, loc.file, loc.line});
+    const std::string kind = program_ ? std::string(slander::shader_type_name(program_->type())) : std::string("shader");
+    out.push_back({f.function.empty() ? shader_name_ : f.function, loc.file, loc.line, shader_name_ + " " + kind});
   }
   return out;
 }

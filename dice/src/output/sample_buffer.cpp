@@ -514,7 +514,6 @@ void SampleBuffer::insert_quad(const output_detail::BilinearQuad& q, const int* 
       for (; k < spp; ++k) one(base + size_t(k));
     }
   }
-  if (n > 0) flush();
   stats_.sample_tests += tests;
 }
 
