@@ -21,6 +21,7 @@ add_library(slander
   src/lighting.cpp
   src/engine.cpp
   src/debug.cpp
+  src/lookup_log.cpp
   src/pixel_space.cpp
   src/debug_faults.cpp
   src/shared_textures.cpp

@@ -10,6 +10,7 @@
 #include "builtins_common.h"
 #include "lib/bake_map.h"
 #include "lib/texture_access.h"
+#include "lookup_log.h"
 
 namespace slander::detail {
 
@@ -63,6 +64,86 @@ void fill_zero(Exec& x, int d) {
   for_points(x, dv.vs != 0, [&](int i) { for (int c = 0; c < nc; ++c) dv.fr(i, c) = 0.0f; });
 }
 
+// The debugger's footprint of a four-corner lookup: the corners' mean and bounding box.
+void log_quad(Exec& x, const std::string& name, const lib::TextureOptions& o, const lib::FloatArg* st) {
+  std::vector<float> buf(static_cast<std::size_t>(x.n) * 5, 0.0f);
+  float *cs = buf.data(), *ct = cs + x.n, *ws = ct + x.n, *wt = ws + x.n, *zero = wt + x.n;
+  for (int i = 0; i < x.n; ++i) {
+    float smin = st[0][i], smax = smin, tmin = st[1][i], tmax = tmin;
+    for (int k = 0; k < 4; ++k) {
+      smin = std::min(smin, st[2 * k][i]);
+      smax = std::max(smax, st[2 * k][i]);
+      tmin = std::min(tmin, st[2 * k + 1][i]);
+      tmax = std::max(tmax, st[2 * k + 1][i]);
+      cs[i] += 0.25f * st[2 * k][i];
+      ct[i] += 0.25f * st[2 * k + 1][i];
+    }
+    ws[i] = smax - smin;
+    wt[i] = tmax - tmin;
+  }
+  log_lookup(x, "texture", name, {{cs, 1}, {ct, 1}, {ws, 1}, {zero, 1}, {zero, 1}, {wt, 1}, o.swidth, o.twidth});
+}
+
+// The debugger's footprint of an environment lookup: the direction's lat-long coordinates (z up,
+// texture_access.h) and their differences across the derivatives.
+void log_environment(Exec& x, const std::string& name, const lib::TextureOptions& o, const lib::TripleArg& R,
+                     const lib::TripleArg& dx, const lib::TripleArg& dy) {
+  std::vector<float> buf(static_cast<std::size_t>(x.n) * 6, 0.0f);
+  float* f[6];
+  for (int k = 0; k < 6; ++k) f[k] = buf.data() + k * x.n;
+  auto latlong = [](float a, float b, float c, float& s, float& t) {
+    const float len = std::sqrt(a * a + b * b + c * c);
+    s = 0.5f + std::atan2(b, a) / (2.0f * static_cast<float>(M_PI));
+    t = len > 0.0f ? std::acos(std::clamp(c / len, -1.0f, 1.0f)) / static_cast<float>(M_PI) : 0.5f;
+  };
+  for (int i = 0; i < x.n; ++i) {
+    float s, t, s1, t1, s2, t2;
+    latlong(R.x[i], R.y[i], R.z[i], s, t);
+    latlong(R.x[i] + dx.x[i], R.y[i] + dx.y[i], R.z[i] + dx.z[i], s1, t1);
+    latlong(R.x[i] + dy.x[i], R.y[i] + dy.y[i], R.z[i] + dy.z[i], s2, t2);
+    auto wrap = [](float d) { return d - std::round(d); };  // s wraps around the seam
+    f[0][i] = s;
+    f[1][i] = t;
+    f[2][i] = wrap(s1 - s);
+    f[3][i] = t1 - t;
+    f[4][i] = wrap(s2 - s);
+    f[5][i] = t2 - t;
+  }
+  log_lookup(x, "environment", name,
+             {{f[0], 1}, {f[1], 1}, {f[2], 1}, {f[3], 1}, {f[4], 1}, {f[5], 1}, o.swidth, o.twidth});
+}
+
+// The debugger's footprint of a shadow-map lookup: P projected into the map (its
+// worldtoscreen matrix), the derivatives' ends likewise. Nothing is logged for a map without one.
+void log_shadow(Exec& x, const std::string& name, const lib::TextureOptions& o, const lib::TripleArg& P,
+                const lib::TripleArg& dx, const lib::TripleArg& dy, const M44& c2w) {
+  lib::TextureInfoValue v;
+  lib::TextureAccess& ta = x.ctx->services->textures()->access();
+  if (ta.resolve(name).empty() || !ta.textureinfo(name, "projectionmatrix", c2w, &v)) return;
+  std::vector<float> buf(static_cast<std::size_t>(x.n) * 6, 0.0f);
+  float* f[6];
+  for (int k = 0; k < 6; ++k) f[k] = buf.data() + k * x.n;
+  auto map_st = [&](float a, float b, float c, float& s, float& t) {
+    Imath::V3f scr;
+    v.matrix.multVecMatrix(Imath::V3f(a, b, c), scr);
+    s = 0.5f * (scr.x + 1.0f);
+    t = 0.5f * (1.0f - scr.y);
+  };
+  for (int i = 0; i < x.n; ++i) {
+    float s, t, s1, t1, s2, t2;
+    map_st(P.x[i], P.y[i], P.z[i], s, t);
+    map_st(P.x[i] + dx.x[i], P.y[i] + dx.y[i], P.z[i] + dx.z[i], s1, t1);
+    map_st(P.x[i] + dy.x[i], P.y[i] + dy.y[i], P.z[i] + dy.z[i], s2, t2);
+    f[0][i] = s;
+    f[1][i] = t;
+    f[2][i] = s1 - s;
+    f[3][i] = t1 - t;
+    f[4][i] = s2 - s;
+    f[5][i] = t2 - t;
+  }
+  log_lookup(x, "shadow", name, {{f[0], 1}, {f[1], 1}, {f[2], 1}, {f[3], 1}, {f[4], 1}, {f[5], 1}, o.swidth, o.twidth, false});
+}
+
 template <int FORM>  // 0: (name) uses s,t; 1: (name, s, t); 2: (name, 8 coords)
 void k_texture(Exec& x, const Instruction& in) {
   int d = in.args[0];
@@ -78,6 +159,7 @@ void k_texture(Exec& x, const Instruction& in) {
     lib::FloatArg st[8];
     for (int k = 0; k < 8; ++k) st[k] = farg(x, in.args[2 + k]);
     ta->texture_quad(name, o, st, nc, outs, n, x.v(d) ? lmask(x) : nullptr);
+    if (x.ctx->lookups) log_quad(x, name, o, st);
     return;
   }
   lib::TextureOptions o = options(x, in, FORM == 0 ? 2 : 4);
@@ -112,6 +194,8 @@ void k_texture(Exec& x, const Instruction& in) {
   int fs = n > 1 ? 1 : 0;
   ta->texture(name, o, s, t, {tmp[0], fs}, {tmp[1], fs}, {tmp[2], fs}, {tmp[3], fs}, nc, outs, n,
               x.v(d) ? lmask(x) : nullptr);
+  if (x.ctx->lookups)
+    log_lookup(x, "texture", name, {s, t, {tmp[0], fs}, {tmp[1], fs}, {tmp[2], fs}, {tmp[3], fs}, o.swidth, o.twidth});
 }
 
 void triple_footprint(Exec& x, int sym, float** ddx, float** ddy) {
@@ -155,6 +239,7 @@ void k_environment(Exec& x, const Instruction& in) {
   int fs = n > 1 ? 1 : 0;
   lib::TripleArg dx{{ddx[0], fs}, {ddx[1], fs}, {ddx[2], fs}}, dy{{ddy[0], fs}, {ddy[1], fs}, {ddy[2], fs}};
   ta->environment(name, options(x, in, 3), targ(x, in.args[2]), dx, dy, nc, outs, n, x.v(d) ? lmask(x) : nullptr);
+  if (x.ctx->lookups) log_environment(x, name, options(x, in, 3), targ(x, in.args[2]), dx, dy);
 }
 
 M44 current_to_world(Exec& x) {
@@ -183,6 +268,7 @@ void k_shadow(Exec& x, const Instruction& in) {
   int fs = n > 1 ? 1 : 0;
   lib::TripleArg dx{{ddx[0], fs}, {ddx[1], fs}, {ddx[2], fs}}, dy{{ddy[0], fs}, {ddy[1], fs}, {ddy[2], fs}};
   ta->shadow(name, options(x, in, 3), targ(x, in.args[2]), dx, dy, c2w, x.d(d), n, x.v(d) ? lmask(x) : nullptr);
+  if (x.ctx->lookups) log_shadow(x, name, options(x, in, 3), targ(x, in.args[2]), dx, dy, c2w);
 }
 
 void k_textureinfo(Exec& x, const Instruction& in) {

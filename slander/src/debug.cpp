@@ -86,6 +86,7 @@ struct Execution::State : detail::DebugHook {
   bool entry = true;  // nothing has run since the start (reset)
   bool track = false;  // fault tracking
   detail::FaultTracker tracker;
+  detail::LookupLog lookups;  // texture lookups' footprints (lookup_log.h)
   StopReason reason = StopReason::Step;
 
   const detail::Exec& cur() const { return sub >= 0 ? *lights[static_cast<std::size_t>(sub)].exec : x; }
@@ -355,6 +356,8 @@ void Execution::reset() {
   std::uint64_t budget = s.x.budget;
   detail::init_ctx(s.ctx, engine_, grid_, shader_, group_);
   s.ctx.lights = &s.lights;
+  s.lookups.clear();
+  s.ctx.lookups = &s.lookups;
   s.prepared = shader_.program && detail::prepare_exec(s.x, s.ctx, grid_, shader_, budget);
   if (!s.prepared && shader_.program) s.x.failed = true;
   s.prev_pc = -1;
@@ -507,11 +510,45 @@ int Execution::active_count() const {
   return c;
 }
 
+std::vector<std::string> Execution::lookup_names() const {
+  std::vector<std::string> out;
+  const detail::Exec& x = state_->x;
+  if (!x.prog) return out;
+  const auto& entries = state_->lookups.entries;
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    int line = x.prog->location(entries[k].pc).line, same = 1;
+    for (std::size_t j = 0; j < k; ++j)
+      if (entries[j].call == entries[k].call && x.prog->location(entries[j].pc).line == line) ++same;
+    std::string base = entries[k].call + "@" + std::to_string(line) + (same > 1 ? "_" + std::to_string(same) : "");
+    for (const char* f : detail::LookupLog::kFields) out.push_back(base + "." + f);
+  }
+  return out;
+}
+
+std::optional<SymbolValues> Execution::lookup_values(std::string_view name, std::vector<std::uint8_t>* ran) const {
+  const detail::Exec& x = state_->x;
+  std::vector<std::string> names = lookup_names();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (names[k] != name) continue;
+    const auto& e = state_->lookups.entries[k / 5];
+    SymbolValues v;
+    v.name = names[k];
+    v.type = TypeSpec{BaseType::Float, 0};
+    v.varying = true;
+    v.npoints = x.n;
+    v.floats = e.field[k % 5];
+    v.floats.resize(static_cast<std::size_t>(x.n), 0.0f);
+    if (ran) *ran = e.ran;
+    return v;
+  }
+  return std::nullopt;
+}
+
 std::optional<SymbolValues> Execution::values(std::string_view name, int frame) const {
   const detail::Exec& x = state_->exec_of_frame(frame);
   if (!x.prog) return std::nullopt;
   int s = x.prog->find_symbol(name);
-  if (s < 0) return std::nullopt;
+  if (s < 0) return frame == 0 && &x == &state_->x ? lookup_values(name) : std::nullopt;
   const Symbol& sy = x.prog->symbols()[s];
   SymbolValues v;
   v.name = sy.name;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "exec.h"
+#include "lookup_log.h"
 
 namespace slander::detail {
 
@@ -22,6 +23,7 @@ struct LightResult {
   std::shared_ptr<EngineCtx> ctx;  // the light run's context
   bool valid = false;
   bool ambient = false;  // no illuminate/solar: contributes to ambient() only
+  int area_sample = -1;  // an area light's sample this result is (light->area), else -1
   std::vector<float> pos;  // the positions it was computed for (3 * n), for cache checks
   // L (light -> surface), Cl, Ol, Ps, P, and the unit surface -> light vector: 18 arrays of
   // stride floats.
@@ -54,6 +56,7 @@ struct EngineCtx {
   LightResult* light_out = nullptr;  // a light run writes its L/Cl/Ol here
   std::vector<std::string> reported;  // faults reported once per message
   std::uint32_t ray_calls = 0;        // ray calls of this run so far (seeds their samples)
+  LookupLog* lookups = nullptr;       // the debugger's record of texture lookups (lookup_log.h)
 };
 
 // "space" -> matrix mapping its points to current. false (and a one-time report) if unknown.

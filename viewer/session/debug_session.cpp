@@ -636,6 +636,12 @@ std::string DebugSession::state_json() const {
     un.push_back({{"file", u.file}, {"line", u.line}, {"variable", u.variable}, {"points", u.points}});
   j["uninitialised"] = un;
   add_aliasing_state(*this, j);
+  // The texture lookups that have run (their footprints read like variables: "texture@12.swidth").
+  nlohmann::json lookups = nlohmann::json::array();
+  if (debugging_)
+    for (const VariableInfo& v : engine_->variables())
+      if (v.scope == "lookup") lookups.push_back(v.name);
+  j["lookups"] = lookups;
   return j.dump(2);
 }
 

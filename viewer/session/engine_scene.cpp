@@ -28,6 +28,7 @@
 #include <slander/shading_engine.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <filesystem>
 #include <fmt/format.h>
@@ -518,6 +519,9 @@ class SceneEngine : public SessionEngine {
                                                                : "local";
       out.push_back({v.name, slander::type_name(s.type), s.varying, scope, v.symbol});
     }
+    // The texture lookups' footprints (slander's lookup_names: "texture@12.swidth").
+    if (frame == 0)
+      for (const std::string& name : x->lookup_names()) out.push_back({name, "float", true, "lookup", name});
     return out;
   }
 
@@ -530,6 +534,7 @@ class SceneEngine : public SessionEngine {
   // their points as inactive zeros.
   bool read_in_frame(const std::string& name, std::vector<GridValues>& out, std::string& error, int frame) override {
     out.clear();
+    if (is_lookup_name(name)) return read_lookup(name, out, error);
     const auto ref = parse_symbol_ref(name);
     if (!ref) {
       error = fmt::format("cannot inspect '{}': give a variable, name[i] or name.x", name);
@@ -562,6 +567,7 @@ class SceneEngine : public SessionEngine {
   // stands in with the names in scope at this stop, run by slander over each grid's current mask.
   bool evaluate(const std::string& expression, std::vector<GridValues>& out, std::string& error) override {
     out.clear();
+    if (is_lookup_name(expression)) return read_lookup(expression, out, error);
     const slander::Execution* x = current();
     if (!x) {
       error = "no shader running";
@@ -613,6 +619,39 @@ class SceneEngine : public SessionEngine {
 
  private:
   static constexpr std::size_t kMaxGrids = 4096;
+
+  // "texture@12.s": a lookup's footprint field (no SL symbol has a digit after its '@').
+  static bool is_lookup_name(const std::string& name) {
+    const std::size_t at = name.find('@');
+    return at != std::string::npos && at + 1 < name.size() && std::isdigit(static_cast<unsigned char>(name[at + 1]));
+  }
+
+  // A lookup's field over every grid; a point is active where the call ran (its last run).
+  bool read_lookup(const std::string& name, std::vector<GridValues>& out, std::string& error) {
+    bool any = false;
+    for (DebugGridState& g : grids_) {
+      std::vector<std::uint8_t> ran;
+      const auto values = g.exec ? g.exec->lookup_values(name, &ran) : std::nullopt;
+      GridValues grid;
+      if (!values) {  // this grid has not run the call: none of its points are shown
+        inactive_grid(g, grid);
+        out.push_back(std::move(grid));
+        continue;
+      }
+      any = true;
+      if (!to_grid(*values, SymbolRef{}, g, grid, error, 0)) return false;
+      grid.active.assign(ran.begin(), ran.end());
+      grid.active.resize(std::size_t(grid.npoints()), 0);
+      out.push_back(std::move(grid));
+    }
+    if (!any) {
+      out.clear();
+      error = fmt::format("no lookup '{}' has run in shader {} (lookups are CALL@LINE.s, .t, .swidth, .twidth, .mip)",
+                          name, shader_name_);
+      return false;
+    }
+    return true;
+  }
 
   static SourceLocation source_location(const slander::Program& prog, const slander::CodeLocation& loc) {
     const auto& files = prog.files();

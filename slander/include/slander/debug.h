@@ -184,7 +184,17 @@ class Execution {
   // called a light sees its own mask and variables at the call).
   std::span<const std::uint8_t> mask(int frame = 0) const;
   int active_count() const;
+  // A symbol's values, or (frame 0) a lookup's footprint field (lookup_names()).
   std::optional<SymbolValues> values(std::string_view symbol, int frame = 0) const;
+  // The filter footprints of the texture(), environment() and shadow() calls that have run so far
+  // (since reset), as varying floats named CALL@LINE.FIELD ("texture@12.s"; a second call of the
+  // same kind on one line is CALL@LINE_2), FIELD one of s, t, swidth, twidth, mip: the lookup's
+  // map coordinates, the footprint's extent along s and t, and the MIP level the filter reads
+  // (slander/src/lookup_log.h says how each call's are measured). The values are from the call's
+  // last run; points it did not run for are 0.
+  std::vector<std::string> lookup_names() const;
+  // `ran` (if given) receives the points the call ran for.
+  std::optional<SymbolValues> lookup_values(std::string_view name, std::vector<std::uint8_t>* ran = nullptr) const;
   // The variables visible in frame `frame` of call_stack() (0 = innermost): the shader's
   // parameters and globals, then that frame's locals and formals by their source names, using
   // the program's variable scopes (Program::var_scopes; an inner block's variable shadows an

@@ -11,7 +11,7 @@ gtest_discover_tests(viewer_unit_tests)
 # The session over the real engine (dice + slander + giles) on small shaders in data/.
 if(TARGET dice)
   add_executable(viewer_scene_tests scene_session_test.cpp dap_test.cpp aliasing_test.cpp image_session_test.cpp
-                 stage_session_test.cpp)
+                 stage_session_test.cpp lookup_session_test.cpp)
   target_link_libraries(viewer_scene_tests PRIVATE buffy_session buffy_imgshade dice buffy_warnings GTest::gtest_main
                         PkgConfig::OIIO)
   target_compile_definitions(viewer_scene_tests PRIVATE VIEWER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
