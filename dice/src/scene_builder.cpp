@@ -497,8 +497,19 @@ void SceneBuilder::area_light_source(const ribparse::SourceLoc& loc, std::string
     return;
   }
   warn_once(loc, "AreaLightSource", "it behaves as LightSource (its geometry is rendered)");
+  const size_t before = st_->lights.size();
   light_source(loc, name, handle, params);
-  if (!st_->lights.empty()) st_->lights.back().area = true;
+  if (st_->lights.size() == before) return;
+  // The geometry that follows in this attribute block is the light's surface (recorded; not yet
+  // sampled: docs/rays.md).
+  Light& l = st_->lights.back();
+  l.area = true;
+  if (auto it = st_->attrs->user.find("light"); it != st_->attrs->user.end()) {
+    if (auto f = it->second.get_floats("nsamples"); !f.empty()) l.samples = int(f[0]);
+    else if (auto i = it->second.get_ints("nsamples"); !i.empty()) l.samples = i[0];
+  }
+  l.samples = std::clamp(l.samples, 1, 1024);
+  attrs_mut().area_light = int32_t(st_->lights.size() - 1);
 }
 void SceneBuilder::illuminate(const ribparse::SourceLoc& loc, std::string_view handle, bool on) {
   auto it = st_->light_handles.find(std::string(handle));

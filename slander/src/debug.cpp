@@ -344,11 +344,8 @@ void Execution::reset() {
   }
   s.sub = -1;
   s.after_light = false;
-  s.lights.resize(group_ ? group_->lights.size() : 0);
-  for (std::size_t i = 0; i < s.lights.size(); ++i) {
-    s.lights[i].light = group_->lights[i];
-    s.lights[i].valid = false;
-  }
+  if (group_) detail::reset_lights(s.lights, group_->lights);
+  else s.lights.clear();
   if (shader_.program && shader_.program->type() == ShaderType::Surface) {
     grid_.fill(Global::Ci, 0.0f, 0.0f, 0.0f);
     grid_.fill(Global::Oi, 1.0f, 1.0f, 1.0f);

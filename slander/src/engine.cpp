@@ -132,6 +132,21 @@ bool space_to_current(Exec& x, std::string_view space, Imath::M44f& m) {
   return false;
 }
 
+void reset_lights(std::vector<LightResult>& out, const std::vector<const ShaderInstance*>& lights) {
+  std::size_t n = 0;
+  for (const ShaderInstance* l : lights) n += l && l->area ? static_cast<std::size_t>(std::max(1, l->area->samples())) : 1;
+  out.resize(n);
+  std::size_t k = 0;
+  for (const ShaderInstance* l : lights) {
+    const int count = l && l->area ? std::max(1, l->area->samples()) : 1;
+    for (int j = 0; j < count; ++j, ++k) {
+      out[k].light = l;
+      out[k].valid = false;
+      out[k].area_sample = l && l->area ? j : -1;
+    }
+  }
+}
+
 void init_ctx(EngineCtx& ctx, ShadingEngine& e, ShadingGrid& grid, const ShaderInstance& inst,
               const ShaderGroup* group) {
   ctx.engine = &e;
@@ -213,6 +228,7 @@ bool prepare_exec(Exec& x, EngineCtx& ctx, ShadingGrid& grid, const ShaderInstan
       else if (g == Global::Ol) base = lr.Ol(0);
       else if (g == Global::Ps) base = lr.L(0) + 9 * lr.stride;
       else if (g == Global::P) base = lr.L(0) + 12 * lr.stride;
+      else if (g == Global::N && lr.area_sample >= 0) base = lr.L(0) + 18 * lr.stride;  // the area's normal
       if (base) {
         x.data[s] = base;
         continue;
@@ -279,6 +295,35 @@ void report_errors(const Exec& x, DiagnosticSink& sink) {
   for (const auto& e : x.errors) sink.report(e);
 }
 
+namespace {
+
+// An area light's sample run: Cl / samples, times the transmission from the lit point (Ps) to
+// the sample (P); points without a sample are not lit.
+void area_sample_weights(Exec& x, LightResult& lr) {
+  const std::vector<std::uint8_t>& sampled = lr.sampled;
+  const int n = x.n;
+  for (int i = 0; i < n; ++i) lr.lit[i] = lr.lit[i] && sampled[i];
+  const float w = 1.0f / static_cast<float>(std::max(1, lr.light->area->samples()));
+  std::vector<float> tr(static_cast<std::size_t>(3) * n, 1.0f);
+  RendererServices* sv = x.ctx->services;
+  if (sv) {
+    RayBatch rb;
+    rb.n = n;
+    rb.mask = lr.lit.data();
+    for (int c = 0; c < 3; ++c) {
+      rb.org[c] = lr.L(0) + (9 + c) * lr.stride;
+      rb.dir[c] = lr.L(0) + (12 + c) * lr.stride;  // the end point: the sample
+    }
+    rb.seed = x.ctx->grid->id * 31 + static_cast<std::uint64_t>(lr.area_sample);
+    for (int c = 0; c < 3; ++c) rb.dPdtime[c] = x.ctx->grid->comp(Global::dPdtime, c);  // the lit points move
+    sv->transmission(rb, tr.data(), tr.data() + n, tr.data() + 2 * n);
+  }
+  for (int c = 0; c < 3; ++c)
+    for (int i = 0; i < n; ++i) lr.Cl(c)[i] = lr.lit[i] ? lr.Cl(c)[i] * w * tr[static_cast<std::size_t>(c) * n + i] : 0.0f;
+}
+
+}  // namespace
+
 bool light_cached(const Exec& x, int li, const float* px, const float* py, const float* pz, int pv) {
   if (!x.ctx || !x.ctx->lights || li < 0 || li >= static_cast<int>(x.ctx->lights->size())) return false;
   const LightResult& lr = (*x.ctx->lights)[li];
@@ -305,7 +350,7 @@ LightResult* begin_light_run(Exec& x, int li, const float* px, const float* py, 
   ShadingGrid& grid = *x.ctx->grid;
   if (lr.stride != x.stride || !lr.buf) {
     lr.stride = x.stride;
-    lr.buf = make_aligned_floats(static_cast<std::size_t>(18) * x.stride);
+    lr.buf = make_aligned_floats(static_cast<std::size_t>(21) * x.stride);
   }
   lr.valid = false;
   lr.unit_valid = false;
@@ -326,6 +371,22 @@ LightResult* begin_light_run(Exec& x, int li, const float* px, const float* py, 
     std::fill(lr.Cl(c), lr.Cl(c) + lr.stride, 0.0f);
     std::fill(lr.Ol(c), lr.Ol(c) + lr.stride, 1.0f);
     std::fill(lr.L(0) + (12 + c) * lr.stride, lr.L(0) + (13 + c) * lr.stride, s2c[3][c]);  // P: light origin
+    std::fill(lr.L(0) + (18 + c) * lr.stride, lr.L(0) + (19 + c) * lr.stride, 0.0f);       // N
+  }
+  lr.sampled.clear();  // an area light's points that have a sample
+  if (lr.area_sample >= 0 && lr.light->area) {
+    lr.sampled.assign(static_cast<std::size_t>(n), 0);
+    const std::uint64_t seed = grid.id * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(li);
+    for (int i = 0; i < n; ++i) {
+      float ps[3], p[3], nn[3];
+      for (int c = 0; c < 3; ++c) ps[c] = lr.L(0)[(9 + c) * lr.stride + i];
+      if (!lr.light->area->sample(seed, i, lr.area_sample, ps, p, nn)) continue;
+      lr.sampled[i] = 1;
+      for (int c = 0; c < 3; ++c) {
+        lr.L(0)[(12 + c) * lr.stride + i] = p[c];
+        lr.L(0)[(18 + c) * lr.stride + i] = nn[c];
+      }
+    }
   }
   if (!lr.exec) lr.exec = std::make_unique<Exec>();
   if (!lr.ctx) lr.ctx = std::make_shared<EngineCtx>();
@@ -352,6 +413,7 @@ void end_light_run(Exec& x, LightResult& lr, bool ok) {
   lr.lit.assign(x.stride, 0);
   if (lr.ambient) std::fill(lr.lit.begin(), lr.lit.begin() + x.n, 1);
   else std::copy(le.lit.begin(), le.lit.begin() + x.n, lr.lit.begin());
+  if (!lr.sampled.empty()) area_sample_weights(x, lr);
   lr.valid = true;
 }
 
@@ -366,7 +428,7 @@ LightResult* light_result(Exec& x, int li, const float* px, const float* py, con
     const float* pp[3] = {px, py, pz};
     if (lr.stride != x.stride || !lr.buf) {
       lr.stride = x.stride;
-      lr.buf = make_aligned_floats(static_cast<std::size_t>(18) * x.stride);
+      lr.buf = make_aligned_floats(static_cast<std::size_t>(21) * x.stride);
     }
     lr.unit_valid = false;
     lr.pos.resize(3 * n);
@@ -441,13 +503,7 @@ bool run_stage(ShadingEngine& e, ShadingEngine::Impl& im, ShadingGrid& grid, con
   return ok;
 }
 
-void reset_lights(ShadingEngine::Impl& im, const ShaderGroup& group) {
-  im.lights.resize(group.lights.size());
-  for (std::size_t i = 0; i < group.lights.size(); ++i) {
-    im.lights[i].light = group.lights[i];
-    im.lights[i].valid = false;
-  }
-}
+void reset_lights(ShadingEngine::Impl& im, const ShaderGroup& group) { detail::reset_lights(im.lights, group.lights); }
 
 }  // namespace
 

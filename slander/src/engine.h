@@ -27,6 +27,8 @@ bool prepare_exec(Exec& x, EngineCtx& ctx, ShadingGrid& grid, const ShaderInstan
 // Appends x's fault counts to out and reports x's errors to the sink.
 void collect_faults(const Exec& x, std::vector<FaultCount>& out);
 void report_errors(const Exec& x, DiagnosticSink& sink);
+// The group's lights into a light cache (an area light is one entry per sample).
+void reset_lights(std::vector<LightResult>& out, const std::vector<const ShaderInstance*>& lights);
 // Sets up ctx for a run of `inst` of the group on grid by engine e.
 void init_ctx(EngineCtx& ctx, ShadingEngine& e, ShadingGrid& grid, const ShaderInstance& inst,
               const ShaderGroup* group);

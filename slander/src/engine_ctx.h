@@ -24,9 +24,10 @@ struct LightResult {
   bool valid = false;
   bool ambient = false;  // no illuminate/solar: contributes to ambient() only
   int area_sample = -1;  // an area light's sample this result is (light->area), else -1
+  std::vector<std::uint8_t> sampled;  // an area sample run: the points that have a sample
   std::vector<float> pos;  // the positions it was computed for (3 * n), for cache checks
-  // L (light -> surface), Cl, Ol, Ps, P, and the unit surface -> light vector: 18 arrays of
-  // stride floats.
+  // L (light -> surface), Cl, Ol, Ps, P, the unit surface -> light vector, and an area light
+  // sample's N: 21 arrays of stride floats.
   AlignedFloats buf;
   int stride = 0;
   std::vector<std::uint8_t> lit;

@@ -40,6 +40,7 @@ struct Light {
   ShaderUse shader;
   std::string handle;  // the RIB sequence number or name
   bool area = false;
+  int samples = 16;  // an area light's samples per lit point (Attribute "light" "nsamples")
 };
 
 struct Options {
@@ -89,6 +90,7 @@ struct Attributes {
   bool bicubic_bezier_u = true, bicubic_bezier_v = true;
   std::map<std::string, ribparse::ParamList> user;  // other Attribute blocks, by name
   std::shared_ptr<const TrimLoops> trim;  // TrimCurve, applied to NuPatch (null: none)
+  int32_t area_light = -1;  // the AreaLightSource (index into Scene::lights) this geometry shapes
 };
 
 // One renderable object: the primitives of one RIB request (or of one ObjectInstance), with a

@@ -59,6 +59,20 @@ class HostLight {
   virtual void illuminate(const HostLightQuery& q) const = 0;
 };
 
+// An area light's surface (RiAreaLightSource's geometry), sampled by the renderer. A light
+// instance with one runs its shader samples() times per grid, each run with the light's P and N
+// the sample's position and normal on the surface (one sample per lit point and run, current
+// space); each run is a light of its own for illuminance/diffuse/specular, its Cl divided by
+// samples() and multiplied by the transmission from the lit point to the sample (rays).
+class AreaLightShape {
+ public:
+  virtual ~AreaLightShape() = default;
+  virtual int samples() const = 0;
+  // Sample k of samples() for lit point `point` (at Ps) of a grid with the given seed; false if
+  // the shape has no surface (nothing is lit).
+  virtual bool sample(std::uint64_t seed, int point, int k, const float Ps[3], float P[3], float N[3]) const = 0;
+};
+
 class ShaderInstance {
  public:
   explicit ShaderInstance(std::shared_ptr<const Program> program);
@@ -68,6 +82,8 @@ class ShaderInstance {
   Imath::M44f shader_to_current;
   // A host light (program is then null): used in ShaderGroup::lights like a light shader.
   std::shared_ptr<const HostLight> host_light;
+  // An area light's shape (light instances only; null: a light at shader space's origin).
+  std::shared_ptr<const AreaLightShape> area;
   // Replaces or adds a value by name.
   void set_param(ParamValue v);
   const ParamValue* find_param(std::string_view name) const;
@@ -127,6 +143,11 @@ struct RayBatch {
   const float* dir[3] = {nullptr, nullptr, nullptr};
   RayOptions options;
   std::uint64_t seed = 0;
+  // Per point, may be null: the origins' motion per unit time (dPdtime: a moving surface's rays
+  // start where it is at the ray's time) and the footprint's width at the origin (the ray cone
+  // that filters texture lookups at the hits).
+  const float* dPdtime[3] = {nullptr, nullptr, nullptr};
+  const float* width = nullptr;
 };
 
 // One output a gather() asks for ("surface:Ci", "surface:<output variable>", "ray:direction",
