@@ -63,6 +63,24 @@ std::uint64_t call_seed(Exec& x, bool per_site) {
   return mix(h, static_cast<std::uint64_t>(services(x).ray_level()));
 }
 
+// The grid's dPdtime (origins move with the surface) and each point's footprint width,
+// sqrt(|dPdu du x dPdv dv|) (the ray cone's start).
+void ray_motion_and_width(Exec& x, RayBatch& r) {
+  ShadingGrid* g = x.ctx->grid;
+  if (!g) return;
+  for (int c = 0; c < 3; ++c) r.dPdtime[c] = g->comp(Global::dPdtime, c);
+  float* w = x.scratch(18, x.stride);
+  const float* du = g->comp(Global::du, 0);
+  const float* dv = g->comp(Global::dv, 0);
+  for (int i = 0; i < x.n; ++i) {
+    const V3 a(g->comp(Global::dPdu, 0)[i], g->comp(Global::dPdu, 1)[i], g->comp(Global::dPdu, 2)[i]);
+    const V3 b(g->comp(Global::dPdv, 0)[i], g->comp(Global::dPdv, 1)[i], g->comp(Global::dPdv, 2)[i]);
+    const float area = a.cross(b).length() * std::abs(du[i] * dv[i]);
+    w[i] = std::isfinite(area) ? std::sqrt(area) : 0.0f;
+  }
+  r.width = w;
+}
+
 // Origin/direction operands as arrays (uniform ones broadcast into scratch).
 RayBatch rays(Exec& x, int org, int dir) {
   RayBatch r;
@@ -78,6 +96,7 @@ RayBatch rays(Exec& x, int org, int dir) {
     r.org[c] = arr(org, 20);
     r.dir[c] = arr(dir, 23);
   }
+  ray_motion_and_width(x, r);
   return r;
 }
 

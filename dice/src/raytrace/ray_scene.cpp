@@ -88,12 +88,12 @@ void filter_hits(const RTCFilterFunctionNArguments* a) {
   }
 }
 
-RTCRayHit make_ray(const V3& org, const V3& dir, float tnear, float tfar) {
+RTCRayHit make_ray(const V3& org, const V3& dir, float tnear, float tfar, float time) {
   RTCRayHit rh;
   rh.ray.org_x = org.x, rh.ray.org_y = org.y, rh.ray.org_z = org.z;
   rh.ray.dir_x = dir.x, rh.ray.dir_y = dir.y, rh.ray.dir_z = dir.z;
   rh.ray.tnear = tnear, rh.ray.tfar = tfar;
-  rh.ray.time = 0.0f;
+  rh.ray.time = std::clamp(time, 0.0f, 1.0f);
   rh.ray.mask = 0xffffffffu;
   rh.ray.id = 0;
   rh.ray.flags = 0;
@@ -132,6 +132,67 @@ size_t RayScene::micropolygons() const {
 void RayScene::build() {
   scene_for(RayKind::Trace);
   scene_for(RayKind::Transmission);
+}
+
+namespace {
+
+// The grid's vertices at `steps` times evenly spread over the shutter, the motion samples
+// interpolated linearly (held at their ends outside them), displacement (P - undisplaced) added.
+void fill_steps(const Grid& g, const Vec3Array& undisplaced, float so, float sc, int steps, RayGrid& rg) {
+  const size_t n = g.size();
+  rg.time_steps = steps;
+  rg.vertices.assign(3 * n * size_t(steps) + 1, 0.0f);
+  const std::vector<float>& mt = g.motion_times;
+  auto sample = [&](size_t k) -> const Vec3Array& { return k == 0 ? (undisplaced.size() ? undisplaced : g.P) : g.motion_P[k - 1]; };
+  for (int step = 0; step < steps; ++step) {
+    const float time = steps == 1 ? so : so + (sc - so) * float(step) / float(steps - 1);
+    size_t k = 0;
+    while (k + 2 < mt.size() && time > mt[k + 1]) ++k;
+    float a = 0;
+    if (mt.size() >= 2 && mt[k + 1] > mt[k]) a = std::clamp((time - mt[k]) / (mt[k + 1] - mt[k]), 0.0f, 1.0f);
+    const bool one = mt.size() < 2 || g.motion_P.empty();
+    const Vec3Array& A = one ? g.P : sample(k);
+    const Vec3Array& B = one ? g.P : sample(k + 1);
+    float* out = rg.vertices.data() + size_t(step) * 3 * n;
+    for (size_t i = 0; i < n; ++i) {
+      V3 p = one ? g.P.get(i) : A.get(i) * (1 - a) + B.get(i) * a;
+      if (!one && undisplaced.size()) p += g.P.get(i) - undisplaced.get(i);
+      out[3 * i] = p.x, out[3 * i + 1] = p.y, out[3 * i + 2] = p.z;
+    }
+  }
+}
+
+}  // namespace
+
+void RayScene::motion_steps(const Grid& g, const Vec3Array& undisplaced, RayGrid& rg) const {
+  const HiderOptions& h = scene_.options.hider;
+  const float so = h.shutter_open, sc = h.shutter_close;
+  const std::vector<float>& mt = g.motion_times;
+  int steps = 1;
+  if (!g.motion_P.empty() && mt.size() == g.motion_P.size() + 1 && sc > so) {
+    const size_t m = mt.size();
+    bool even = std::abs(mt.front() - so) <= 1e-6f * (sc - so) && std::abs(mt.back() - sc) <= 1e-6f * (sc - so);
+    for (size_t k = 0; even && k < m; ++k)
+      even = std::abs(mt[k] - (so + (sc - so) * float(k) / float(m - 1))) <= 1e-5f * (sc - so);
+    steps = even ? int(m) : std::clamp(int(4 * (m - 1) + 1), 2, 129);
+  }
+  fill_steps(g, undisplaced, so, sc, steps, rg);
+}
+
+V3 RayScene::position(const RayHit& h) const {
+  const RayGrid& rg = grids_[h.grid];
+  if (rg.time_steps <= 1) return lerp(rg.grid.P, h);
+  const size_t n = rg.grid.size();
+  const float f = std::clamp(h.time, 0.0f, 1.0f) * float(rg.time_steps - 1);
+  const int s0 = std::min(int(f), rg.time_steps - 2);
+  const float a = f - float(s0);
+  V3 p(0.0f);
+  for (int k = 0; k < 4; ++k) {
+    const float* v0 = rg.vertices.data() + size_t(s0) * 3 * n + 3 * size_t(h.idx[k]);
+    const float* v1 = v0 + 3 * n;
+    p += V3(v0[0] * (1 - a) + v1[0] * a, v0[1] * (1 - a) + v1[1] * a, v0[2] * (1 - a) + v1[2] * a) * h.w[k];
+  }
+  return p;
 }
 
 void RayScene::tessellate() {
@@ -204,6 +265,8 @@ void RayScene::tessellate() {
       Grid& g = rg.grid;
       const size_t n = g.size();
       if (g.nu < 2 || g.nv < 2) continue;
+      Vec3Array undisplaced;  // the motion samples move P before displacement
+      if (set.group.displacement && !g.motion_P.empty()) undisplaced = g.P;
       if (set.group.displacement) {
         using slander::Global;
         slander::ShadingGrid sg(g.nu, g.nv);
@@ -216,11 +279,9 @@ void RayScene::tessellate() {
       }
       // What shading hits needs stays; the hider's arrays go.
       g.Ci = Vec3Array(), g.Oi = Vec3Array(), g.raster = Vec3Array();
+      motion_steps(g, undisplaced, rg);
+      moving_ = moving_ || rg.time_steps > 1;
       g.motion_P.clear();
-      rg.vertices.resize(3 * n + 1);
-      for (size_t i = 0; i < n; ++i) {
-        rg.vertices[3 * i] = g.P.x[i], rg.vertices[3 * i + 1] = g.P.y[i], rg.vertices[3 * i + 2] = g.P.z[i];
-      }
       rg.quads.reserve(g.micropolygons() * 4);
       for (int v = 0; v + 1 < g.nv; ++v)
         for (int u = 0; u + 1 < g.nu; ++u) {
@@ -253,8 +314,11 @@ RTCScene RayScene::scene_for(RayKind kind) const {
         const RayAttributes& ra = self->attrs_[rg.object];
         if (k == int(RayKind::Trace) ? !ra.trace : ra.shadow == ShadowMode::Transparent) continue;
         RTCGeometry geom = rtcNewGeometry(self->device_, RTC_GEOMETRY_TYPE_QUAD);
-        rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, rg.vertices.data(),
-                                   0, 3 * sizeof(float), rg.grid.size());
+        if (rg.time_steps > 1) rtcSetGeometryTimeStepCount(geom, unsigned(rg.time_steps));
+        for (int step = 0; step < rg.time_steps; ++step)
+          rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, unsigned(step), RTC_FORMAT_FLOAT3,
+                                     rg.vertices.data(), size_t(step) * 3 * sizeof(float) * rg.grid.size(),
+                                     3 * sizeof(float), rg.grid.size());
         rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, rg.quads.data(), 0,
                                    4 * sizeof(uint32_t), rg.quads.size() / 4);
         rtcCommitGeometry(geom);
@@ -269,7 +333,7 @@ RTCScene RayScene::scene_for(RayKind kind) const {
 }
 
 RayHit RayScene::intersect(RayKind kind, const V3& org, const V3& dir, float tnear, float tfar,
-                           HitSides sides, const std::string* subset) const {
+                           HitSides sides, const std::string* subset, float time) const {
   RayHit out;
   RTCScene s = scene_for(kind);
   if (!s || !(tfar > tnear)) return out;
@@ -279,22 +343,23 @@ RayHit RayScene::intersect(RayKind kind, const V3& org, const V3& dir, float tne
   fc.sides = sides;
   fc.subset = subset && !subset->empty() ? subset : nullptr;
   if (fc.sides != HitSides::Both || fc.subset) fc.ctx.filter = &filter_hits;
-  RTCRayHit rh = make_ray(org, dir, tnear, tfar);
+  RTCRayHit rh = make_ray(org, dir, tnear, tfar, time);
   rtcIntersect1(s, &fc.ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return out;
   out.hit = true;
   out.t = rh.ray.tfar;
   out.grid = rh.hit.geomID;
+  out.time = rh.ray.time;
   corner_weights(grids_[out.grid], rh.hit.primID, rh.hit.u, rh.hit.v, out);
   return out;
 }
 
-bool RayScene::occluded(RayKind kind, const V3& org, const V3& dir, float tnear, float tfar) const {
+bool RayScene::occluded(RayKind kind, const V3& org, const V3& dir, float tnear, float tfar, float time) const {
   RTCScene s = scene_for(kind);
   if (!s || !(tfar > tnear)) return false;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  RTCRay r = make_ray(org, dir, tnear, tfar).ray;
+  RTCRay r = make_ray(org, dir, tnear, tfar, time).ray;
   rtcOccluded1(s, &ctx, &r);
   return r.tfar < 0.0f;  // Embree sets tfar = -inf on a hit
 }
