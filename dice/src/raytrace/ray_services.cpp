@@ -67,6 +67,18 @@ RayServices::RayServices(const Scene& scene, slander::Textures* textures, RaySce
 
 RayServices::~RayServices() = default;
 
+float RayServices::ray_time(const slander::RayBatch& rb, int i, int s) const {
+  if (!rays_.has_motion()) return 0.0f;
+  return rays::unit(rays::mix(rays::mix(rb.seed ^ 0x7f4a7c15ull, uint64_t(i)), uint64_t(s) + 0x3c6ef372ull));
+}
+
+V3 RayServices::moved(const slander::RayBatch& rb, int i, const V3& org, float time) const {
+  if (!rb.dPdtime[0] || time == 0.0f) return org;
+  const HiderOptions& h = scene_.options.hider;
+  const V3 v(rb.dPdtime[0][i], rb.dPdtime[1][i], rb.dPdtime[2][i]);
+  return org + v * (time * (h.shutter_close - h.shutter_open));
+}
+
 int RayServices::ray_level() { return t_state.level; }
 bool RayServices::is_shadow_ray() { return t_state.shadow; }
 
@@ -112,7 +124,7 @@ void RayServices::shade_hits(const std::vector<RayHit>& hits, const std::vector<
       const RayHit& hit = hits[members[size_t(j)]];
       const Grid& g = rays_.grid(hit.grid).grid;
       auto put3 = [&](Global gl, const V3& v) { sg.set(gl, j, v.x, v.y, v.z); };
-      const V3 P = RayScene::lerp(g.P, hit);
+      const V3 P = rays_.position(hit);
       put3(Global::P, P);
       put3(Global::N, RayScene::lerp(g.N, hit));
       put3(Global::Ng, RayScene::lerp(g.Ng, hit));
@@ -130,6 +142,8 @@ void RayServices::shade_hits(const std::vector<RayHit>& hits, const std::vector<
     sg.fill(Global::du, 0);  // the hits are not neighbours: derivatives are 0
     sg.fill(Global::dv, 0);
     sg.fill(Global::time, h.shutter_open);
+    for (int j = 0; j < m; ++j)  // the hit's ray time
+      sg.set(Global::time, j, h.shutter_open + hits[members[size_t(j)]].time * (h.shutter_close - h.shutter_open));
     sg.fill(Global::dtime, h.shutter_close - h.shutter_open);
     sg.fill(Global::ncomps, 3);
     sg.fill(Global::alpha, 1);
@@ -190,7 +204,7 @@ void RayServices::radiance(std::vector<Ray>& rays, const slander::RayOptions& o,
     origins.resize(rays.size());
     for (size_t k = 0; k < rays.size(); ++k) {
       const Ray& ray = rays[k];
-      hits[k] = rays_.intersect(RayKind::Trace, ray.org, ray.dir, ray.tnear, ray.tfar, sides, &o.subset);
+      hits[k] = rays_.intersect(RayKind::Trace, ray.org, ray.dir, ray.tnear, ray.tfar, sides, &o.subset, ray.time);
       origins[k] = ray.org;
       if (layer == 0 && dist && hits[k].hit) dist[ray.point] = std::min(dist[ray.point], hits[k].t);
     }
@@ -232,7 +246,8 @@ void RayServices::trace(const slander::RayBatch& rb, float* r, float* g, float* 
   }
   if (t_state.level >= max_depth_) return;
   const float bias = o.bias >= 0 ? o.bias : bias_;
-  const int ns = o.samplecone > 0 ? samples_at_level(o.samples) : 1;  // without a cone: the same ray
+  // Without a cone (or motion) the rays would all be the same: one.
+  const int ns = o.samplecone > 0 || rays_.has_motion() ? samples_at_level(o.samples) : 1;
   std::vector<Ray> rays;
   for (int i = 0; i < rb.n; ++i) {
     if (!active(rb, i)) continue;
@@ -242,7 +257,8 @@ void RayServices::trace(const slander::RayBatch& rb, float* r, float* g, float* 
     for (int s = 0; s < ns; ++s) {
       Ray ray;
       ray.point = uint32_t(i);
-      ray.org = at(rb.org, i);
+      ray.time = ray_time(rb, i, s);
+      ray.org = moved(rb, i, at(rb.org, i), ray.time);
       ray.dir = o.samplecone > 0 ? rays::cone_sample(d, o.samplecone, false, uint32_t(s), uint32_t(ns), rot) : d;
       ray.tnear = bias;
       ray.tfar = o.maxdist;
@@ -271,7 +287,8 @@ void RayServices::indirectdiffuse(const slander::RayBatch& rb, float* r, float* 
     for (int s = 0; s < ns; ++s) {
       Ray ray;
       ray.point = uint32_t(i);
-      ray.org = at(rb.org, i);
+      ray.time = ray_time(rb, i, s);
+      ray.org = moved(rb, i, at(rb.org, i), ray.time);
       ray.dir = rays::cone_sample(n, o.coneangle, cosine, uint32_t(s), uint32_t(ns), rot);
       ray.tnear = bias;
       ray.tfar = o.maxdist;
@@ -288,7 +305,8 @@ void RayServices::transmission(const slander::RayBatch& rb, float* r, float* g, 
   for (int i = 0; i < rb.n; ++i)
     if (active(rb, i)) r[i] = g[i] = b[i] = 0.0f;
   const float bias = o.bias >= 0 ? o.bias : bias_;
-  const int ns = o.samplecone > 0 ? samples_at_level(o.samples) : 1;  // without a cone: the same ray
+  // Without a cone (or motion) the rays would all be the same: one.
+  const int ns = o.samplecone > 0 || rays_.has_motion() ? samples_at_level(o.samples) : 1;
   const HitSides sides = sides_of(o);
   std::vector<Ray> rays;
   for (int i = 0; i < rb.n; ++i) {
@@ -305,7 +323,8 @@ void RayServices::transmission(const slander::RayBatch& rb, float* r, float* g, 
     for (int s = 0; s < ns; ++s) {
       Ray ray;
       ray.point = uint32_t(i);
-      ray.org = org;
+      ray.time = ray_time(rb, i, s);
+      ray.org = moved(rb, i, org, ray.time);
       ray.dir = o.samplecone > 0 ? rays::cone_sample(d, o.samplecone, false, uint32_t(s), uint32_t(ns), rot) : d;
       ray.tnear = bias;
       ray.tfar = std::min(len - bias, o.maxdist);
@@ -320,7 +339,7 @@ void RayServices::transmission(const slander::RayBatch& rb, float* r, float* g, 
     std::vector<Ray> next;
     shaded.clear(), origins.clear(), shaded_ray.clear();
     for (Ray& ray : rays) {
-      const RayHit h = rays_.intersect(RayKind::Transmission, ray.org, ray.dir, ray.tnear, ray.tfar, sides, &o.subset);
+      const RayHit h = rays_.intersect(RayKind::Transmission, ray.org, ray.dir, ray.tnear, ray.tfar, sides, &o.subset, ray.time);
       if (!h.hit) {
         r[ray.point] += ray.weight * ray.through[0];
         g[ray.point] += ray.weight * ray.through[1];
@@ -380,13 +399,14 @@ void RayServices::occlusion(const slander::RayBatch& rb, float* out) {
     out[i] = 0.0f;
     const V3 n = unit_or_zero(at(rb.dir, i));
     if (n == V3(0.0f) || t_state.level >= max_depth_) continue;
-    const V3 p = at(rb.org, i);
     const rays::Rotation rot = rays::rotation(rb.seed, uint64_t(i));
     int blocked = 0;
     for (int s = 0; s < ns; ++s) {
+      const float time = ray_time(rb, i, s);
+      const V3 p = moved(rb, i, at(rb.org, i), time);
       const V3 d = rays::cone_sample(n, o.coneangle, cosine, uint32_t(s), uint32_t(ns), rot);
-      blocked += any_hit ? rays_.occluded(RayKind::Transmission, p, d, bias, o.maxdist)
-                         : rays_.intersect(RayKind::Transmission, p, d, bias, o.maxdist, sides, &o.subset).hit;
+      blocked += any_hit ? rays_.occluded(RayKind::Transmission, p, d, bias, o.maxdist, time)
+                         : rays_.intersect(RayKind::Transmission, p, d, bias, o.maxdist, sides, &o.subset, time).hit;
     }
     out[i] = float(blocked) / float(ns);
   }
@@ -410,10 +430,11 @@ void RayServices::gather(const slander::RayBatch& rb, const float* index, const 
     const uint32_t k = uint32_t(std::clamp(index[i], 0.0f, float(n - 1)));
     const V3 d = rays::cone_sample(axis, std::clamp(angle[i], 0.0f, 3.1415926f), cosine, k, n,
                                    rays::rotation(rb.seed, uint64_t(i)));
-    origins[size_t(i)] = at(rb.org, i);
+    const float time = ray_time(rb, i, int(k));
+    origins[size_t(i)] = moved(rb, i, at(rb.org, i), time);
     dirs[size_t(i)] = d;
     if (t_state.level < max_depth_)
-      hits[size_t(i)] = rays_.intersect(RayKind::Trace, origins[size_t(i)], d, bias, o.maxdist, sides, &o.subset);
+      hits[size_t(i)] = rays_.intersect(RayKind::Trace, origins[size_t(i)], d, bias, o.maxdist, sides, &o.subset, time);
     hit[i] = hits[size_t(i)].hit ? 1.0f : 0.0f;
   }
   bool shade = false;
@@ -435,7 +456,7 @@ void RayServices::gather(const slander::RayBatch& rb, const float* index, const 
       if (out.components == 3) {
         const Vec3Array* a = v == "P" ? &g.P : v == "N" ? &g.N : v == "Ng" ? &g.Ng : v == "Cs" ? &g.Cs
                              : v == "Os" ? &g.Os : v == "dPdu" ? &g.dPdu : v == "dPdv" ? &g.dPdv : nullptr;
-        if (a) put(RayScene::lerp(*a, h));
+        if (a) put(a == &g.P ? rays_.position(h) : RayScene::lerp(*a, h));
       } else if (out.components == 1) {
         const std::vector<float>* a = v == "s" ? &g.s : v == "t" ? &g.t : v == "u" ? &g.u : v == "v" ? &g.v : nullptr;
         if (a) out.data[0][i] = RayScene::lerp(*a, h);

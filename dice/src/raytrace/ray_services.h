@@ -53,6 +53,7 @@ class RayServices : public Services {
     float tnear = 0, tfar = 1e30f;
     float weight = 1;  // colour still to come through (trace); transmission so far (shadows)
     float through[3] = {1, 1, 1};
+    float time = 0;  // 0 shutter open .. 1 close (moving geometry)
   };
 
  private:
@@ -67,6 +68,10 @@ class RayServices : public Services {
   void shade_hits(const std::vector<RayHit>& hits, const std::vector<V3>& origins, bool shadow,
                   const std::string& label, uint64_t seed, const AfterShade& after);
   slander::ShadingEngine& engine(int level);
+  // Ray s of point i of a batch: its time over the shutter (a hash, 0 without motion) and its
+  // origin moved to that time along the batch's dPdtime.
+  float ray_time(const slander::RayBatch& rb, int i, int s) const;
+  V3 moved(const slander::RayBatch& rb, int i, const V3& org, float time) const;
 
   const Scene& scene_;
   RayScene::ShaderSets sets_;
