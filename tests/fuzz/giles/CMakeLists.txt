@@ -3,9 +3,13 @@
 # entry point over the seed corpus plus deterministic mutations, registered as a test.
 add_executable(giles_fuzz_driver fuzz_driver.cpp fuzz_compiler.cpp)
 target_link_libraries(giles_fuzz_driver PRIVATE giles buffy_warnings)
-add_test(NAME GilesFuzz.CorpusAndMutations
-         COMMAND giles_fuzz_driver ${CMAKE_CURRENT_SOURCE_DIR}/corpus 10000)
-set_tests_properties(GilesFuzz.CorpusAndMutations PROPERTIES TIMEOUT 300)
+# Four shards (each input goes to exactly one), so that ctest -j runs them side by side: the
+# whole run is ~48 s under ASan. COST: started first in a fresh build (no ctest timings yet).
+foreach(shard RANGE 3)
+  add_test(NAME GilesFuzz.CorpusAndMutations.${shard}of4
+           COMMAND giles_fuzz_driver ${CMAKE_CURRENT_SOURCE_DIR}/corpus 10000 ${shard} 4)
+  set_tests_properties(GilesFuzz.CorpusAndMutations.${shard}of4 PROPERTIES TIMEOUT 300 COST 12)
+endforeach()
 
 if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
   get_target_property(giles_dir giles SOURCE_DIR)

@@ -1,6 +1,9 @@
 // Plain driver for the compiler's fuzz entry point (any compiler): runs every seed in the corpus
 // folder, then a fixed number of deterministic mutations of them (byte flips, token insertions,
 // truncations, duplications). A crash or hang fails the test; nothing else is asserted.
+// With SHARD and SHARDS it runs only the inputs whose index is SHARD modulo SHARDS (the mutations
+// are still all generated, so the shards together run exactly the unsharded inputs): ctest runs
+// the shards in parallel.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -68,10 +71,22 @@ std::string mutate(const std::string& in, Rng& rng) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CORPUS_DIR [MUTATIONS]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CORPUS_DIR [MUTATIONS [SHARD SHARDS]]\n", argv[0]);
     return 2;
   }
   int mutations = argc > 2 ? std::atoi(argv[2]) : 2000;
+  int shard = argc > 4 ? std::atoi(argv[3]) : 0, shards = argc > 4 ? std::atoi(argv[4]) : 1;
+  if (shards < 1 || shard < 0 || shard >= shards) {
+    std::fprintf(stderr, "bad shard %d of %d\n", shard, shards);
+    return 2;
+  }
+  size_t index = 0, ran = 0;
+  auto run_mine = [&](const std::string& s) {
+    if (index++ % static_cast<size_t>(shards) == static_cast<size_t>(shard)) {
+      run(s);
+      ++ran;
+    }
+  };
   std::vector<std::string> seeds;
   std::vector<std::filesystem::path> paths;
   for (const auto& e : std::filesystem::directory_iterator(argv[1])) paths.push_back(e.path());
@@ -81,14 +96,16 @@ int main(int argc, char** argv) {
     std::ostringstream ss;
     ss << in.rdbuf();
     seeds.push_back(ss.str());
-    run(seeds.back());
+    run_mine(seeds.back());
   }
   if (seeds.empty()) {
     std::fprintf(stderr, "no seeds in %s\n", argv[1]);
     return 2;
   }
   Rng rng{0x9E3779B97F4A7C15ull};
-  for (int i = 0; i < mutations; ++i) run(mutate(seeds[rng.below(seeds.size())], rng));
-  std::printf("giles fuzz driver: %zu seeds, %d mutations, no crash\n", seeds.size(), mutations);
+  for (int i = 0; i < mutations; ++i) run_mine(mutate(seeds[rng.below(seeds.size())], rng));
+  std::printf("giles fuzz driver: shard %d of %d: ran %zu of %zu inputs (%zu seeds, %d mutations), "
+              "no crash\n",
+              shard, shards, ran, index, seeds.size(), mutations);
   return 0;
 }

@@ -8,6 +8,8 @@ add_executable(ribparse_fuzz_driver fuzz_driver.cpp)
 target_link_libraries(ribparse_fuzz_driver PRIVATE ribparse_fuzz_entry ribparse buffy_warnings)
 add_test(NAME RibParse.FuzzCorpusAndMutations
          COMMAND ribparse_fuzz_driver ${CMAKE_CURRENT_SOURCE_DIR}/corpus 3000)
+# ~11 s under ASan: started early in a fresh build (no ctest timings yet).
+set_tests_properties(RibParse.FuzzCorpusAndMutations PROPERTIES COST 11)
 
 if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
   # The parser's own sources are compiled into the target so that libFuzzer sees their coverage.
