@@ -11,5 +11,7 @@ set_tests_properties(farm.tiles_cli PROPERTIES LABELS farm TIMEOUT 300 PASS_REGU
 add_test(NAME farm.slurm
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:buffy> ${_scene}
                  ${CMAKE_CURRENT_BINARY_DIR}/slurm)
-set_tests_properties(farm.slurm PROPERTIES LABELS farm TIMEOUT 600 RUN_SERIAL TRUE
+# ~30 s, much of it waiting on Slurm's scheduling: COST starts it first (a fresh build has no
+# ctest timings yet) and other tests run beside it (its jobs have a 180 s limit).
+set_tests_properties(farm.slurm PROPERTIES LABELS farm TIMEOUT 600 COST 30
                      SKIP_REGULAR_EXPRESSION "FARM-SKIP:")
