@@ -27,6 +27,7 @@ packages=(
   libglfw3-dev libimgui-dev libgl-dev libfftw3-dev
   libgtest-dev googletest libbenchmark-dev
   xvfb xauth fonts-dejavu-core clang libclang-rt-14-dev
+  ninja-build lld
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -39,6 +40,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# A build/ configured for the first time here uses Ninja (less overhead than make, and it keeps
+# both cores busy to the end); an existing build/ keeps its generator.
+[ -f build/CMakeCache.txt ] || cmake_args+=(-G Ninja)
 cmake -S . -B build "${cmake_args[@]}" > build.log 2>&1 || { cat build.log; exit 1; }
 if ! cmake --build build -j2 >> build.log 2>&1; then
   grep -E "error|Error" build.log | head -40

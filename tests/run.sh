@@ -14,7 +14,9 @@ t0=$SECONDS
 ./setup.sh --tests
 phase "configure + build build/"
 
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DBUFFY_SANITIZE=ON -DBUFFY_BUILD_RENDERER=OFF \
+asan_args=()
+[ -f build-asan/CMakeCache.txt ] || asan_args+=(-G Ninja)  # as setup.sh: Ninja for a new build
+cmake -S . -B build-asan "${asan_args[@]}" -DCMAKE_BUILD_TYPE=Debug -DBUFFY_SANITIZE=ON -DBUFFY_BUILD_RENDERER=OFF \
   -DBUFFY_BUILD_BENCH=OFF > build-asan.log 2>&1 || { cat build-asan.log; exit 1; }
 if ! cmake --build build-asan -j2 >> build-asan.log 2>&1; then
   grep -E "error|Error" build-asan.log | head -40
