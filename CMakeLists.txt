@@ -38,6 +38,16 @@ add_library(buffy_warnings INTERFACE)
 # (GCC bug 105329), so it cannot be an error.
 target_compile_options(buffy_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${BUFFY_WERROR}>:-Werror>)
+# lld links the executables several times faster than GNU ld (the test executables each link the
+# big static libraries); used when the compiler accepts it (Debian: package lld, in setup.sh).
+option(BUFFY_LLD "Link with lld when available" ON)
+if(BUFFY_LLD)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld BUFFY_HAVE_LLD)
+  if(BUFFY_HAVE_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
 if(BUFFY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
