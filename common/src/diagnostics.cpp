@@ -38,6 +38,7 @@ std::string printable_source_line(std::string_view line, size_t max_len) {
 
 std::string format_diagnostic(const Diagnostic& d) {
   std::string out;
+  out.reserve(d.loc.file.size() + d.message.size() + 2 * d.source_line.size() + 48);  // one allocation
   out += d.loc.file.empty() ? std::string_view("<input>") : d.loc.file;
   if (d.loc.line > 0) {
     out += ':';

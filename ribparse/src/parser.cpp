@@ -4,6 +4,7 @@
 // (ReadArchive search path, cycle detection, depth limit; ArchiveBegin/End record and replay).
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 #include <unordered_map>
 
@@ -94,16 +95,37 @@ std::string describe_token(const Token& t) { return describe(t); }
 
 using namespace detail;
 
-Parser::Impl::Impl(RiTarget& t, DiagnosticSink& s, ParseOptions o)
-    : target(t), sink(s), opts(std::move(o)), mode(opts.mode) {
-  for (auto& [name, decl] : standard_declarations()) {
-    Declaration d;
-    std::string err;
-    parse_declaration(decl, &d, nullptr, &err);
-    declarations[name] = d;
-    builtin_declarations.insert(name);
-  }
+namespace {
+// The standard declarations, parsed once per process.
+const std::unordered_map<std::string, Declaration>& standard_table() {
+  static const auto table = [] {
+    std::unordered_map<std::string, Declaration> t;
+    for (auto& [name, decl] : standard_declarations()) {
+      Declaration d;
+      std::string err;
+      parse_declaration(decl, &d, nullptr, &err);
+      t[name] = d;
+    }
+    return t;
+  }();
+  return table;
 }
+}  // namespace
+
+const Declaration* Parser::Impl::find_declaration(const std::string& name) const {
+  auto it = declarations.find(name);
+  if (it != declarations.end()) return &it->second;
+  const auto& standard = standard_table();
+  auto st = standard.find(name);
+  return st == standard.end() ? nullptr : &st->second;
+}
+
+bool Parser::Impl::builtin_declared(const std::string& name) const {
+  return !declarations.count(name) && standard_table().count(name);
+}
+
+Parser::Impl::Impl(RiTarget& t, DiagnosticSink& s, ParseOptions o)
+    : target(t), sink(s), opts(std::move(o)), mode(opts.mode) {}
 
 SourceLoc Parser::Impl::loc_of(const Token& t) const {
   return SourceLoc{input ? input->file : std::string_view(), t.line, t.col};
@@ -140,10 +162,11 @@ void Parser::Impl::report(Severity sev, ErrorCode code, const SourceLoc& loc, si
   if (buf.empty() && lex && loc.line > 0 && input && loc.file == input->file) buf = lex->buffer();
   if (!buf.empty() && loc.line > 0) {
     if (offset > buf.size()) offset = buf.size();
-    size_t b = offset;
-    while (b > 0 && buf[b - 1] != '\n') --b;
-    size_t e = offset;
-    while (e < buf.size() && buf[e] != '\n') ++e;
+    // The line around offset (memrchr/memchr: binary RIB can have very long "lines").
+    const void* nl_before = offset ? memrchr(buf.data(), '\n', offset) : nullptr;
+    size_t b = nl_before ? size_t(static_cast<const char*>(nl_before) - buf.data()) + 1 : 0;
+    const void* nl_after = std::memchr(buf.data() + offset, '\n', buf.size() - offset);
+    size_t e = nl_after ? size_t(static_cast<const char*>(nl_after) - buf.data()) : buf.size();
     if (e > b && buf[e - 1] == '\r') --e;
     std::string_view line = buf.substr(b, e - b);
     size_t caret = offset - b;
@@ -151,6 +174,7 @@ void Parser::Impl::report(Severity sev, ErrorCode code, const SourceLoc& loc, si
     if (line.size() > 160 && caret > 80) from = caret - 80;
     std::string_view shown = line.substr(from, 160);
     std::string text;
+    text.reserve(shown.size() + 6);
     if (from) text = "...";
     for (char c : shown) {
       unsigned char u = static_cast<unsigned char>(c);

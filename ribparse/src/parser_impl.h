@@ -116,9 +116,12 @@ struct Parser::Impl {
   bool limit_reported = false;
 
   detail::BinaryTables tables;
+  // The stream's Declares; a name not declared there is looked up in the built-in standard
+  // table (shared by all parsers, built once).
   std::unordered_map<std::string, Declaration> declarations;
-  // Names still typed only by the built-in standard table (not by a Declare in the stream).
-  std::set<std::string, std::less<>> builtin_declarations;
+  const Declaration* find_declaration(const std::string& name) const;
+  // True for a name still typed only by the built-in standard table (not by a Declare).
+  bool builtin_declared(const std::string& name) const;
   std::vector<detail::Block> blocks;
   detail::AttrState attr;
   detail::OptState opt;

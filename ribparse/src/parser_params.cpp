@@ -425,8 +425,8 @@ bool Parser::Impl::resolve_param_type(std::string_view token, Param& p, ParamCon
     p.inline_declared = true;
   } else {
     p.name = std::string(token);
-    auto it = declarations.find(p.name);
-    if (it == declarations.end()) {
+    const Declaration* found = find_declaration(p.name);
+    if (!found) {
       if (ctx == ParamContext::Primitive) {
         error_at(at, req_name() + ": undeclared parameter \"" + p.name.substr(0, 80) +
                          "\" (declare it with Declare or inline, e.g. \"varying float " +
@@ -438,7 +438,7 @@ bool Parser::Impl::resolve_param_type(std::string_view token, Param& p, ParamCon
       p.inferred_type = true;
       return true;
     }
-    d = it->second;
+    d = *found;
   }
   p.storage = d.storage;
   p.type = d.type;
@@ -741,7 +741,7 @@ bool Parser::Impl::validate_uniform_params(bool shader) {
   if (shader) {
     for (size_t i = 0; i < params.size(); ++i) {
       Param& p = params[i];
-      if (p.inferred_type || p.inline_declared || !builtin_declarations.count(p.name)) continue;
+      if (p.inferred_type || p.inline_declared || !builtin_declared(p.name)) continue;
       size_t per = size_t(p.components) * size_t(p.array_size);
       if (p.value_count() == per) continue;
       p.inferred_type = true;

@@ -47,7 +47,6 @@ void Parser::Impl::handle_Declare() {
     return;
   }
   declarations[name] = d;
-  builtin_declarations.erase(name);
   target.declare(req_loc, name, decl, d);
 }
 
