@@ -234,13 +234,14 @@ struct Renderer::Impl : detail::StageHost {
     }
   };
   Oracle oracle{this};
+  bool stitch = true;  // RenderOptions::stitch of the render under way
 
   DiceSettings settings_for(const Primitive& p) const {
     DiceSettings ds;
     ds.camera = &scene.camera;
     ds.shading_rate = scene.objects[p.object].attributes->shading_rate;
     ds.max_grid_size = scene.options.grid_size;
-    ds.oracle = &oracle;
+    ds.oracle = stitch ? &oracle : nullptr;
     return ds;
   }
 
@@ -584,6 +585,7 @@ bool Renderer::render(Framebuffer& fb, const RenderOptions& ro) {
   const Options& o = scene_.options;
   m.aovs = fb.aovs();
   m.crop = o.hider.crop_or_full();
+  m.stitch = ro.stitch;
   // Only the picture is rendered (a FrameAspectRatio picture may be smaller than the raster).
   m.crop.x1 = std::min(m.crop.x1, scene_.camera.picture_width());
   m.crop.y1 = std::min(m.crop.y1, scene_.camera.picture_height());

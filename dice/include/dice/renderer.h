@@ -78,6 +78,9 @@ struct RenderOptions {
   // Called after each bucket (serialised): buckets done, total.
   std::function<void(int, int)> progress;
   // Draw only these buckets' pixels? (no: the whole crop window is rendered)
+  // Tests only: false dices every piece without T-junction stitching (docs/dice.md, rule 4),
+  // to show the cracks it closes.
+  bool stitch = true;
 };
 
 class Renderer {
