@@ -2,7 +2,9 @@
 // libraries each loads (prints a table; run it by hand, never a timed test):
 //   buffy --help, buffy catrib, buffy disasm, giles, buffy shade (no textures): start-up bound;
 //   buffy render of a 320x240 one-sphere scene to TIFF (tests/bench/startup/sphere.rib).
-// Each command runs once to warm the file cache, then `runs` times; min and median wall time.
+// Each command runs once to warm the file cache, then `runs` times; min and median of the wall time
+// and of the CPU time (user + system of the child). On a loaded machine the CPU time and the
+// minimum wall time are the figures to compare.
 // The shared-library count is what the dynamic loader maps (LD_TRACE_LOADED_OBJECTS, as ldd).
 #include <fmt/core.h>
 #include <sys/resource.h>
@@ -94,8 +96,8 @@ int main(int argc, char** argv) {
       {"buffy render sphere.rib (320x240 TIFF)", {buffy, "render", "sphere.rib"}},
   };
   fmt::print("shared libraries loaded: buffy {}, giles {}\n", shared_libraries(buffy), shared_libraries(giles));
-  fmt::print("{:<42} {:>10} {:>10} {:>10}   ({} runs; CPU = user + system)\n", "command", "min ms",
-             "median ms", "CPU ms", runs);
+  fmt::print("{:<42} {:>9} {:>9} {:>9} {:>9}   ({} runs; CPU = user + system)\n", "command",
+             "wall min", "median", "CPU min", "median", runs);
   for (const Case& c : cases) {
     if (run_once(c.argv, work.string()) < 0) {
       fmt::print("{:<42} failed\n", c.name);
@@ -109,7 +111,8 @@ int main(int argc, char** argv) {
     }
     std::sort(t.begin(), t.end());
     std::sort(cpu.begin(), cpu.end());
-    fmt::print("{:<42} {:>10.1f} {:>10.1f} {:>10.1f}\n", c.name, t.front(), t[t.size() / 2], cpu[cpu.size() / 2]);
+    fmt::print("{:<42} {:>9.1f} {:>9.1f} {:>9.1f} {:>9.1f}\n", c.name, t.front(), t[t.size() / 2],
+               cpu.front(), cpu[cpu.size() / 2]);
   }
   std::error_code ec;
   fs::remove_all(work, ec);
