@@ -165,10 +165,13 @@ bool write_display_file(const Framebuffer& fb, const DisplayRequest& d, const st
   const int w = win.width(), h = win.height();
   if (w <= 0 || h <= 0) return fail("display \"" + d.name + "\": the image is empty (crop window)");
   const size_t n = size_t(w) * size_t(h) * size_t(nch);
-  std::vector<float> fvals(n);
-  std::vector<std::uint32_t> ivals;  // exact ids / quantized integers
   const bool integer = store != Store::f32;
-  if (integer) ivals.resize(n);
+  std::vector<float> fvals;          // float channels
+  std::vector<std::uint32_t> ivals;  // exact ids / quantized integers
+  if (integer)
+    ivals.resize(n);
+  else
+    fvals.resize(n);
   size_t o = 0;
   for (int y = win.y0; y < win.y1; ++y)
     for (int x = win.x0; x < win.x1; ++x) {

@@ -5,6 +5,7 @@
 // IMAGEFULLWIDTH/LENGTH tags, and the shadow matrices in Pixar's matrix tags.
 #include <tiffio.h>
 
+#include <algorithm>
 #include <cstdarg>
 #include <cstdio>
 #include <vector>
@@ -81,14 +82,17 @@ bool write_tiff(const std::string& path, const ImageLayout& l, PixelType type, c
   }
   TIFFSetField(tif, TIFFTAG_SOFTWARE, "buffy");
 
-  // libtiff's predictors work in place: write from a copy of each row.
+  // One strip at a time (TIFFWriteEncodedStrip): libtiff compresses a whole strip with
+  // libdeflate, several times faster than zlib's streaming on scanlines. Its predictors work in
+  // place, so each strip is written from a copy.
   const size_t row_bytes = size_t(l.width) * size_t(nch) * bytes;
-  std::vector<unsigned char> row(row_bytes);
+  std::vector<unsigned char> strip(row_bytes * rows);
   bool ok = true;
-  for (int y = 0; y < l.height && ok; ++y) {
-    const auto* src = static_cast<const unsigned char*>(pixels) + size_t(y) * row_bytes;
-    std::copy(src, src + row_bytes, row.begin());
-    ok = TIFFWriteScanline(tif, row.data(), uint32_t(y), 0) == 1;
+  for (uint32_t s = 0, y0 = 0; y0 < uint32_t(l.height) && ok; ++s, y0 += rows) {
+    const size_t n = row_bytes * std::min<size_t>(rows, size_t(l.height) - y0);
+    const auto* src = static_cast<const unsigned char*>(pixels) + size_t(y0) * row_bytes;
+    std::copy(src, src + n, strip.begin());
+    ok = TIFFWriteEncodedStrip(tif, s, strip.data(), tmsize_t(n)) >= 0;
   }
   if (ok) ok = TIFFFlush(tif) == 1;
   TIFFClose(tif);
