@@ -64,5 +64,8 @@ target_link_libraries(dice PUBLIC dice_scene dice_output slander
 # The tile files (src/tile_file.cpp) are read and written through OpenEXR directly.
 target_link_libraries(dice PRIVATE PkgConfig::OPENEXR)
 # Ray tracing for SL's trace/occlusion/transmission/gather (src/raytrace/; no Embree type in a
-# public header).
-target_link_libraries(dice PRIVATE embree)
+# public header). Embree is opened on the first ray (src/raytrace/embree_lazy.cpp), not linked:
+# only its headers are used here.
+target_sources(dice PRIVATE src/raytrace/embree_lazy.cpp)
+target_include_directories(dice SYSTEM PRIVATE $<TARGET_PROPERTY:embree,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(dice PRIVATE buffy_common)
