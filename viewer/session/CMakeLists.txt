@@ -16,6 +16,8 @@ add_library(buffy_session STATIC
 target_include_directories(buffy_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(buffy_session PUBLIC buffy_warnings fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE dice slander ribparse giles buffy_imgshade)
-# FFTW (libfftw3-dev) for the aliasing analysis' power spectra.
+# FFTW (libfftw3-dev) for the aliasing analysis' power spectra: its header here, the library
+# opened on first use (aliasing.cpp, buffy/lazy_library.h), so only that analysis loads it.
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
-target_link_libraries(buffy_session PRIVATE PkgConfig::FFTW3)
+target_include_directories(buffy_session SYSTEM PRIVATE ${FFTW3_INCLUDE_DIRS})
+target_link_libraries(buffy_session PRIVATE buffy_common)

@@ -1,5 +1,6 @@
 // The aliasing analysis (aliasing.h): local frequency from SL's micropolygon changes, the raster
-// mapping, and the grid's power spectrum through FFTW.
+// mapping, and the grid's power spectrum through FFTW (opened on first use: only the aliasing
+// analysis needs it, so no other `buffy` process loads it).
 #include "viewer/aliasing.h"
 
 #include <fftw3.h>
@@ -8,6 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <type_traits>
+
+#include "buffy/lazy_library.h"
 
 namespace buffy::viewer {
 
@@ -137,20 +141,50 @@ int pow2_at_least(int n) {
   return s;
 }
 
+// The FFTW functions used here, from libfftw3 opened on first use.
+struct Fftw {
+  decltype(&::fftw_alloc_real) alloc_real = nullptr;
+  decltype(&::fftw_alloc_complex) alloc_complex = nullptr;
+  decltype(&::fftw_plan_dft_r2c_2d) plan_dft_r2c_2d = nullptr;
+  decltype(&::fftw_execute) execute = nullptr;
+  decltype(&::fftw_destroy_plan) destroy_plan = nullptr;
+  decltype(&::fftw_free) free = nullptr;
+};
+
+// Null (the reason in `error`) when libfftw3 cannot be loaded.
+const Fftw* fftw(std::string& error) {
+  static buffy::LazyLibrary lib("FFTW", {"libfftw3.so.3"});
+  static std::string load_error;
+  static const Fftw* const f = []() -> const Fftw* {
+    static Fftw t;
+    auto get = [](auto& fn, const char* name) {
+      fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(lib.symbol(name, &load_error));
+      return fn != nullptr;
+    };
+    const bool ok = get(t.alloc_real, "fftw_alloc_real") && get(t.alloc_complex, "fftw_alloc_complex") &&
+                    get(t.plan_dft_r2c_2d, "fftw_plan_dft_r2c_2d") && get(t.execute, "fftw_execute") &&
+                    get(t.destroy_plan, "fftw_destroy_plan") && get(t.free, "fftw_free");
+    return ok ? &t : nullptr;
+  }();
+  if (!f) error = load_error;
+  return f;
+}
+
 struct FftwPlan {
+  const Fftw& fftw;
   int size = 0;
   double* in = nullptr;
   fftw_complex* out = nullptr;
   fftw_plan plan = nullptr;
-  explicit FftwPlan(int s) : size(s) {
-    in = fftw_alloc_real(std::size_t(s) * s);
-    out = fftw_alloc_complex(std::size_t(s) * (s / 2 + 1));
-    plan = fftw_plan_dft_r2c_2d(s, s, in, out, FFTW_ESTIMATE);
+  FftwPlan(const Fftw& f, int s) : fftw(f), size(s) {
+    in = fftw.alloc_real(std::size_t(s) * s);
+    out = fftw.alloc_complex(std::size_t(s) * (s / 2 + 1));
+    plan = fftw.plan_dft_r2c_2d(s, s, in, out, FFTW_ESTIMATE);
   }
   ~FftwPlan() {
-    if (plan) fftw_destroy_plan(plan);
-    fftw_free(in);
-    fftw_free(out);
+    if (plan) fftw.destroy_plan(plan);
+    fftw.free(in);
+    fftw.free(out);
   }
   FftwPlan(const FftwPlan&) = delete;
   FftwPlan& operator=(const FftwPlan&) = delete;
@@ -201,7 +235,7 @@ void add_spectrum(const GridValues& g, FftwPlan& fft, PixelSampling sampling,
         const double wv = std::pow(std::sin(3.141592653589793 * (j + 0.5) / nv), 2.0);
         fft.in[std::size_t(j) * S + i] = (v - mean) * wu * wv;
       }
-    fftw_execute(fft.plan);
+    fft.fftw.execute(fft.plan);
     const int half = S / 2 + 1;
     for (int y = 0; y < S; ++y)
       for (int x = 0; x < S; ++x) {
@@ -318,7 +352,9 @@ bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling,
   sp.grid = spectrum_grid;
   std::vector<double> power(std::size_t(S) * S, 0.0);
   double total = 0, beyond = 0;
-  FftwPlan fft(S);
+  const Fftw* fftw_lib = fftw(error);
+  if (!fftw_lib) return false;
+  FftwPlan fft(*fftw_lib, S);
   Vec2 mru, mrv;
   int with_steps = 0;
   for (std::size_t gi = 0; gi < grids.size(); ++gi) {

@@ -109,7 +109,8 @@ struct AliasInput {
 };
 
 // The analysis; `spectrum_grid` chooses the grid of the spectrum (-1: all of them). False and
-// `error` when the inputs do not match (sizes, channels).
+// `error` when the inputs do not match (sizes, channels) or FFTW (libfftw3, opened on first use)
+// cannot be loaded.
 bool analyse_aliasing(std::span<const AliasInput> grids, PixelSampling sampling, int spectrum_grid,
                       AliasReport& out, std::string& error);
 
