@@ -9,10 +9,14 @@ add_library(buffy_gui STATIC
   inspector_panel.cpp
   object_panel.cpp
   alias_panel.cpp
-  script_runner.cpp)
+  script_runner.cpp
+  glfw_lazy.cpp)
 target_include_directories(buffy_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The GLFW and OpenGL3 backends ship inside libimgui.a; their headers live apart.
 target_include_directories(buffy_gui SYSTEM PRIVATE /usr/include/imgui/backends)
+# GLFW and OpenGL are opened when the window is (glfw_lazy.cpp), not linked: only their headers.
 target_link_libraries(buffy_gui PUBLIC buffy_session
-  PRIVATE buffy_warnings PkgConfig::IMGUI glfw OpenGL::GL fmt::fmt)
+  PRIVATE buffy_warnings PkgConfig::IMGUI fmt::fmt buffy_common)
+target_include_directories(buffy_gui SYSTEM PRIVATE $<TARGET_PROPERTY:glfw,INTERFACE_INCLUDE_DIRECTORIES>
+  $<TARGET_PROPERTY:OpenGL::GL,INTERFACE_INCLUDE_DIRECTORIES>)

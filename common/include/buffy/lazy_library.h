@@ -38,3 +38,15 @@ class LazyLibrary {
 };
 
 }  // namespace buffy
+
+// Defines the C function `name` (declared by the library's header, which must be included: the
+// compiler checks the signature) as a forwarder to the library's own, looked up on the first
+// call through `library` (an expression yielding a buffy::LazyLibrary&). When the library or the
+// function is missing, the forwarder returns 0 (null, or nothing) without calling it.
+//   BUFFY_LAZY_FORWARD(embree(), RTCScene, rtcNewScene, (RTCDevice device), (device))
+#define BUFFY_LAZY_FORWARD(library, ret, name, params, args)                              \
+  ret name params {                                                                      \
+    static const auto fn = reinterpret_cast<decltype(&::name)>((library).symbol(#name)); \
+    if (!fn) return static_cast<ret>(0);                                                 \
+    return fn args;                                                                      \
+  }

@@ -24,20 +24,9 @@ buffy::LazyLibrary& embree() {
   return lib;
 }
 
-template <class Fn>
-Fn embree_fn(const char* name) {
-  return reinterpret_cast<Fn>(embree().symbol(name));
-}
-
 }  // namespace
 
-// Defines `name` forwarding to Embree's; a default value when Embree is missing.
-#define BUFFY_EMBREE(ret, name, params, args)                                \
-  RTC_API ret name params {                                                  \
-    static const auto fn = embree_fn<decltype(&::name)>(#name);              \
-    if (!fn) return ret();                                                   \
-    return fn args;                                                          \
-  }
+#define BUFFY_EMBREE(ret, name, params, args) BUFFY_LAZY_FORWARD(embree(), ret, name, params, args)
 
 RTC_API RTCDevice rtcNewDevice(const char* config) {
   static const auto fn = [] {
