@@ -14,6 +14,11 @@ bool write_png(const std::string& path, const ImageLayout& layout, PixelType typ
 bool write_exr(const std::string& path, const ImageLayout& layout, PixelType type, const void* pixels,
                std::string& error);   // exr_writer.cpp
 
+// Whether libtiff / libpng (opened on first use, image_libs_lazy.cpp) can be loaded; false with
+// the reason in `error`.
+bool tiff_library(std::string& error);
+bool png_library(std::string& error);
+
 // Bytes per channel value of a pixel type.
 inline size_t type_size(PixelType t) {
   switch (t) {

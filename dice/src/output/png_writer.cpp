@@ -47,6 +47,7 @@ void unassociate(T* px, size_t n, int nch, int alpha) {
 
 bool write_png(const std::string& path, const ImageLayout& l, PixelType type, const void* pixels,
                std::string& error) {
+  if (!png_library(error)) return false;
   const int nch = l.channels;
   if (nch < 1 || nch > 4) {
     error = "png holds 1 to 4 channels, not " + std::to_string(nch);

@@ -10,6 +10,7 @@ set(DICE_OUTPUT_SOURCES
   src/output/framebuffer.cpp
   src/output/hider_options.cpp
   src/output/image_file.cpp
+  src/output/image_libs_lazy.cpp
   src/output/image_compare.cpp
   src/output/make_maps.cpp
   src/output/pixel_filter.cpp
@@ -28,6 +29,7 @@ if(NOT TARGET dice_output)
   add_library(dice_output STATIC ${_dice_output_files})
   target_include_directories(dice_output PUBLIC "${_dice_output_root}/include")
   # OpenImageIO only through the plugin; TIFF, PNG and OpenEXR directly.
-  target_link_libraries(dice_output PRIVATE buffy_warnings buffy_oiio_loader PkgConfig::TIFF PkgConfig::PNG
-                        PkgConfig::OPENEXR)
+  # libtiff and libpng opened on first use (src/output/image_libs_lazy.cpp): their headers only.
+  target_link_libraries(dice_output PRIVATE buffy_warnings buffy_oiio_loader buffy_common PkgConfig::OPENEXR)
+  target_include_directories(dice_output SYSTEM PRIVATE ${TIFF_INCLUDE_DIRS} ${PNG_INCLUDE_DIRS})
 endif()

@@ -30,6 +30,7 @@ int on_warning(TIFF*, void*, const char*, const char*, va_list) { return 1; }  /
 
 bool write_tiff(const std::string& path, const ImageLayout& l, PixelType type, const void* pixels,
                 std::string& error) {
+  if (!tiff_library(error)) return false;
   std::string message;
   TIFFOpenOptions* opts = TIFFOpenOptionsAlloc();
   TIFFOpenOptionsSetErrorHandlerExtR(opts, on_error, &message);
