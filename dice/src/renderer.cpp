@@ -174,15 +174,18 @@ struct Renderer::Impl : detail::StageHost {
       if (all_out) return pl;
     }
     int depth = p.key.depth();
-    bool crosses_eye = cam.perspective() && b.min.z < cam.near_clip();
+    bool crosses_eye = cam.perspective() && b.min.z < cam.eye_split_plane();
     if (crosses_eye) {
+      // Split until the parts are behind the near plane (culled above) or wholly in front of the
+      // eye-split plane. A piece still crossing at the limit is tiny and lies (almost) wholly
+      // behind the near plane: it is culled, as Aqsis and PRMan cull at their eyesplits limit.
+      // (Estimating it instead could never dice it: it would split to kMaxSplitDepth, 2^72 pieces.)
+      if (depth >= kMaxEyeSplitDepth) return pl;
       pl.bx = pl.by = 0;
       pl.raster = Box2(V2(-1e30f), V2(1e30f));
-      if (depth < kMaxEyeSplitDepth) {
-        pl.decision = Decision::EyeSplit;
-        pl.estimate.split_u = depth % 2 == 0;
-        return pl;
-      }
+      pl.decision = Decision::EyeSplit;
+      pl.estimate.split_u = depth % 2 == 0;
+      return pl;
     } else {
       Box2 r = cam.raster_bound(b);
       if (cam.depth_of_field()) {

@@ -101,7 +101,7 @@ float SurfacePiece::edge_length(const DiceSettings& s, bool in_u, float fixed, f
   V3 prev;
   for (int i = 0; i < kSamples; ++i) {
     V3 p = g.P.get(size_t(i));
-    if (cam.perspective() && p.z < cam.near_clip()) return 1e30f;
+    if (cam.perspective() && p.z < cam.eye_split_plane()) return 1e30f;
     V3 r = cam.to_raster(p);
     if (i > 0) len += std::hypot(r.x - prev.x, r.y - prev.y);
     prev = r;

@@ -65,6 +65,9 @@ class Camera {
   int yres() const { return opt_.yres; }
   bool perspective() const { return opt_.projection == ProjectionKind::Perspective; }
   float near_clip() const { return opt_.near_clip; }
+  // Perspective pieces reaching nearer than this cannot be projected and are eye-split; ones wholly
+  // beyond it are diced even when they straddle the near plane (the hider clips their samples).
+  float eye_split_plane() const { return 0.5f * opt_.near_clip; }
   float far_clip() const { return opt_.far_clip; }
   // The screen window actually used (defaults resolved from the frame aspect ratio).
   float screen_left() const { return screen_[0]; }
