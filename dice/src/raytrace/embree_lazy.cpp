@@ -47,6 +47,8 @@ BUFFY_EMBREE(void, rtcCommitScene, (RTCScene scene), (scene))
 BUFFY_EMBREE(RTCGeometry, rtcNewGeometry, (RTCDevice device, enum RTCGeometryType type), (device, type))
 BUFFY_EMBREE(void, rtcReleaseGeometry, (RTCGeometry geometry), (geometry))
 BUFFY_EMBREE(void, rtcCommitGeometry, (RTCGeometry geometry), (geometry))
+BUFFY_EMBREE(void, rtcSetGeometryTimeStepCount, (RTCGeometry geometry, unsigned int timeStepCount),
+             (geometry, timeStepCount))
 BUFFY_EMBREE(void, rtcAttachGeometryByID, (RTCScene scene, RTCGeometry geometry, unsigned int geomID),
              (scene, geometry, geomID))
 BUFFY_EMBREE(void, rtcSetSharedGeometryBuffer,
