@@ -33,6 +33,7 @@ set(DICE_RENDER_SOURCES
   src/frame.cpp
   src/tile.cpp
   src/tile_file.cpp
+  src/raytrace/footprint.cpp
   src/raytrace/ray_scene.cpp
   src/raytrace/ray_services.cpp
 )

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "footprint.h"
 #include "sampling.h"
 
 namespace dice::detail {
@@ -16,13 +17,16 @@ struct RayState {
   int level = 0;
   bool shadow = false;
   const std::string* label = nullptr;
+  float spread = 0;  // the cone spread of the rays whose hits are being shaded
+  // The grid being shaded is of footprint stencils of this many points (footprint.h), 1: not.
+  int stencil = 1;
 };
 thread_local RayState t_state;
 
 struct StateGuard {
   RayState saved;
-  StateGuard(int level, bool shadow, const std::string* label) : saved(t_state) {
-    t_state = {level, shadow, label};
+  StateGuard(int level, bool shadow, const std::string* label, float spread) : saved(t_state) {
+    t_state = {level, shadow, label, spread, 1};
   }
   ~StateGuard() { t_state = saved; }
 };
@@ -30,6 +34,40 @@ struct StateGuard {
 bool active(const slander::RayBatch& b, int i) { return !b.mask || b.mask[i]; }
 
 V3 at(const float* const* a, int i) { return V3(a[0][i], a[1][i], a[2][i]); }
+
+// Ray calls of a footprint-stencil grid (footprint.h): the stencil's points are there for the
+// derivatives of the hit's shading, so only its first point casts the call's rays (where it
+// runs the call) and the others take its answers. Without this every level of rays under a
+// stencil cast four times the rays (4^depth over the levels).
+class StencilCall {
+ public:
+  explicit StencilCall(const slander::RayBatch& rb) {
+    const int k = t_state.stencil;
+    if (k <= 1) return;
+    for (int i = 0; i < rb.n; ++i)
+      if (i % k && active(rb, i) && active(rb, i - i % k)) copied_.push_back(i);
+    if (copied_.empty()) return;
+    mask_.assign(size_t(rb.n), 0);
+    for (int i = 0; i < rb.n; ++i) mask_[size_t(i)] = active(rb, i) ? 1 : 0;
+    for (int i : copied_) mask_[size_t(i)] = 0;
+    reduced_ = rb;
+    reduced_.mask = mask_.data();
+  }
+  // The batch to run (null: run the given one).
+  const slander::RayBatch* reduced() const { return copied_.empty() ? nullptr : &reduced_; }
+  // Copies the first points' answers to the others (null arrays skipped).
+  void copy(std::initializer_list<float*> outs) const {
+    const int k = t_state.stencil;
+    for (float* a : outs)
+      if (a)
+        for (int i : copied_) a[i] = a[i - i % k];
+  }
+
+ private:
+  std::vector<int> copied_;
+  std::vector<std::uint8_t> mask_;
+  slander::RayBatch reduced_;
+};
 
 V3 unit_or_zero(const V3& v) {
   const float l = v.length();
@@ -79,6 +117,14 @@ V3 RayServices::moved(const slander::RayBatch& rb, int i, const V3& org, float t
   return org + v * (time * (h.shutter_close - h.shutter_open));
 }
 
+void RayServices::start_cone(const slander::RayBatch& rb, int i, float cone, int samples, Ray& ray) const {
+  ray.width = rb.width && std::isfinite(rb.width[i]) ? std::max(0.0f, rb.width[i]) : 0.0f;
+  if (t_state.level > 0) ray.spread = t_state.spread;
+  else if (scene_.camera.perspective()) ray.spread = ray.org.length() > 0 ? ray.width / ray.org.length() : 0.0f;
+  else ray.spread = 0;
+  if (cone > 0) ray.spread += 2.0f * cone / std::sqrt(float(std::max(1, samples)));
+}
+
 int RayServices::ray_level() { return t_state.level; }
 bool RayServices::is_shadow_ray() { return t_state.shadow; }
 
@@ -104,24 +150,45 @@ slander::ShadingEngine& RayServices::engine(int level) {
 }
 
 void RayServices::shade_hits(const std::vector<RayHit>& hits, const std::vector<V3>& origins, bool shadow,
-                             const std::string& label, uint64_t seed, const AfterShade& after) {
+                             const std::string& label, uint64_t seed, const AfterShade& after,
+                             const std::vector<V3>* dirs, const std::vector<float>* widths, float spread) {
   using slander::Global;
   // Hits grouped by object, in hit order (deterministic).
   std::map<uint32_t, std::vector<size_t>> by_object;
   for (size_t k = 0; k < hits.size(); ++k)
     if (hits[k].hit) by_object[rays_.grid(hits[k].grid).object].push_back(k);
   const int level = t_state.level + 1;
-  StateGuard guard(level, shadow, &label);
+  StateGuard guard(level, shadow, &label, spread);
   slander::ShadingEngine& e = engine(level);
   const HiderOptions& h = scene_.options.hider;
   for (const auto& [object, members] : by_object) {
     const Object& obj = scene_.objects[object];
     const ShaderSet& set = sets_(object);
-    const int m = int(members.size());
-    slander::ShadingGrid sg(m, 1);
+    // The shading points: one per hit, or a footprint stencil per hit (footprint.h) when the
+    // object's shaders take derivatives: a 2 x 2m grid, hit j's points at 4j .. 4j + 3.
+    const bool stencil = dirs && widths && needs_derivatives(set.group);
+    std::vector<RayHit> pts;
+    std::vector<size_t> owner;  // the member each point shades for
+    pts.reserve(members.size() * (stencil ? 4 : 1));
+    for (size_t j = 0; j < members.size(); ++j) {
+      const RayHit& hit = hits[members[j]];
+      if (!stencil) {
+        pts.push_back(hit);
+        owner.push_back(j);
+        continue;
+      }
+      RayHit q[4];
+      footprint_stencil(rays_, hit, (*dirs)[members[j]], (*widths)[members[j]], q);
+      for (const RayHit& p : q) {
+        pts.push_back(p);
+        owner.push_back(j);
+      }
+    }
+    const int m = int(pts.size());
+    slander::ShadingGrid sg(stencil ? 2 : m, stencil ? m / 2 : 1);
     const Grid& first = rays_.grid(hits[members[0]].grid).grid;
     for (int j = 0; j < m; ++j) {
-      const RayHit& hit = hits[members[size_t(j)]];
+      const RayHit& hit = pts[size_t(j)];
       const Grid& g = rays_.grid(hit.grid).grid;
       auto put3 = [&](Global gl, const V3& v) { sg.set(gl, j, v.x, v.y, v.z); };
       const V3 P = rays_.position(hit);
@@ -132,18 +199,26 @@ void RayServices::shade_hits(const std::vector<RayHit>& hits, const std::vector<
       put3(Global::dPdv, RayScene::lerp(g.dPdv, hit));
       put3(Global::Cs, RayScene::lerp(g.Cs, hit));
       put3(Global::Os, RayScene::lerp(g.Os, hit));
-      put3(Global::I, P - origins[members[size_t(j)]]);
+      put3(Global::I, P - origins[members[owner[size_t(j)]]]);
       sg.set(Global::u, j, RayScene::lerp(g.u, hit));
       sg.set(Global::v, j, RayScene::lerp(g.v, hit));
       sg.set(Global::s, j, RayScene::lerp(g.s, hit));
       sg.set(Global::t, j, RayScene::lerp(g.t, hit));
     }
     for (Global gl : {Global::dPdtime, Global::Ci, Global::Oi, Global::E}) sg.fill(gl, 0, 0, 0);
-    sg.fill(Global::du, 0);  // the hits are not neighbours: derivatives are 0
-    sg.fill(Global::dv, 0);
+    sg.fill(Global::du, stencil ? 1.0f : 0.0f);  // single hits are not neighbours: derivatives are 0
+    sg.fill(Global::dv, stencil ? 1.0f : 0.0f);
+    for (int b = 0; stencil && b + 3 < m; b += 4) {  // a stencil's dPdu du, dPdv dv: its edges
+      auto at = [&](int k) { return V3(sg.comp(Global::P, 0)[k], sg.comp(Global::P, 1)[k], sg.comp(Global::P, 2)[k]); };
+      const V3 eu = at(b + 1) - at(b), ev = at(b + 2) - at(b);
+      for (int k = b; k < b + 4; ++k) {
+        sg.set(Global::dPdu, k, eu.x, eu.y, eu.z);
+        sg.set(Global::dPdv, k, ev.x, ev.y, ev.z);
+      }
+    }
     sg.fill(Global::time, h.shutter_open);
     for (int j = 0; j < m; ++j)  // the hit's ray time
-      sg.set(Global::time, j, h.shutter_open + hits[members[size_t(j)]].time * (h.shutter_close - h.shutter_open));
+      sg.set(Global::time, j, h.shutter_open + pts[size_t(j)].time * (h.shutter_close - h.shutter_open));
     sg.fill(Global::dtime, h.shutter_close - h.shutter_open);
     sg.fill(Global::ncomps, 3);
     sg.fill(Global::alpha, 1);
@@ -169,7 +244,7 @@ void RayServices::shade_hits(const std::vector<RayHit>& hits, const std::vector<
       const size_t nc = size_t(std::max(1, v.components));
       pv.data.assign(nc * size_t(m), 0.0f);
       for (int j = 0; j < m; ++j) {
-        const RayHit& hit = hits[members[size_t(j)]];
+        const RayHit& hit = pts[size_t(j)];
         const Grid& g = rays_.grid(hit.grid).grid;
         const GridVar* gv = g.find_var(v.name);
         if (!gv || size_t(gv->components) != nc) continue;
@@ -186,10 +261,11 @@ void RayServices::shade_hits(const std::vector<RayHit>& hits, const std::vector<
     }
     sg.id = rays::mix(rays::mix(seed, object), uint64_t(level));
     sg.object_to_current = obj.object_to_camera;
+    t_state.stencil = stencil ? 4 : 1;  // its ray calls: StencilCall
     if (set.group.surface) e.run_surface(sg, set.group);
     else default_surface(sg);
     if (set.group.atmosphere && !shadow) e.run_atmosphere(sg, set.group);
-    after(members, e, sg);
+    after(members, e, sg, stencil ? 4 : 1);
   }
 }
 
@@ -210,11 +286,19 @@ void RayServices::radiance(std::vector<Ray>& rays, const slander::RayOptions& o,
     }
     if (!r) return;
     std::vector<Ray> next;
+    std::vector<V3> dirs(rays.size());
+    std::vector<float> widths(rays.size(), 0.0f);
+    double spread = 0;
+    for (size_t k = 0; k < rays.size(); ++k) {
+      dirs[k] = rays[k].dir;
+      widths[k] = rays[k].width + hits[k].t * rays[k].dir.length() * rays[k].spread;
+      spread += rays[k].spread;
+    }
     shade_hits(hits, origins, false, o.label, rays::mix(seed, uint64_t(layer)),
-               [&](const std::vector<size_t>& members, slander::ShadingEngine&, slander::ShadingGrid& sg) {
+               [&](const std::vector<size_t>& members, slander::ShadingEngine&, slander::ShadingGrid& sg, int stride) {
                  for (size_t j = 0; j < members.size(); ++j) {
                    Ray& ray = rays[members[j]];
-                   const int i = int(j);
+                   const int i = int(j) * stride;
                    float* out[3] = {r, g, b};
                    float left = 0;
                    for (int c = 0; c < 3; ++c) {
@@ -228,7 +312,8 @@ void RayServices::radiance(std::vector<Ray>& rays, const slander::RayOptions& o,
                      next.push_back(cont);
                    }
                  }
-               });
+               },
+               &dirs, &widths, rays.empty() ? 0.0f : float(spread / double(rays.size())));
     // Keep the continuing rays in a fixed order (by their index in this layer).
     std::sort(next.begin(), next.end(), [](const Ray& a, const Ray& c) {
       return a.point != c.point ? a.point < c.point : a.tnear < c.tnear;
@@ -238,6 +323,11 @@ void RayServices::radiance(std::vector<Ray>& rays, const slander::RayOptions& o,
 }
 
 void RayServices::trace(const slander::RayBatch& rb, float* r, float* g, float* b, float* dist) {
+  if (const StencilCall sc(rb); sc.reduced()) {
+    trace(*sc.reduced(), r, g, b, dist);
+    sc.copy({r, g, b, dist});
+    return;
+  }
   const slander::RayOptions& o = rb.options;
   for (int i = 0; i < rb.n; ++i) {
     if (!active(rb, i)) continue;
@@ -260,6 +350,7 @@ void RayServices::trace(const slander::RayBatch& rb, float* r, float* g, float* 
       ray.time = ray_time(rb, i, s);
       ray.org = moved(rb, i, at(rb.org, i), ray.time);
       ray.dir = o.samplecone > 0 ? rays::cone_sample(d, o.samplecone, false, uint32_t(s), uint32_t(ns), rot) : d;
+      start_cone(rb, i, o.samplecone, ns, ray);
       ray.tnear = bias;
       ray.tfar = o.maxdist;
       ray.weight = 1.0f / float(ns);
@@ -271,6 +362,11 @@ void RayServices::trace(const slander::RayBatch& rb, float* r, float* g, float* 
 }
 
 void RayServices::indirectdiffuse(const slander::RayBatch& rb, float* r, float* g, float* b) {
+  if (const StencilCall sc(rb); sc.reduced()) {
+    indirectdiffuse(*sc.reduced(), r, g, b);
+    sc.copy({r, g, b});
+    return;
+  }
   const slander::RayOptions& o = rb.options;
   for (int i = 0; i < rb.n; ++i)
     if (active(rb, i)) r[i] = g[i] = b[i] = 0.0f;
@@ -290,6 +386,7 @@ void RayServices::indirectdiffuse(const slander::RayBatch& rb, float* r, float* 
       ray.time = ray_time(rb, i, s);
       ray.org = moved(rb, i, at(rb.org, i), ray.time);
       ray.dir = rays::cone_sample(n, o.coneangle, cosine, uint32_t(s), uint32_t(ns), rot);
+      start_cone(rb, i, o.coneangle, ns, ray);
       ray.tnear = bias;
       ray.tfar = o.maxdist;
       ray.weight = 1.0f / float(ns);
@@ -300,13 +397,17 @@ void RayServices::indirectdiffuse(const slander::RayBatch& rb, float* r, float* 
 }
 
 void RayServices::transmission(const slander::RayBatch& rb, float* r, float* g, float* b) {
+  if (const StencilCall sc(rb); sc.reduced()) {
+    transmission(*sc.reduced(), r, g, b);
+    sc.copy({r, g, b});
+    return;
+  }
   using slander::Global;
   const slander::RayOptions& o = rb.options;
   for (int i = 0; i < rb.n; ++i)
     if (active(rb, i)) r[i] = g[i] = b[i] = 0.0f;
   const float bias = o.bias >= 0 ? o.bias : bias_;
-  // Without a cone (or motion) the rays would all be the same: one.
-  const int ns = o.samplecone > 0 || rays_.has_motion() ? samples_at_level(o.samples) : 1;
+  const int ns = o.samplecone > 0 || rays_.has_motion() ? samples_at_level(o.samples) : 1;  // else the same ray
   const HitSides sides = sides_of(o);
   std::vector<Ray> rays;
   for (int i = 0; i < rb.n; ++i) {
@@ -326,6 +427,7 @@ void RayServices::transmission(const slander::RayBatch& rb, float* r, float* g, 
       ray.time = ray_time(rb, i, s);
       ray.org = moved(rb, i, org, ray.time);
       ray.dir = o.samplecone > 0 ? rays::cone_sample(d, o.samplecone, false, uint32_t(s), uint32_t(ns), rot) : d;
+      start_cone(rb, i, o.samplecone, ns, ray);
       ray.tnear = bias;
       ray.tfar = std::min(len - bias, o.maxdist);
       ray.weight = 1.0f / float(ns);
@@ -367,18 +469,28 @@ void RayServices::transmission(const slander::RayBatch& rb, float* r, float* g, 
       if (left > 0.0f) next.push_back(ray);
     }
     if (!shaded.empty()) {
+      std::vector<V3> dirs(shaded.size());
+      std::vector<float> widths(shaded.size());
+      double spread = 0;
+      for (size_t k = 0; k < shaded.size(); ++k) {
+        const Ray& ray = rays[shaded_ray[k]];
+        dirs[k] = ray.dir;
+        widths[k] = ray.width + shaded[k].t * ray.spread;
+        spread += ray.spread;
+      }
       shade_hits(shaded, origins, true, o.label, rays::mix(rb.seed, uint64_t(layer)),
-                 [&](const std::vector<size_t>& members, slander::ShadingEngine&, slander::ShadingGrid& sg) {
+                 [&](const std::vector<size_t>& members, slander::ShadingEngine&, slander::ShadingGrid& sg, int stride) {
                    for (size_t j = 0; j < members.size(); ++j) {
                      Ray& ray = rays[shaded_ray[members[j]]];
                      float left = 0;
                      for (int c = 0; c < 3; ++c) {
-                       ray.through[c] *= std::clamp(1.0f - sg.comp(Global::Oi, c)[int(j)], 0.0f, 1.0f);
+                       ray.through[c] *= std::clamp(1.0f - sg.comp(Global::Oi, c)[int(j) * stride], 0.0f, 1.0f);
                        left = std::max(left, ray.through[c]);
                      }
                      if (left > 0.0f) next.push_back(ray);
                    }
-                 });
+                 },
+                 &dirs, &widths, float(spread / double(shaded.size())));
       std::sort(next.begin(), next.end(), [](const Ray& a, const Ray& c) {
         return a.point != c.point ? a.point < c.point : a.tnear < c.tnear;
       });
@@ -388,6 +500,11 @@ void RayServices::transmission(const slander::RayBatch& rb, float* r, float* g, 
 }
 
 void RayServices::occlusion(const slander::RayBatch& rb, float* out) {
+  if (const StencilCall sc(rb); sc.reduced()) {
+    occlusion(*sc.reduced(), out);
+    sc.copy({out});
+    return;
+  }
   const slander::RayOptions& o = rb.options;
   const float bias = o.bias >= 0 ? o.bias : bias_;
   const int ns = samples_at_level(o.samples);
@@ -414,6 +531,12 @@ void RayServices::occlusion(const slander::RayBatch& rb, float* out) {
 
 void RayServices::gather(const slander::RayBatch& rb, const float* index, const float* angle,
                          const float* samples, std::vector<slander::RayOutput>& outputs, float* hit) {
+  if (const StencilCall sc(rb); sc.reduced()) {
+    gather(*sc.reduced(), index, angle, samples, outputs, hit);
+    sc.copy({hit});
+    for (slander::RayOutput& out : outputs) sc.copy({out.data[0], out.data[1], out.data[2]});
+    return;
+  }
   using slander::Global;
   const slander::RayOptions& o = rb.options;
   const float bias = o.bias >= 0 ? o.bias : bias_;
@@ -421,6 +544,9 @@ void RayServices::gather(const slander::RayBatch& rb, const float* index, const 
   const HitSides sides = sides_of(o);
   std::vector<RayHit> hits(size_t(rb.n));
   std::vector<V3> origins(size_t(rb.n)), dirs(size_t(rb.n));
+  std::vector<float> widths(size_t(rb.n), 0.0f);
+  double spread_sum = 0;
+  int rays_cast = 0;
   for (int i = 0; i < rb.n; ++i) {
     if (!active(rb, i)) continue;
     hit[i] = 0.0f;
@@ -436,6 +562,12 @@ void RayServices::gather(const slander::RayBatch& rb, const float* index, const 
     if (t_state.level < max_depth_)
       hits[size_t(i)] = rays_.intersect(RayKind::Trace, origins[size_t(i)], d, bias, o.maxdist, sides, &o.subset, time);
     hit[i] = hits[size_t(i)].hit ? 1.0f : 0.0f;
+    Ray cone;
+    cone.org = origins[size_t(i)];
+    start_cone(rb, i, std::clamp(angle[i], 0.0f, 3.1415926f), int(n), cone);
+    widths[size_t(i)] = cone.width + (hits[size_t(i)].hit ? hits[size_t(i)].t : 0.0f) * cone.spread;
+    spread_sum += cone.spread;
+    ++rays_cast;
   }
   bool shade = false;
   for (slander::RayOutput& out : outputs) {
@@ -465,8 +597,8 @@ void RayServices::gather(const slander::RayBatch& rb, const float* index, const 
   }
   if (!shade) return;
   shade_hits(hits, origins, false, o.label, rb.seed,
-             [&](const std::vector<size_t>& members, slander::ShadingEngine& e, slander::ShadingGrid& sg) {
-               const int m = int(members.size());
+             [&](const std::vector<size_t>& members, slander::ShadingEngine& e, slander::ShadingGrid& sg, int stride) {
+               const int m = sg.npoints();  // members.size() * stride
                std::vector<float> vals;
                for (slander::RayOutput& out : outputs) {
                  if (out.name.rfind("surface:", 0) != 0) continue;
@@ -485,10 +617,11 @@ void RayServices::gather(const slander::RayBatch& rb, const float* index, const 
                    ok = e.read_parameter(slander::ShaderType::Surface, v, sg, nc, vals.data());
                  }
                  if (!ok) continue;
-                 for (int j = 0; j < m; ++j)
-                   for (int c = 0; c < nc; ++c) out.data[c][members[size_t(j)]] = vals[size_t(c * m + j)];
+                 for (size_t j = 0; j < members.size(); ++j)
+                   for (int c = 0; c < nc; ++c) out.data[c][members[j]] = vals[size_t(c * m) + j * size_t(stride)];
                }
-             });
+             },
+             &dirs, &widths, rays_cast ? float(spread_sum / rays_cast) : 0.0f);
 }
 
 }  // namespace dice::detail

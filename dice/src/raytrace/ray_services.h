@@ -54,6 +54,7 @@ class RayServices : public Services {
     float weight = 1;  // colour still to come through (trace); transmission so far (shadows)
     float through[3] = {1, 1, 1};
     float time = 0;  // 0 shutter open .. 1 close (moving geometry)
+    float width = 0, spread = 0;  // the ray cone: width at the origin, growth per unit length
   };
 
  private:
@@ -63,10 +64,21 @@ class RayServices : public Services {
                 float* g, float* b, float* dist);
   // Runs the surface shaders of the hit objects on grids of the hits (one per object), at ray
   // level + 1. `after` sees each grid after its run (Ci/Oi, and the engine for output values).
+  // Member j's point in sg is j * stride (stride 4: the hits were shaded as footprint stencils,
+  // footprint.h).
   using AfterShade = std::function<void(const std::vector<size_t>& members, slander::ShadingEngine& e,
-                                        slander::ShadingGrid& sg)>;
+                                        slander::ShadingGrid& sg, int stride)>;
+  // dirs/widths (parallel to hits, may be null): each hit's ray direction and cone footprint,
+  // for texture filtering at the hits; spread: the rays' mean cone spread (their hits' calls
+  // start their cones with it).
   void shade_hits(const std::vector<RayHit>& hits, const std::vector<V3>& origins, bool shadow,
-                  const std::string& label, uint64_t seed, const AfterShade& after);
+                  const std::string& label, uint64_t seed, const AfterShade& after,
+                  const std::vector<V3>* dirs = nullptr, const std::vector<float>* widths = nullptr,
+                  float spread = 0);
+  // A new ray's cone: the batch's footprint width at point i and a spread from the camera's
+  // pixel angle (perspective: width / distance to the eye; camera-level calls) or the hit's ray
+  // (deeper calls), plus a sampled cone's share, 2 * cone / sqrt(samples).
+  void start_cone(const slander::RayBatch& rb, int i, float cone, int samples, Ray& ray) const;
   slander::ShadingEngine& engine(int level);
   // Ray s of point i of a batch: its time over the shutter (a hash, 0 without motion) and its
   // origin moved to that time along the batch's dPdtime.
