@@ -353,6 +353,18 @@ void SceneBuilder::quantize(const ribparse::SourceLoc&, std::string_view type, i
   if (type == "rgba") st_->options.hider.quantize_rgba = q;
   else if (type == "z") st_->options.hider.quantize_z = q;
 }
+void SceneBuilder::display_channel(const ribparse::SourceLoc&, std::string_view channel,
+                                   const ribparse::ParamList& params) {
+  for (const auto& p : params) p.looked_up = true;  // exporters' "filter", "quantize", ...
+  ribparse::Declaration d;
+  std::string name, err;
+  if (channel.find_first_of(" \t") == std::string::npos) return;  // a name declared elsewhere
+  if (!ribparse::parse_declaration(channel, &d, &name, &err)) return;  // the parser reported it
+  int c = ribparse::type_components(d.type, 3);
+  if (d.type == ribparse::ParamType::String) c = 0;
+  declared_[name] = c * std::max(1, d.array_size);
+}
+
 void SceneBuilder::display(const ribparse::SourceLoc& loc, std::string_view name,
                            std::string_view type, std::string_view mode,
                            const ribparse::ParamList& params) {

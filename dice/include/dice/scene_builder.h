@@ -86,6 +86,9 @@ class SceneBuilder : public ribparse::RiTarget {
                std::string_view mode, const ribparse::ParamList& params) override;
   void hider(const ribparse::SourceLoc& loc, std::string_view type,
              const ribparse::ParamList& params) override;
+  // DisplayChannel "color Ci_diffuse": the channel's type, for Display modes that name it.
+  void display_channel(const ribparse::SourceLoc& loc, std::string_view channel,
+                       const ribparse::ParamList& params) override;
   void color_samples(const ribparse::SourceLoc& loc, std::span<const float> nRGB,
                      std::span<const float> RGBn) override;
   void relative_detail(const ribparse::SourceLoc& loc, float detail) override;

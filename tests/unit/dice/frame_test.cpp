@@ -90,3 +90,20 @@ TEST(DiceFrame, ADisplayThatCannotBeMadeIsReportedAndTheOthersWritten) {
   EXPECT_EQ(channels_of(r->folder / "a.tif"), 4);
   EXPECT_FALSE(fs::exists(r->folder / "b.tif"));
 }
+
+// Exporters declare their AOVs with DisplayChannel (PRMan 13+, 3Delight, Aqsis 1.6+) instead of
+// Declare: the Display that names the channel takes its type from there.
+TEST(DiceFrame, DisplayChannelDeclaresTheChannelADisplayNames) {
+  FrameSettings s;
+  auto r = run(std::string("Format 32 24 1\nDisplay \"a.tif\" \"file\" \"rgba\"\n"
+                           "DisplayChannel \"color Ci_diffuse\" \"string filter\" \"box\"\n"
+                           "DisplayChannel \"varying float mask1\"\n"
+                           "Display \"+d.tif\" \"file\" \"Ci_diffuse\"\n"
+                           "Display \"+m.tif\" \"file\" \"mask1\"\n") + kWorld, "channel", s);
+  ASSERT_EQ(r->results.size(), 1u) << r->sink.text();
+  EXPECT_TRUE(r->results[0].written) << (r->messages.empty() ? "" : r->messages[0]);
+  EXPECT_TRUE(r->messages.empty());
+  EXPECT_EQ(r->sink.text().find("warning"), std::string::npos) << r->sink.text();
+  EXPECT_EQ(channels_of(r->folder / "d.tif"), 3);
+  EXPECT_EQ(channels_of(r->folder / "m.tif"), 1);
+}
