@@ -240,7 +240,7 @@ class ImageEngine : public SessionEngine {
       g.exec = std::make_unique<slander::Execution>(*shading_, *g.grid, *shader,
                                                     imager ? nullptr : &g.group);
     }
-    debugger_.start(std::move(grids), program_->name(), source_path_, slc);
+    debugger_.start(std::move(grids), *shader->program, program_->name(), source_path_, slc);
     shader_name_ = program_->name();
     return true;
   }

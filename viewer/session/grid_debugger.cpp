@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <tuple>
 
+#include "range_watch.h"
+
 namespace buffy::viewer {
 
 namespace {
@@ -29,16 +31,12 @@ void trim_newlines(std::string& text) {
 
 }  // namespace
 
-void GridDebugger::start(std::vector<DebuggedGrid> grids, std::string shader_name,
-                         std::string source_path, std::string slc_text) {
+void GridDebugger::start(std::vector<DebuggedGrid> grids, const slander::Program& program,
+                         std::string shader_name, std::string source_path, std::string slc_text) {
   clear();
   grids_ = std::move(grids);
-  for (DebuggedGrid& g : grids_) {
-    g.exec->set_instruction_budget(kInstructionBudget);
-    g.exec->set_fault_tracking(true);
-    g.exec->reset();  // tracking starts from the first instruction
-  }
-  program_ = grids_.empty() ? nullptr : &grids_.front().exec->program();
+  for (DebuggedGrid& g : grids_) prepare(*g.exec);
+  program_ = &program;
   shader_name_ = std::move(shader_name);
   source_path_ = std::move(source_path);
   slc_text_ = std::move(slc_text);
@@ -47,9 +45,24 @@ void GridDebugger::start(std::vector<DebuggedGrid> grids, std::string shader_nam
 void GridDebugger::clear() {
   grids_.clear();
   program_ = nullptr;
+  other_slc_.clear();
   installed_.clear();
+  breakpoints_.clear();
   watch_cache_.clear();
   fault_.reset();
+}
+
+void GridDebugger::prepare(slander::Execution& x) const {
+  x.set_instruction_budget(kInstructionBudget);
+  x.set_fault_tracking(true);
+  x.reset();  // tracking starts from the first instruction
+  apply_breakpoints(x);
+}
+
+void GridDebugger::apply_breakpoints(slander::Execution& x) const {
+  x.clear_breakpoints();
+  for (const ParsedBreakpoint& b : breakpoints_)
+    x.add_breakpoint(b.file, b.line, b.hits, b.condition);
 }
 
 StopReason GridDebugger::step(SessionEngine::Step kind, int target_line,
@@ -62,34 +75,48 @@ StopReason GridDebugger::step(SessionEngine::Step kind, int target_line,
   if (!install_breakpoints(breakpoints, error)) return StopReason::Error;
   fault_.reset();
   const std::string file = main_file();
+  const bool single_step =
+      kind == Step::Instruction || kind == Step::Line || kind == Step::Over || kind == Step::Out;
   bool any_breakpoint = false;
   for (DebuggedGrid& g : grids_) {
-    slander::Execution& x = *g.exec;
-    if (x.finished()) continue;
+    if (done(g)) continue;
     slander::StopReason r = slander::StopReason::Finished;
-    switch (kind) {
-      case Step::Instruction:
-        r = x.step_instruction();
+    for (;;) {
+      slander::Execution& x = *g.exec;
+      switch (kind) {
+        case Step::Instruction:
+          r = x.step_instruction();
+          break;
+        case Step::Line:
+          r = x.step_line();
+          break;
+        case Step::Over:
+          r = x.step_over();
+          break;
+        case Step::Out:
+          r = x.step_out();
+          break;
+        case Step::Continue:
+          r = x.run();
+          break;
+        case Step::RunToLine:
+          r = x.run_to_line(file, target_line);
+          break;
+        case Step::Fault:
+          r = x.run_to_fault();
+          break;
+      }
+      if (r != slander::StopReason::Finished) break;
+      // The shader ran to its end: the grid moves on to its next one, if any; a single step
+      // stops at the next shader's first instruction.
+      finish_stage(g);
+      if (done(g)) break;
+      if (single_step) {
+        r = slander::StopReason::Step;
         break;
-      case Step::Line:
-        r = x.step_line();
-        break;
-      case Step::Over:
-        r = x.step_over();
-        break;
-      case Step::Out:
-        r = x.step_out();
-        break;
-      case Step::Continue:
-        r = x.run();
-        break;
-      case Step::RunToLine:
-        r = x.run_to_line(file, target_line);
-        break;
-      case Step::Fault:
-        r = x.run_to_fault();
-        break;
+      }
     }
+    slander::Execution& x = *g.exec;
     if (r == slander::StopReason::Error) {
       std::string text;
       for (const auto& d : x.errors()) text += slander::format_diagnostic(d);
@@ -106,7 +133,7 @@ StopReason GridDebugger::step(SessionEngine::Step kind, int target_line,
   if (fault_) {
     // The overlay marks the points of every grid that stopped at the same instruction.
     for (const DebuggedGrid& g : grids_) {
-      if (int(&g - grids_.data()) == fault_->grid || g.exec->faults().empty()) continue;
+      if (index_of(g) == fault_->grid || g.exec->faults().empty()) continue;
       const slander::FaultReport& r = g.exec->faults().back();
       if (r.pc != fault_->pc || g.exec->finished()) continue;
       for (int p : r.points)
@@ -119,43 +146,109 @@ StopReason GridDebugger::step(SessionEngine::Step kind, int target_line,
   return any_breakpoint ? StopReason::Breakpoint : StopReason::Step;
 }
 
+StopReason GridDebugger::run_to_range(const std::string& var, float lo, float hi,
+                                      const std::vector<Breakpoint>& breakpoints,
+                                      std::string& error) {
+  if (grids_.empty()) {
+    error = "no shader running";
+    return StopReason::Error;
+  }
+  const auto ref = parse_symbol_ref(var);
+  if (!ref) {
+    error = fmt::format("cannot range-check '{}': give a variable, name[i] or name.x", var);
+    return StopReason::Error;
+  }
+  if (!install_breakpoints(breakpoints, error)) return StopReason::Error;
+  fault_.reset();
+  const std::string symbol = resolve_symbol(ref->symbol, 0);
+  bool any_breakpoint = false;
+  for (DebuggedGrid& g : grids_) {
+    // The grid's shaders in turn, as step() runs them: the check watches the shaders that have
+    // the variable; the others run to their end (or a breakpoint).
+    bool checked = false;
+    while (!done(g)) {
+      slander::Execution& x = *g.exec;
+      if (x.finished()) {
+        finish_stage(g);
+        continue;
+      }
+      if (!x.values(symbol)) {
+        const slander::StopReason r = x.run();
+        if (r == slander::StopReason::Breakpoint) {
+          any_breakpoint = true;
+          break;
+        }
+        if (r != slander::StopReason::Finished) break;
+        continue;
+      }
+      checked = true;
+      RangeRun run = run_to_out_of_range(x, symbol, ref->index, ref->component, lo, hi, g.raster,
+                                         index_of(g));
+      if (run.error) {
+        error = run.message;
+        return StopReason::Error;
+      }
+      any_breakpoint |= run.breakpoint;
+      if (run.hit) {
+        if (!fault_)
+          fault_ = std::move(run.hit);
+        else if (run.hit->pc == fault_->pc)
+          fault_->raster.insert(fault_->raster.end(), run.hit->raster.begin(),
+                                run.hit->raster.end());
+        break;
+      }
+      if (!x.finished()) break;  // stopped at a breakpoint
+    }
+    if (!checked && !done(g) && !any_breakpoint && !fault_) {
+      error = fmt::format("no variable '{}' in the object's shaders", var);
+      return StopReason::Error;
+    }
+  }
+  if (fault_) return StopReason::Range;
+  if (all_finished()) return StopReason::Finished;
+  return any_breakpoint ? StopReason::Breakpoint : StopReason::Step;
+}
+
 SourceLocation GridDebugger::location() const {
   const slander::Execution* x = current();
   if (!x) return {};
-  return source_location(x->location());
+  return source_location(x->current_program(), x->location());
 }
 
+// "function  file:line" per frame, innermost first (frames() also says which shader).
 std::vector<std::string> GridDebugger::call_stack() const {
   std::vector<std::string> out;
-  const slander::Execution* x = current();
-  if (!x) return out;
-  for (const slander::StackFrame& f : x->call_stack()) {
-    const SourceLocation loc = source_location(f.location);
-    const std::string file =
-        loc.file.empty() ? std::string("?") : std::filesystem::path(loc.file).filename().string();
-    out.push_back(fmt::format("{}  {}:{}", f.function.empty() ? shader_name_ : f.function, file,
-                              f.location.line));
-  }
+  for (const FrameInfo& f : frames())
+    out.push_back(fmt::format("{}  {}:{}", f.function,
+                              f.file.empty() ? std::string("?")
+                                             : std::filesystem::path(f.file).filename().string(),
+                              f.line));
   return out;
 }
 
 std::vector<FrameInfo> GridDebugger::frames() const {
   std::vector<FrameInfo> out;
-  const slander::Execution* x = current();
-  if (!x) return out;
-  for (const slander::StackFrame& f : x->call_stack()) {
-    const SourceLocation loc = source_location(f.location);
-    const std::string kind = program_ ? std::string(slander::shader_type_name(program_->type())) : std::string("shader");
-    out.push_back({f.function.empty() ? shader_name_ : f.function, loc.file, loc.line, shader_name_ + " " + kind});
+  const DebuggedGrid* g = current_grid();
+  if (!g) return out;
+  for (const slander::StackFrame& f : g->exec->call_stack()) {
+    const slander::Program& prog = f.program ? *f.program : g->exec->program();
+    const SourceLocation loc = source_location(prog, f.location);
+    out.push_back({f.function.empty() ? prog.name() : f.function, loc.file, loc.line,
+                   shader_label(*g, f)});
   }
   return out;
+}
+
+std::string GridDebugger::shader_label(const DebuggedGrid& g, const slander::StackFrame& f) const {
+  const slander::Program& prog = f.program ? *f.program : g.exec->program();
+  return fmt::format("{} {}", prog.name(), slander::shader_type_name(prog.type()));
 }
 
 std::vector<UninitInfo> GridDebugger::uninitialised_reads() const {
   std::vector<UninitInfo> out;
   for (const DebuggedGrid& g : grids_)
     for (const slander::UninitRead& u : g.exec->uninitialised_reads()) {
-      const SourceLocation loc = source_location(u.location);
+      const SourceLocation loc = source_location(g.exec->program(), u.location);
       const std::string name = source_name(u.symbol);
       auto it = std::find_if(out.begin(), out.end(), [&](const UninitInfo& o) {
         return o.line == loc.line && o.variable == name && o.file == loc.file;
@@ -174,11 +267,12 @@ std::vector<UninitInfo> GridDebugger::uninitialised_reads() const {
 std::vector<VariableInfo> GridDebugger::variables_in_frame(int frame) const {
   std::vector<VariableInfo> out;
   const slander::Execution* x = current();
-  if (!program_ || !x) return out;
+  const slander::Program* prog = frame_program(frame);
+  if (!prog || !x) return out;
   for (const slander::ScopeVariable& v : x->visible_variables(frame)) {
-    const int k = program_->find_symbol(v.symbol);
+    const int k = prog->find_symbol(v.symbol);
     if (k < 0) continue;
-    const slander::Symbol& s = program_->symbols()[k];
+    const slander::Symbol& s = prog->symbols()[k];
     if (s.type.base == slander::BaseType::String || s.type.base == slander::BaseType::Void)
       continue;
     if (s.type.base == slander::BaseType::Matrix) continue;
@@ -187,56 +281,77 @@ std::vector<VariableInfo> GridDebugger::variables_in_frame(int frame) const {
                                                              : "local";
     out.push_back({v.name, slander::type_name(s.type), s.varying, scope, v.symbol});
   }
+  // The texture lookups' footprints (slander's lookup_names: "texture@12.swidth").
+  if (frame == 0)
+    for (const std::string& name : x->lookup_names())
+      out.push_back({name, "float", true, "lookup", name});
   return out;
 }
 
+// Every grid's values of a variable of the shader the session stands in (frame `frame`); grids
+// standing in another shader (ahead or behind, or culled after displacement) give their points
+// as inactive zeros.
 bool GridDebugger::read_in_frame(const std::string& name, std::vector<GridValues>& out,
                                  std::string& error, int frame) const {
   out.clear();
+  if (is_lookup_name(name)) return read_lookup(name, out, error);
   const auto ref = parse_symbol_ref(name);
   if (!ref) {
     error = fmt::format("cannot inspect '{}': give a variable, name[i] or name.x", name);
     return false;
   }
+  const slander::Program* prog = frame_program(frame);
   const std::string symbol = resolve_symbol(ref->symbol, frame);
-  // A global the shader never mentions (P in most imagers) is not one of its symbols: it is read
-  // from the grid, which holds what the host gave it.
-  const auto global = slander::global_from_name(symbol);
+  const auto global = reads_grid_globals() ? slander::global_from_name(symbol) : std::nullopt;
+  bool found = false;
   for (const DebuggedGrid& g : grids_) {
-    auto values = g.exec->values(symbol);
-    if (!values && global) values = grid_global(*g.grid, *global);
-    if (!values) {
-      error = fmt::format("no variable '{}' in shader {}", ref->symbol, shader_name_);
-      return false;
+    std::optional<slander::SymbolValues> values;
+    if (frame_program_of(g, frame) == prog) {
+      values = g.exec->values(symbol, frame);
+      if (!values && global) values = grid_global(g.exec->grid(), *global);
     }
     GridValues grid;
-    if (!to_grid(*values, *ref, g, grid, error)) return false;
+    if (!values) {
+      inactive_grid(g, grid);
+      out.push_back(std::move(grid));
+      continue;
+    }
+    found = true;
+    if (!to_grid(*values, *ref, g, grid, error, frame)) return false;
     out.push_back(std::move(grid));
+  }
+  if (!found) {
+    error = fmt::format("no variable '{}' in shader {}", ref->symbol,
+                        prog ? prog->name() : shader_name_);
+    return false;
   }
   return true;
 }
 
-// A watch: any SL expression, compiled by giles against the shader's symbols with the names in
-// scope at this stop, run by slander over each grid's current mask.
+// A watch: any SL expression, compiled by giles against the symbols of the shader the session
+// stands in with the names in scope at this stop, run by slander over each grid's current mask.
 bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValues>& out,
                             std::string& error) {
   out.clear();
+  if (is_lookup_name(expression)) return read_lookup(expression, out, error);
   const slander::Execution* x = current();
   if (!x) {
     error = "no shader running";
     return false;
   }
+  const slander::Program* prog = &x->current_program();
   std::vector<std::pair<std::string, std::string>> names;
   for (const slander::ScopeVariable& v : x->visible_variables(0))
     if (v.kind == slander::SymKind::Local && v.name != v.symbol)
       names.emplace_back(v.name, v.symbol);
-  std::string key = expression;
+  std::string key = prog->name() + "\n" + expression;
   for (const auto& [n, sym] : names) key += "\n" + n + "=" + sym;
   auto it = watch_cache_.find(key);
   if (it == watch_cache_.end()) {
     CompiledWatch compiled;
-    if (!shader_slc(error)) return false;
-    const giles::ExpressionResult r = giles::Compiler().compile_watch(slc_text_, expression, names);
+    const std::string* slc = slc_for(*prog, error);
+    if (!slc) return false;
+    const giles::ExpressionResult r = giles::Compiler().compile_watch(*slc, expression, names);
     if (!r.ok) {
       compiled.error = r.diagnostics_text();
       trim_newlines(compiled.error);
@@ -256,11 +371,53 @@ bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValue
   }
   const SymbolRef whole{};
   for (DebuggedGrid& g : grids_) {
+    GridValues grid;
+    if (frame_program_of(g, 0) != prog) {
+      inactive_grid(g, grid);
+      out.push_back(std::move(grid));
+      continue;
+    }
     const auto values = g.exec->evaluate(*w.program, w.result, error);
     if (!values) return false;
-    GridValues grid;
-    if (!to_grid(*values, whole, g, grid, error)) return false;
+    if (!to_grid(*values, whole, g, grid, error, 0)) return false;
     out.push_back(std::move(grid));
+  }
+  return true;
+}
+
+// "texture@12.s": a lookup's footprint field (no SL symbol has a digit after its '@').
+bool GridDebugger::is_lookup_name(const std::string& name) {
+  const std::size_t at = name.find('@');
+  return at != std::string::npos && at + 1 < name.size() &&
+         std::isdigit(static_cast<unsigned char>(name[at + 1]));
+}
+
+// A lookup's field over every grid; a point is active where the call ran (its last run).
+bool GridDebugger::read_lookup(const std::string& name, std::vector<GridValues>& out,
+                               std::string& error) const {
+  bool any = false;
+  for (const DebuggedGrid& g : grids_) {
+    std::vector<std::uint8_t> ran;
+    const auto values = g.exec ? g.exec->lookup_values(name, &ran) : std::nullopt;
+    GridValues grid;
+    if (!values) {  // this grid has not run the call: none of its points are shown
+      inactive_grid(g, grid);
+      out.push_back(std::move(grid));
+      continue;
+    }
+    any = true;
+    if (!to_grid(*values, SymbolRef{}, g, grid, error, 0)) return false;
+    grid.active.assign(ran.begin(), ran.end());
+    grid.active.resize(std::size_t(grid.npoints()), 0);
+    out.push_back(std::move(grid));
+  }
+  if (!any) {
+    out.clear();
+    error = fmt::format(
+        "no lookup '{}' has run in shader {} (lookups are CALL@LINE.s, .t, .swidth, .twidth, "
+        ".mip)",
+        name, shader_name_);
+    return false;
   }
   return true;
 }
@@ -317,17 +474,40 @@ std::string GridDebugger::source_name(const std::string& symbol) {
   return symbol.substr(0, symbol.find_first_of("@."));
 }
 
-SourceLocation GridDebugger::source_location(const slander::CodeLocation& loc) const {
-  if (!program_) return {std::string(), loc.line};
-  const auto& files = program_->files();
+SourceLocation GridDebugger::source_location(const slander::Program& prog,
+                                             const slander::CodeLocation& loc) {
+  const auto& files = prog.files();
   return {loc.file >= 0 && loc.file < int(files.size()) ? files[loc.file] : std::string(),
           loc.line};
 }
 
+// The program frame `frame` of a grid's call stack runs in (null: no such frame).
+const slander::Program* GridDebugger::frame_program_of(const DebuggedGrid& g, int frame) {
+  if (!g.exec) return nullptr;
+  const auto stack = g.exec->call_stack();
+  if (frame < 0 || frame >= int(stack.size())) return nullptr;
+  return stack[std::size_t(frame)].program;
+}
+
+const slander::Program* GridDebugger::frame_program(int frame) const {
+  const DebuggedGrid* g = current_grid();
+  return g ? frame_program_of(*g, frame) : nullptr;
+}
+
+// A grid with no point at this stop: its size, zeros, nothing active.
+void GridDebugger::inactive_grid(const DebuggedGrid& g, GridValues& grid) {
+  grid.nu = g.exec->grid().nu();
+  grid.nv = g.exec->grid().nv();
+  grid.channels = 1;
+  grid.data.assign(std::size_t(grid.npoints()), 0.0f);
+  grid.active.assign(std::size_t(grid.npoints()), 0);
+  grid.raster = g.raster;
+}
+
 FaultInfo GridDebugger::to_fault(const DebuggedGrid& g, const slander::FaultReport& r) const {
   FaultInfo f;
-  f.grid = int(&g - grids_.data());
-  const SourceLocation loc = source_location(r.location);
+  f.grid = index_of(g);
+  const SourceLocation loc = source_location(g.exec->program(), r.location);
   f.file = loc.file;
   f.line = loc.line;
   f.pc = r.pc;
@@ -344,9 +524,10 @@ FaultInfo GridDebugger::to_fault(const DebuggedGrid& g, const slander::FaultRepo
 }
 
 // One grid's values of a symbol (element/component chosen by `ref`) as GridValues, with the
-// grid's running mask and raster positions.
+// grid's running mask (in frame `frame`) and raster positions.
 bool GridDebugger::to_grid(const slander::SymbolValues& values, const SymbolRef& ref,
-                           const DebuggedGrid& g, GridValues& grid, std::string& error) const {
+                           const DebuggedGrid& g, GridValues& grid, std::string& error,
+                           int frame) const {
   const int ncomp = values.type.ncomp();
   const std::string& what = ref.symbol.empty() ? values.name : ref.symbol;
   if (values.type.base == slander::BaseType::String || (ncomp != 1 && ncomp != 3)) {
@@ -374,8 +555,8 @@ bool GridDebugger::to_grid(const slander::SymbolValues& values, const SymbolRef&
     error = fmt::format("'{}' has no components", what);
     return false;
   }
-  grid.nu = g.grid->nu();
-  grid.nv = g.grid->nv();
+  grid.nu = g.exec->grid().nu();
+  grid.nv = g.exec->grid().nv();
   grid.channels = component >= 0 ? 1 : ncomp;
   const int n = grid.npoints();
   grid.data.resize(std::size_t(n) * grid.channels);
@@ -388,7 +569,7 @@ bool GridDebugger::to_grid(const slander::SymbolValues& values, const SymbolRef&
         grid.data[std::size_t(i) * ncomp + c] = values.at(p, c, element);
   }
   if (!g.exec->finished()) {
-    const auto mask = g.exec->mask();
+    const auto mask = g.exec->mask(frame);
     grid.active.assign(mask.begin(), mask.end());
     grid.active.resize(std::size_t(n), 0);
   } else if (!all_finished()) {
@@ -398,17 +579,34 @@ bool GridDebugger::to_grid(const slander::SymbolValues& values, const SymbolRef&
   return true;
 }
 
-// The shader's .slc text (for compiling conditions and watches); compiled lazily.
-bool GridDebugger::shader_slc(std::string& error) {
-  if (slc_text_.empty() && !source_path_.empty()) {
-    const giles::Result r = giles::Compiler().compile(source_path_);
-    if (r.ok) slc_text_ = r.slc;
+// A shader's .slc text (for compiling conditions and watches), compiled lazily from its source:
+// the debugged shader's (or its edited text), or another shader's (a light, the displacement)
+// from the .sl its code names.
+const std::string* GridDebugger::slc_for(const slander::Program& prog, std::string& error) {
+  if (&prog == program_) {
+    if (slc_text_.empty() && !source_path_.empty()) {
+      const giles::Result r = giles::Compiler().compile(source_path_);
+      if (r.ok) slc_text_ = r.slc;
+    }
+    if (!slc_text_.empty()) return &slc_text_;
+  } else {
+    auto it = other_slc_.find(&prog);
+    if (it == other_slc_.end()) {
+      std::string slc;
+      std::error_code ec;
+      for (const std::string& file : prog.files())
+        if (std::filesystem::path(file).extension() == ".sl" &&
+            std::filesystem::exists(file, ec)) {
+          const giles::Result r = giles::Compiler().compile(file);
+          if (r.ok) slc = r.slc;
+          break;
+        }
+      it = other_slc_.emplace(&prog, std::move(slc)).first;
+    }
+    if (!it->second.empty()) return &it->second;
   }
-  if (slc_text_.empty()) {
-    error = "the shader's compiled form is not available";
-    return false;
-  }
-  return true;
+  error = fmt::format("the compiled form of shader {} is not available", prog.name());
+  return nullptr;
 }
 
 std::string GridDebugger::main_file() const {
@@ -422,11 +620,11 @@ bool GridDebugger::install_breakpoints(const std::vector<Breakpoint>& breakpoint
       std::equal(breakpoints.begin(), breakpoints.end(), installed_.begin(),
                  [](const Breakpoint& a, const Breakpoint& b) {
                    return a.line == b.line && a.condition == b.condition &&
-                          a.hit_target == b.hit_target;
+                          a.hit_target == b.hit_target && a.file == b.file;
                  }))
     return true;
   const std::string file = main_file();
-  std::vector<std::tuple<int, int, std::optional<slander::BreakCondition>>> parsed;
+  std::vector<ParsedBreakpoint> parsed;
   for (const Breakpoint& b : breakpoints) {
     std::optional<slander::BreakCondition> condition;
     if (!b.condition.empty()) {
@@ -445,13 +643,11 @@ bool GridDebugger::install_breakpoints(const std::vector<Breakpoint>& breakpoint
       }
       condition->all_points = all;
     }
-    parsed.emplace_back(b.line, b.hit_target, condition);
+    // A breakpoint without a file is in the debugged shader's source; others in any shader's.
+    parsed.push_back({b.file.empty() ? file : b.file, b.line, b.hit_target, condition});
   }
-  for (DebuggedGrid& g : grids_) {
-    g.exec->clear_breakpoints();
-    for (const auto& [line, hits, condition] : parsed)
-      g.exec->add_breakpoint(file, line, hits, condition);
-  }
+  breakpoints_ = std::move(parsed);
+  for (DebuggedGrid& g : grids_) apply_breakpoints(*g.exec);
   installed_ = breakpoints;
   return true;
 }
@@ -465,13 +661,15 @@ std::string GridDebugger::resolve_symbol(const std::string& name, int frame) con
     const std::string sym = x->resolve(name, frame);
     if (!sym.empty()) return sym;
   }
-  if (!program_ || program_->find_symbol(name) >= 0) return name;
+  const slander::Program* prog = frame_program(frame);
+  if (!prog) prog = program_;
+  if (!prog || prog->find_symbol(name) >= 0) return name;
   std::vector<std::string> functions;
   if (x)
     for (const slander::StackFrame& f : x->call_stack())
       if (!f.function.empty()) functions.push_back(f.function);
   std::string fallback;
-  for (const slander::Symbol& sym : program_->symbols()) {
+  for (const slander::Symbol& sym : prog->symbols()) {
     const std::size_t at = sym.name.find('@');
     if (at == std::string::npos || sym.name.compare(0, at, name) != 0 || at != name.size())
       continue;
@@ -486,8 +684,9 @@ std::string GridDebugger::resolve_symbol(const std::string& name, int frame) con
 // A full SL expression: compiled by giles against the shader's symbols, loaded by slander.
 std::optional<slander::BreakCondition> GridDebugger::compile_condition(const std::string& text,
                                                                        std::string& error) {
-  if (!shader_slc(error)) return std::nullopt;
-  const giles::ExpressionResult r = giles::Compiler().compile_expression(slc_text_, text);
+  const std::string* slc = program_ ? slc_for(*program_, error) : nullptr;
+  if (!slc) return std::nullopt;
+  const giles::ExpressionResult r = giles::Compiler().compile_expression(*slc, text);
   if (!r.ok) {
     error = r.diagnostics_text();
     trim_newlines(error);
@@ -507,13 +706,18 @@ std::optional<slander::BreakCondition> GridDebugger::compile_condition(const std
 
 bool GridDebugger::all_finished() const {
   return std::all_of(grids_.begin(), grids_.end(),
-                     [](const DebuggedGrid& g) { return g.exec->finished(); });
+                     [this](const DebuggedGrid& g) { return done(g); });
+}
+
+const DebuggedGrid* GridDebugger::current_grid() const {
+  for (const DebuggedGrid& g : grids_)
+    if (!done(g)) return &g;
+  return grids_.empty() ? nullptr : &grids_.front();
 }
 
 const slander::Execution* GridDebugger::current() const {
-  for (const DebuggedGrid& g : grids_)
-    if (!g.exec->finished()) return g.exec.get();
-  return grids_.empty() ? nullptr : grids_.front().exec.get();
+  const DebuggedGrid* g = current_grid();
+  return g ? g->exec.get() : nullptr;
 }
 
 }  // namespace buffy::viewer

@@ -225,6 +225,7 @@ class Execution {
   int current_light() const;                 // the light running now, -1: the shader itself
   const Program& current_program() const;    // the program of the innermost frame
   ShadingGrid& grid() { return grid_; }
+  const ShadingGrid& grid() const { return grid_; }
 
   struct State;
 
