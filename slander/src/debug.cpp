@@ -544,27 +544,36 @@ std::optional<SymbolValues> Execution::lookup_values(std::string_view name, std:
   return std::nullopt;
 }
 
-std::optional<SymbolValues> Execution::values(std::string_view name, int frame) const {
-  const detail::Exec& x = state_->exec_of_frame(frame);
-  if (!x.prog) return std::nullopt;
-  int s = x.prog->find_symbol(name);
-  if (s < 0) return frame == 0 && &x == &state_->x ? lookup_values(name) : std::nullopt;
-  const Symbol& sy = x.prog->symbols()[s];
+namespace {
+
+// A copy of symbol `s` (`sy`) of the run `x`: its strings, or its floats component after component
+// (`n` points when varying, 1 when uniform).
+SymbolValues symbol_values(const detail::Exec& x, int s, const Symbol& sy, int n) {
   SymbolValues v;
   v.name = sy.name;
   v.type = sy.type;
   v.varying = sy.varying;
-  v.npoints = sy.varying ? x.n : 1;
+  v.npoints = sy.varying ? n : 1;
   if (sy.type.base == BaseType::String) {
     v.strings = x.str[s];
     return v;
   }
-  int comps = sy.type.ncomp() * sy.type.elements();
+  const int comps = sy.type.ncomp() * sy.type.elements();
   for (int c = 0; c < comps; ++c) {
     const float* p = x.data[s] + c * x.cstep[s];
     v.floats.insert(v.floats.end(), p, p + v.npoints);
   }
   return v;
+}
+
+}  // namespace
+
+std::optional<SymbolValues> Execution::values(std::string_view name, int frame) const {
+  const detail::Exec& x = state_->exec_of_frame(frame);
+  if (!x.prog) return std::nullopt;
+  int s = x.prog->find_symbol(name);
+  if (s < 0) return frame == 0 && &x == &state_->x ? lookup_values(name) : std::nullopt;
+  return symbol_values(x, s, x.prog->symbols()[s], x.n);
 }
 
 std::optional<SymbolValues> Execution::evaluate(const Program& cp, std::string_view result, std::string& error) const {
@@ -581,21 +590,9 @@ std::optional<SymbolValues> Execution::evaluate(const Program& cp, std::string_v
   }
   if (!st.run_bound(cp, error)) return std::nullopt;
   const Symbol& sy = cp.symbols()[res];
-  const detail::Exec& ce = st.cond_exec;
-  SymbolValues v;
-  v.name = sy.name;
-  v.type = sy.type;
-  v.varying = sy.varying;
-  v.npoints = sy.varying ? ex.n : 1;
-  if (sy.type.base == BaseType::String) {
-    v.strings = ce.str[res];
-    return v;
-  }
-  int comps = sy.type.ncomp() * sy.type.elements();
-  for (int c = 0; c < comps; ++c) {
-    const float* p = ce.data[res] + c * ce.cstep[res];
-    v.floats.insert(v.floats.end(), p, p + v.npoints);
-  }
+  SymbolValues v = symbol_values(st.cond_exec, res, sy, ex.n);
+  if (sy.type.base == BaseType::String) return v;
+  const int comps = sy.type.ncomp() * sy.type.elements();
   // Points outside the mask were not computed: 0, not stale values.
   if (v.npoints > 1 && !ex.done && ex.mask && !ex.all_on)
     for (int c = 0; c < comps; ++c)
