@@ -45,6 +45,18 @@ struct BlobbyShared {
   V3 origin, cell;
   int dims[3] = {1, 1, 1};
   float pad = 0;  // how far a diced point may be from its chord triangle (half a cell)
+  // Deformation motion: the field at each later time (same program); empty when static.
+  std::vector<std::shared_ptr<const BlobbyField>> later;
+  // The object-space box b at every time: b and where its leaves carry it (a point's later
+  // position is a convex blend of its leaves' carried points and itself).
+  Box3 swept(const Box3& b, const std::vector<char>* active) const {
+    Box3 out = b;
+    if (b.isEmpty()) return out;
+    for (const auto& f : later)
+      for (int i = 0; i < field->leaves(); ++i)
+        if (!active || (*active)[size_t(i)]) out.extendBy(field->carry_box(i, *f, b));
+    return out;
+  }
   V3 point(int i, int j, int k) const {
     return V3(origin.x + float(i) * cell.x, origin.y + float(j) * cell.y,
               origin.z + float(k) * cell.z);
@@ -120,7 +132,17 @@ class BlobbyPiece : public Primitive {
  public:
   BlobbyPiece(std::shared_ptr<const SurfaceRoot> root, float u0, float u1, float v0, float v1)
       : root_(root), base_(std::move(root), u0, u1, v0, v1) {}
-  Box3 bound() const override { return base_.bound(); }
+  Box3 bound() const override {
+    const auto& quad = static_cast<const BlobbyQuad&>(*root_->surface);
+    if (quad.shared().later.empty()) return base_.bound();
+    // Deforming: the sub-quad's box at every time, through every motion matrix.
+    const Box3 b = quad.shared().swept(
+        quad.bound(base_.u0(), base_.u1(), base_.v0(), base_.v1()), quad.active());
+    const PrimitiveInfo& info = *root_->info;
+    Box3 out = transform_box(b, info.to_camera);
+    for (const M44& m : info.motion_to_camera) out.extendBy(transform_box(b, m));
+    return out;
+  }
   DiceEstimate estimate(const DiceSettings& s) const override { return base_.estimate(s); }
   void split(const DiceEstimate& hint, std::vector<PrimitivePtr>& out) const override {
     SurfacePiece b(root_, base_.u0(), base_.u1(), base_.v0(), base_.v1());
@@ -142,6 +164,7 @@ class BlobbyPiece : public Primitive {
 
  private:
   void finish(Grid& g) const;
+  void deform(Grid& g, const std::vector<float>& wts) const;
   std::shared_ptr<const SurfaceRoot> root_;
   SurfacePiece base_;
 };
@@ -187,6 +210,7 @@ void BlobbyPiece::finish(Grid& g) const {
     }
   }
   g.has_N = true;
+  if (!sh.later.empty()) deform(g, wts);
   // Variables with one value per leaf (varying, vertex): blended by the weights.
   using SC = ribparse::StorageClass;
   for (size_t vi = 0; vi < info.vars.size(); ++vi) {
@@ -234,6 +258,45 @@ void BlobbyPiece::finish(Grid& g) const {
   }
 }
 
+// Deformation motion: each point at each later time is its leaves' carried points blended by
+// the normalised field weights (wts, nl per point); points no leaf reaches stay. Edges are
+// snapped at the grid's rates, as SurfacePiece::dice snaps every motion sample.
+void BlobbyPiece::deform(Grid& g, const std::vector<float>& wts) const {
+  const SurfaceRoot& root = base_.root();
+  const auto& quad = static_cast<const BlobbyQuad&>(*root.surface);
+  const BlobbyShared& sh = quad.shared();
+  const BlobbyField& field = *sh.field;
+  const PrimitiveInfo& info = *root.info;
+  const size_t n = g.size();
+  const int nl = field.leaves();
+  const size_t nt = sh.later.size() + 1;
+  if (info.motion_times.size() != nt) return;  // the builder gives the block's times
+  g.motion_times = info.motion_times;
+  g.motion_P.assign(nt - 1, Vec3Array());
+  Grid scratch;
+  scratch.nu = g.nu, scratch.nv = g.nv;
+  scratch.P.resize(n);
+  std::copy(g.edge_segments, g.edge_segments + 4, scratch.edge_segments);
+  for (int side = 0; side < 4; ++side) scratch.edge_spans[side] = g.edge_spans[side];
+  for (size_t k = 1; k < nt; ++k) {
+    const BlobbyField& later = *sh.later[k - 1];
+    const M44& to_cam = root.to_camera_at(int(k));
+    for (size_t j = 0; j < n; ++j) {
+      V3 p = g.P.get(j), po, moved(0), r;
+      sh.camera_to_object.multVecMatrix(p, po);
+      const float* w = &wts[j * size_t(std::max(1, nl))];
+      float used = 0;
+      for (int i = 0; i < nl; ++i)
+        if (w[i] > 0) moved += field.carry(i, later, po) * w[i], used += w[i];
+      moved += po * (1.0f - used);
+      to_cam.multVecMatrix(moved, r);
+      scratch.P.set(j, r);
+    }
+    scratch.snap_edges();
+    g.motion_P[k - 1] = scratch.P;
+  }
+}
+
 // The triangles of one polygonised region.
 class TriangleSource : public ItemSource {
  public:
@@ -246,7 +309,7 @@ class TriangleSource : public ItemSource {
     Box3 b;
     for (const V3& p : tris[i]) b.extendBy(p);
     b.min -= V3(shared->pad), b.max += V3(shared->pad);
-    return b;
+    return shared->swept(b, active.get());
   }
   void make_pieces(size_t i, const PieceKey& key, uint32_t object,
                    std::vector<PrimitivePtr>& out) const override {
@@ -275,6 +338,7 @@ class BlobbyRegion : public Primitive {
   Box3 bound() const override {
     Box3 b = box();
     b.min -= V3(s_->pad), b.max += V3(s_->pad);
+    b = s_->swept(b, nullptr);
     const PrimitiveInfo& info = *s_->info;
     Box3 out = transform_box(b, info.to_camera);
     for (const M44& m : info.motion_to_camera) out.extendBy(transform_box(b, m));
@@ -453,7 +517,7 @@ float blobby_cell_size(const Camera& cam, const BlobbyField& field, const Primit
 bool build_blobby(std::shared_ptr<const BlobbyField> field,
                   const std::shared_ptr<const PrimitiveInfo>& info, int nleaf, float cell,
                   uint32_t object, uint64_t& seq, std::vector<PrimitivePtr>& out,
-                  std::string* error) {
+                  std::string* error, std::vector<std::shared_ptr<const BlobbyField>> later) {
   using SC = ribparse::StorageClass;
   for (const PrimvarSource& v : info->vars) {
     if (v.cls == SC::Constant || v.cls == SC::Uniform || v.type == VarType::String) continue;
@@ -465,6 +529,7 @@ bool build_blobby(std::shared_ptr<const BlobbyField> field,
   }
   auto sh = std::make_shared<BlobbyShared>();
   sh->field = field;
+  sh->later = std::move(later);
   sh->info = info;
   sh->camera_to_object = info->to_camera.inverse();
   Box3 b = field->bound();

@@ -75,6 +75,16 @@ class BlobbyField {
   // Leaves whose support meets the box (all unbounded leaves too).
   std::vector<char> active_in(const Box3& b) const;
 
+  // Deformation motion (a MotionBegin block of Blobby requests with the same code and other
+  // floats). Whether `o` has the same program (opcodes, operands, leaf kinds).
+  bool same_program(const BlobbyField& o) const;
+  // Where the point p (object space) moves with leaf i when the field becomes `later`: an
+  // ellipsoid's or segment's blob-space coordinates are kept (a segment's relative to its
+  // closest axis point, scaled by the change of radius); other leaves do not move it.
+  V3 carry(int i, const BlobbyField& later, const V3& p) const;
+  // A box holding carry(i, later, p) for every p in b.
+  Box3 carry_box(int i, const BlobbyField& later, const Box3& b) const;
+
  private:
   enum class Op : uint8_t { Constant, Ellipsoid, Segment, Repeller, Add, Mul, Max, Min, Sub, Div,
                             Neg, Identity };
@@ -92,6 +102,7 @@ class BlobbyField {
     float A = 0, B = 0, C = 0, D = 0;  // repeller
     std::shared_ptr<const BlobbyDepthMap> map;
     M44 to_world;                  // repeller: object → world
+    M44 fwd;                       // ellipsoid, segment: blob → object space (inv's inverse)
     Box3 support;                  // object space (empty: unbounded)
     float sigma = 1;               // largest stretch of `inv` (object → blob lengths)
   };
@@ -111,9 +122,14 @@ float blobby_cell_size(const Camera& cam, const BlobbyField& field, const Primit
 
 // Appends the Blobby's root region (key.root = seq). `cell` is the lattice cell size wanted in
 // object space (from the shading rate and the camera); the lattice is capped at 128 cells a side.
+// `later`: deformation motion, the field at each later time of info->motion_times (same
+// program as `field`, checked by the caller). The surface is polygonised at the first time;
+// each diced point moves to a later time by its leaves' motions (carry) blended by their
+// normalised field values at the point, so a lone blob moves and grows exactly.
 bool build_blobby(std::shared_ptr<const BlobbyField> field,
                   const std::shared_ptr<const PrimitiveInfo>& info, int nleaf, float cell,
                   uint32_t object, uint64_t& seq, std::vector<PrimitivePtr>& out,
-                  std::string* error);
+                  std::string* error,
+                  std::vector<std::shared_ptr<const BlobbyField>> later = {});
 
 }  // namespace dice::detail

@@ -173,6 +173,7 @@ std::shared_ptr<BlobbyField> BlobbyField::compile(const Input& in, const M44& ob
           if (std::abs(m.determinant()) < 1e-20f)
             return fail("ellipsoid " + std::to_string(self) + ": its matrix is singular");
           l.inv = m.inverse();
+          l.fwd = m;
           l.support = transform_box(Box3(V3(-1), V3(1)), m);
           l.sigma = stretch(l.inv);
           f->smallest_ = std::min(f->smallest_, min_stretch(m));
@@ -189,6 +190,7 @@ std::shared_ptr<BlobbyField> BlobbyField::compile(const Input& in, const M44& ob
           if (std::abs(m.determinant()) < 1e-20f)
             return fail("segment " + std::to_string(self) + ": its matrix is singular");
           l.inv = m.inverse();
+          l.fwd = m;
           Box3 seg;
           seg.extendBy(l.p0 - V3(l.radius)), seg.extendBy(l.p0 + V3(l.radius));
           seg.extendBy(l.p1 - V3(l.radius)), seg.extendBy(l.p1 + V3(l.radius));
@@ -491,6 +493,56 @@ std::vector<char> BlobbyField::active_in(const Box3& b) const {
     if ((l.op == Op::Ellipsoid || l.op == Op::Segment) && !l.support.intersects(b)) a[i] = 0;
   }
   return a;
+}
+
+}  // namespace dice::detail
+
+namespace dice::detail {
+
+bool BlobbyField::same_program(const BlobbyField& o) const {
+  if (prog_.size() != o.prog_.size() || leaves_.size() != o.leaves_.size()) return false;
+  for (size_t i = 0; i < prog_.size(); ++i)
+    if (prog_[i].op != o.prog_[i].op || prog_[i].leaf != o.prog_[i].leaf ||
+        prog_[i].args != o.prog_[i].args)
+      return false;
+  for (size_t i = 0; i < leaves_.size(); ++i)
+    if (leaves_[i].op != o.leaves_[i].op) return false;
+  return true;
+}
+
+V3 BlobbyField::carry(int i, const BlobbyField& later, const V3& p) const {
+  const Leaf& a = leaves_[size_t(i)];
+  const Leaf& b = later.leaves_[size_t(i)];
+  if (a.op != Op::Ellipsoid && a.op != Op::Segment) return p;
+  V3 q, r;
+  a.inv.multVecMatrix(p, q);
+  if (a.op == Op::Segment) {
+    const V3 e = a.p1 - a.p0;
+    const float ee = e ^ e, t = ee > 0 ? std::clamp(((q - a.p0) ^ e) / ee, 0.0f, 1.0f) : 0.0f;
+    const V3 d = q - (a.p0 + e * t);
+    q = b.p0 + (b.p1 - b.p0) * t + d * (b.radius / a.radius);
+  }
+  b.fwd.multVecMatrix(q, r);
+  return r;
+}
+
+Box3 BlobbyField::carry_box(int i, const BlobbyField& later, const Box3& box) const {
+  const Leaf& a = leaves_[size_t(i)];
+  const Leaf& b = later.leaves_[size_t(i)];
+  if (box.isEmpty() || (a.op != Op::Ellipsoid && a.op != Op::Segment)) return box;
+  if (a.op == Op::Ellipsoid) return transform_box(box, a.inv * b.fwd);  // affine: the corners
+  // A segment: every carried point is within (r_b / r_a) * D of the later axis, D the box's
+  // largest blob-space distance from the earlier axis.
+  const Box3 q = transform_box(box, a.inv);
+  const V3 c = (q.min + q.max) * 0.5f;
+  const V3 e = a.p1 - a.p0;
+  const float ee = e ^ e, t = ee > 0 ? std::clamp(((c - a.p0) ^ e) / ee, 0.0f, 1.0f) : 0.0f;
+  const float dist = (c - (a.p0 + e * t)).length() + (q.max - q.min).length() * 0.5f;
+  const float reach = dist * (b.radius / a.radius);
+  Box3 seg;
+  seg.extendBy(b.p0 - V3(reach)), seg.extendBy(b.p0 + V3(reach));
+  seg.extendBy(b.p1 - V3(reach)), seg.extendBy(b.p1 + V3(reach));
+  return transform_box(seg, b.fwd);
 }
 
 }  // namespace dice::detail

@@ -80,6 +80,14 @@ struct SceneBuilder::State {
   std::vector<std::vector<PrimitivePtr>> motion_prims;
   std::string motion_request;
   ribparse::SourceLoc motion_loc;
+  // Blobby requests of the block (deformation motion: merged at MotionEnd).
+  struct MotionBlobby {
+    std::shared_ptr<const detail::BlobbyField> field;
+    std::shared_ptr<const detail::PrimitiveInfo> info;
+    int nleaf = 0;
+    float cell = 0;
+  };
+  std::vector<MotionBlobby> motion_blobbies;
   // Solids: the open SolidBegin blocks (node indices) and the frame's tree.
   std::vector<int> solids;
   std::shared_ptr<CsgTree> csg;
@@ -1166,6 +1174,7 @@ void SceneBuilder::blobby(const ribparse::SourceLoc& loc, int nleaf, std::span<c
     error(loc, fmt::format("Blobby: {}", err));
     return;
   }
+  if (st_->in_motion) st_->motion_blobbies.push_back({field, info, nleaf, cell});
   add_object(loc, "Blobby", std::move(prims));
 }
 void SceneBuilder::procedural(const ribparse::SourceLoc& loc, std::string_view name,
@@ -1328,6 +1337,7 @@ void SceneBuilder::motion_begin(const ribparse::SourceLoc& loc, std::span<const 
   st.motion_base_motion = st.ctm_motion;
   st.motion_ops.clear();
   st.motion_prims.clear();
+  st.motion_blobbies.clear();
 }
 void SceneBuilder::motion_end(const ribparse::SourceLoc& loc) {
   State& st = *st_;
@@ -1367,7 +1377,25 @@ void SceneBuilder::motion_end(const ribparse::SourceLoc& loc) {
     const std::string request = st.motion_request;
     std::vector<PrimitivePtr> prims;
     std::string err;
-    if (blur && samples.size() == n && detail::merge_motion(st.motion_times, samples, prims, &err)) {
+    std::vector<State::MotionBlobby> blobbies = std::move(st.motion_blobbies);
+    st.motion_blobbies.clear();
+    if (blur && samples.size() == n && request == "Blobby") {
+      // Deformation: polygonised at the first time, each point carried by its leaves (blobby.h).
+      bool same = blobbies.size() == n;
+      for (size_t k = 1; same && k < n; ++k)
+        same = blobbies[k].nleaf == blobbies[0].nleaf && blobbies[k].field->same_program(*blobbies[0].field);
+      std::vector<std::shared_ptr<const detail::BlobbyField>> later;
+      for (size_t k = 1; same && k < n; ++k) later.push_back(blobbies[k].field);
+      if (same && detail::build_blobby(blobbies[0].field, blobbies[0].info, blobbies[0].nleaf,
+                                       blobbies[0].cell, uint32_t(st.objects.size()), st.seq,
+                                       prims, &err, std::move(later))) {
+        add_object(st.motion_loc, request, std::move(prims));
+      } else {
+        if (!same) err = "the samples' code (opcodes and operands) differs";
+        error(st.motion_loc, fmt::format("Blobby in a motion block: {}; its first sample is used", err));
+        add_object(st.motion_loc, request, std::move(samples.front()));
+      }
+    } else if (blur && samples.size() == n && detail::merge_motion(st.motion_times, samples, prims, &err)) {
       add_object(st.motion_loc, request, std::move(prims));
     } else {
       if (blur && samples.size() == n)

@@ -22,7 +22,7 @@ gtest_discover_tests(dice_scene_tests DISCOVERY_TIMEOUT 60)
 
 if(TARGET dice)
   add_executable(dice_render_tests render_test.cpp camera_effects_test.cpp frame_test.cpp dtime_test.cpp
-    limits_test.cpp tile_test.cpp deep_split_test.cpp stitch_test.cpp)
+    limits_test.cpp tile_test.cpp deep_split_test.cpp stitch_test.cpp blobby_motion_test.cpp)
   target_include_directories(dice_render_tests PRIVATE ${PROJECT_SOURCE_DIR}/dice/src)
   # tile_test reads the tile files back through OpenImageIO (an independent reader).
   target_link_libraries(dice_render_tests PRIVATE dice buffy_warnings GTest::gtest_main PkgConfig::OIIO)
