@@ -34,6 +34,7 @@ set(DICE_RENDER_SOURCES
   src/tile.cpp
   src/tile_file.cpp
   src/raytrace/footprint.cpp
+  src/raytrace/area_light.cpp
   src/raytrace/ray_scene.cpp
   src/raytrace/ray_services.cpp
 )

@@ -23,6 +23,7 @@
 
 #include "bucket_queue.h"
 #include "dice/output/sample_buffer.h"
+#include "raytrace/area_light.h"
 #include "raytrace/ray_services.h"
 #include "shading.h"
 
@@ -537,6 +538,23 @@ bool Renderer::prepare() {
   m.imager = load(o.imager, slander::ShaderType::Imager);
   m.lights.clear();
   for (const Light& l : scene_.lights) m.lights.push_back(load(l.shader, slander::ShaderType::Light));
+  // Area lights: the geometry after each AreaLightSource is its surface, sampled with rays.
+  // One without geometry behaves as LightSource (with a warning).
+  for (size_t i = 0; i < scene_.lights.size(); ++i) {
+    if (!scene_.lights[i].area || !m.lights[i]) continue;
+    const bool shaped = std::any_of(scene_.objects.begin(), scene_.objects.end(),
+                                    [&](const Object& o) { return o.attributes->area_light == int32_t(i); });
+    if (shaped) {
+      m.lights[i]->area = std::make_shared<detail::GridAreaLight>(static_cast<detail::RayServices&>(*m.services).ray_scene(), int32_t(i), scene_.lights[i].samples);
+    } else {
+      ribparse::Diagnostic d;
+      d.loc = scene_.lights[i].shader.loc;
+      d.severity = ribparse::Severity::Warning;
+      d.code = ribparse::ErrorCode::Unimplement;
+      d.message = "AreaLightSource without geometry in its attribute block behaves as LightSource";
+      sink_.report(d);
+    }
+  }
   m.sets.clear();
   m.displacement_pad.clear();
   m.camera_hidden.clear();

@@ -496,12 +496,11 @@ void SceneBuilder::area_light_source(const ribparse::SourceLoc& loc, std::string
     warn_once(loc, "LightSource inside a procedural", "lights must be declared in the scene");
     return;
   }
-  warn_once(loc, "AreaLightSource", "it behaves as LightSource (its geometry is rendered)");
   const size_t before = st_->lights.size();
   light_source(loc, name, handle, params);
   if (st_->lights.size() == before) return;
-  // The geometry that follows in this attribute block is the light's surface (recorded; not yet
-  // sampled: docs/rays.md).
+  // The geometry that follows in this attribute block is the light's surface (sampled with rays:
+  // raytrace/area_light.h).
   Light& l = st_->lights.back();
   l.area = true;
   if (auto it = st_->attrs->user.find("light"); it != st_->attrs->user.end()) {

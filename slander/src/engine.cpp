@@ -376,7 +376,9 @@ LightResult* begin_light_run(Exec& x, int li, const float* px, const float* py, 
   lr.sampled.clear();  // an area light's points that have a sample
   if (lr.area_sample >= 0 && lr.light->area) {
     lr.sampled.assign(static_cast<std::size_t>(n), 0);
-    const std::uint64_t seed = grid.id * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(li);
+    // One seed for all the light's samples (li - area_sample: its first entry), so that they are
+    // one stratified set per point.
+    const std::uint64_t seed = grid.id * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(li - lr.area_sample);
     for (int i = 0; i < n; ++i) {
       float ps[3], p[3], nn[3];
       for (int c = 0; c < 3; ++c) ps[c] = lr.L(0)[(9 + c) * lr.stride + i];

@@ -208,7 +208,10 @@ void RayScene::tessellate() {
   for (uint32_t oi = 0; oi < scene_.objects.size(); ++oi) {
     const Object& obj = scene_.objects[oi];
     const RayAttributes& ra = attrs_[oi];
-    if (obj.attributes->lod_hidden || (!ra.trace && ra.shadow == ShadowMode::Transparent)) continue;
+    // An area light's surface is diced even when rays do not see it (it is sampled).
+    if (obj.attributes->lod_hidden ||
+        (!ra.trace && ra.shadow == ShadowMode::Transparent && obj.attributes->area_light < 0))
+      continue;
     const ShaderSet& set = sets_(oi);
     DiceSettings ds;
     ds.camera = &cam;

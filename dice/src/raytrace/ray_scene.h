@@ -90,6 +90,9 @@ class RayScene {
 
   const RayGrid& grid(uint32_t i) const { return grids_[i]; }
   uint32_t grid_count() const { return uint32_t(grids_.size()); }
+  // Tessellates and builds now (area lights sample the grids before any ray is cast).
+  void prepare() const { scene_for(RayKind::Transmission); }
+  const Scene& scene() const { return scene_; }
   const RayAttributes& attributes(uint32_t object) const { return attrs_[object]; }
   // Interpolated Vec3Array / float array of a hit's grid.
   static V3 lerp(const Vec3Array& a, const RayHit& h) {
