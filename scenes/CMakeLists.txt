@@ -14,7 +14,7 @@ set(BUFFY_STANDARD_SHADERS
 
 set(BUFFY_EXAMPLE_SHADERS
   fbm_turbulence marble wood brick stripes toon orennayar ripples
-  polkadots checker mirror occlusionmatte speedcolor)
+  polkadots checker mirror occlusionmatte speedcolor arealight)
 
 set(BUFFY_SHADER_OUTPUT_DIR ${CMAKE_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${BUFFY_SHADER_OUTPUT_DIR})
