@@ -34,6 +34,8 @@ struct BilinearQuad {
   bool owns[4], live[4];
   bool folds = false;
   float bx0, by0, bx1, by1;  // bound of the four corners
+  // The inversion's per-patch terms (invert_quad): b × d and b × c.
+  double bd, bc;
 };
 
 // Sets q up from the corners (loop order). False when the patch has no area.
@@ -44,6 +46,8 @@ inline bool setup_quad(const float* X, const float* Y, BilinearQuad& q) {
   q.bx = x1 - x0, q.by = y1 - y0;
   q.cx = x3 - x0, q.cy = y3 - y0;
   q.dx = x0 - x1 + x2 - x3, q.dy = y0 - y1 + y2 - y3;
+  q.bd = q.bx * q.dy - q.by * q.dx;
+  q.bc = q.bx * q.cy - q.by * q.cx;
   // Corner Jacobians: dB/du at v = 0 is (1 - 0), at v = 1 is (2 - 3); dB/dv at u = 0 is
   // (3 - 0), at u = 1 is (2 - 1).
   auto cross = [](double ux, double uy, double vx, double vy) { return ux * vy - uy * vx; };
@@ -98,8 +102,8 @@ inline int invert_quad(const BilinearQuad& q, double sx, double sy, double uv[2]
   const double hx = sx - q.ax, hy = sy - q.ay;
   auto cross = [](double ux, double uy, double vx, double vy) { return ux * vy - uy * vx; };
   // h = b u + c v + d u v; crossing with (c + d u) leaves A u² + B u + C = 0.
-  const double A = cross(q.bx, q.by, q.dx, q.dy);
-  const double B = cross(q.bx, q.by, q.cx, q.cy) - cross(hx, hy, q.dx, q.dy);
+  const double A = q.bd;  // cross(b, d)
+  const double B = q.bc - cross(hx, hy, q.dx, q.dy);
   const double C = -cross(hx, hy, q.cx, q.cy);
   double us[2];
   int n = 0;

@@ -333,9 +333,7 @@ void SampleBuffer::insert(const MicroGrid& grid) {
       }
       const float qx[4] = {X[i00], X[i10], X[i11], X[i01]};
       const float qy[4] = {Y[i00], Y[i10], Y[i11], Y[i01]};
-      output_detail::BilinearQuad q;
-      if (!output_detail::setup_quad(qx, qy, q)) continue;
-      insert_quad(q, idx, grid, aov_map);
+      insert_quad(qx, qy, idx, grid, aov_map);
     }
   }
 }
@@ -388,132 +386,133 @@ bool SampleBuffer::vertex_extents(const float* X, const float* Y, const float* Z
 }
 
 
-void SampleBuffer::insert_quad(const output_detail::BilinearQuad& q, const int* vi,
+void SampleBuffer::insert_quad(const float* qx, const float* qy, const int* vi,
                                const MicroGrid& grid, const int* aov_map) {
-  const int spx0 = sample_pixels_.x0, spy0 = sample_pixels_.y0;
-  const int pw = sample_pixels_.width();
-  // Clamp in float first: raster bounds can be far beyond int range near the eye.
-  auto to_pixel = [](float v, int lo, int hi) {
-    return int(std::floor(std::clamp(v, float(lo), float(hi))));
-  };
-  const int px0 = to_pixel(q.bx0, spx0, sample_pixels_.x1 - 1);
-  const int px1 = to_pixel(q.bx1, spx0, sample_pixels_.x1 - 1);
-  const int py0 = to_pixel(q.by0, spy0, sample_pixels_.y1 - 1);
-  const int py1 = to_pixel(q.by1, spy0, sample_pixels_.y1 - 1);
-  if (px0 > px1 || py0 > py1) return;
-  const int spp = xs_ * ys_;
+  // The samples that can lie in the corners' bound: sample (i, j) of pixel (px, py) lies in
+  // stratum px + [i, i+1)/xs, py + [j, j+1)/ys (up to float rounding, hence the tolerance of
+  // strata_in), so only the strata the bound reaches are visited. The candidates inside the
+  // bound are gathered without branching, a chunk at a time; the patch is set up on the first
+  // non-empty chunk (most micropolygons smaller than the sample spacing have none), then each
+  // chunk is tested and its hits deposited. Samples are independent, so visiting them in
+  // strata order instead of pixel order deposits the same fragments in every sample.
+  const float bx0 = std::min({qx[0], qx[1], qx[2], qx[3]});
+  const float bx1 = std::max({qx[0], qx[1], qx[2], qx[3]});
+  const float by0 = std::min({qy[0], qy[1], qy[2], qy[3]});
+  const float by1 = std::max({qy[0], qy[1], qy[2], qy[3]});
+  int gx0, gx1, gy0, gy1;
+  if (!strata_in(bx0, bx1, sample_pixels_.x0, sample_pixels_.x1, xs_, gx0, gx1) ||
+      !strata_in(by0, by1, sample_pixels_.y0, sample_pixels_.y1, ys_, gy0, gy1))
+    return;
   const float* Z = grid.z;
-  const float bx0 = q.bx0, bx1 = q.bx1, by0 = q.by0, by1 = q.by1;
+  // Occlusion early-out: a hit's depth is a convex blend of the corners' (float rounding
+  // within 7 ulps), so below zlow never; a sample whose cut depth is at or before zlow would
+  // ignore the hit (deposit: behind the nearest opaque fragment it only updates the
+  // second-nearest depth, which only the midpoint depth filter reads), so it is not inverted.
+  const float zmin = std::min({Z[vi[0]], Z[vi[1]], Z[vi[2]], Z[vi[3]]});
+  const float zlow = zmin - std::fabs(zmin) * 4e-6f;
+  const bool keeps_z2 = grid.csg_node < 0 && options_.depth_filter == DepthFilter::midpoint;
+  const float* zcut = keeps_z2 ? opaque_z2_.data() : opaque_z_.data();
   std::uint64_t tests = 0;
+  output_detail::BilinearQuad q;
+  int state = 0;  // 0: not set up, 1: set up, -1: no area (covers nothing)
   auto hit_at = [&](size_t s, float u, float v) {
     float w[4];
     output_detail::quad_weights(u, v, w);
     const float z = w[0] * Z[vi[0]] + w[1] * Z[vi[1]] + w[2] * Z[vi[2]] + w[3] * Z[vi[3]];
     deposit(s, z, w, vi, vi[0], grid, aov_map);
   };
-  if (q.folds) {
-    // A folding patch: the roots of its inversion, both layers where it overlaps itself.
-    for (int py = py0; py <= py1; ++py)
-      for (int px = px0; px <= px1; ++px) {
-        const size_t base = (size_t(py - spy0) * size_t(pw) + size_t(px - spx0)) * size_t(spp);
-        for (int k = 0; k < spp; ++k) {
-          const size_t s = base + size_t(k);
-          const float sxf = sx_[s], syf = sy_[s];
-          if (sxf < bx0 || sxf > bx1 || syf < by0 || syf > by1) continue;
-          ++tests;
-          float us[2], vs[2];
-          const int n = output_detail::folded_uv(q, sxf, syf, us, vs);
-          for (int r = 0; r < n; ++r) hit_at(s, us[r], vs[r]);
-        }
-      }
-    stats_.sample_tests += tests;
-    return;
-  }
   auto hit = [&](size_t s) {
     float u, v;
     output_detail::quad_uv(q, sx_[s], sy_[s], u, v);
     hit_at(s, u, v);
   };
-  // The per-sample outline test is branch-free (the bound and all four edges are evaluated,
-  // then combined), two samples at a time in SSE2 doubles where available: the same predicate
-  // and the same IEEE operations, so the same numbers, as testing them one by one. A dead
-  // (zero-length) edge always passes.
-  const double ex0 = q.ex[0], ex1 = q.ex[1], ex2 = q.ex[2], ex3 = q.ex[3];
-  const double ey0 = q.ey[0], ey1 = q.ey[1], ey2 = q.ey[2], ey3 = q.ey[3];
-  const double dx0 = q.edx[0], dx1 = q.edx[1], dx2 = q.edx[2], dx3 = q.edx[3];
-  const double dy0 = q.edy[0], dy1 = q.edy[1], dy2 = q.edy[2], dy3 = q.edy[3];
-  const double sg0 = q.sign[0], sg1 = q.sign[1], sg2 = q.sign[2], sg3 = q.sign[3];
-  const bool own0 = q.owns[0] | !q.live[0], own1 = q.owns[1] | !q.live[1];
-  const bool own2 = q.owns[2] | !q.live[2], own3 = q.owns[3] | !q.live[3];
-  auto one = [&](size_t s) {
-    const float sxf = sx_[s], syf = sy_[s];
-    const bool in_bound = (sxf >= bx0) & (sxf <= bx1) & (syf >= by0) & (syf <= by1);
-    tests += in_bound;
-    const double X = sxf, Y = syf;
-    const double e0 = sg0 * (dx0 * (Y - ey0) - dy0 * (X - ex0));
-    const double e1 = sg1 * (dx1 * (Y - ey1) - dy1 * (X - ex1));
-    const double e2 = sg2 * (dx2 * (Y - ey2) - dy2 * (X - ex2));
-    const double e3 = sg3 * (dx3 * (Y - ey3) - dy3 * (X - ex3));
-    const bool inside = in_bound & ((e0 > 0.0) | ((e0 == 0.0) & own0)) &
-                        ((e1 > 0.0) | ((e1 == 0.0) & own1)) & ((e2 > 0.0) | ((e2 == 0.0) & own2)) &
-                        ((e3 > 0.0) | ((e3 == 0.0) & own3));
-    if (inside) hit(s);
-  };
-#if defined(__SSE2__)
-  const __m128 vbx0 = _mm_set1_ps(bx0), vbx1 = _mm_set1_ps(bx1);
-  const __m128 vby0 = _mm_set1_ps(by0), vby1 = _mm_set1_ps(by1);
-  const __m128d vex0 = _mm_set1_pd(ex0), vex1 = _mm_set1_pd(ex1), vex2 = _mm_set1_pd(ex2);
-  const __m128d vex3 = _mm_set1_pd(ex3);
-  const __m128d vey0 = _mm_set1_pd(ey0), vey1 = _mm_set1_pd(ey1), vey2 = _mm_set1_pd(ey2);
-  const __m128d vey3 = _mm_set1_pd(ey3);
-  const __m128d vdx0 = _mm_set1_pd(dx0), vdx1 = _mm_set1_pd(dx1), vdx2 = _mm_set1_pd(dx2);
-  const __m128d vdx3 = _mm_set1_pd(dx3);
-  const __m128d vdy0 = _mm_set1_pd(dy0), vdy1 = _mm_set1_pd(dy1), vdy2 = _mm_set1_pd(dy2);
-  const __m128d vdy3 = _mm_set1_pd(dy3);
-  const __m128d vsg0 = _mm_set1_pd(sg0), vsg1 = _mm_set1_pd(sg1), vsg2 = _mm_set1_pd(sg2);
-  const __m128d vsg3 = _mm_set1_pd(sg3);
-  const __m128d all = _mm_castsi128_pd(_mm_set1_epi32(-1)), none = _mm_setzero_pd();
-  const __m128d vown0 = own0 ? all : none, vown1 = own1 ? all : none, vown2 = own2 ? all : none;
-  const __m128d vown3 = own3 ? all : none;
-  const __m128d zero = _mm_setzero_pd();
-  auto passes = [&](__m128d e, __m128d own) {
-    return _mm_or_pd(_mm_cmpgt_pd(e, zero), _mm_and_pd(_mm_cmpeq_pd(e, zero), own));
-  };
-  auto edge = [&](__m128d X, __m128d Y, __m128d sg, __m128d dx, __m128d dy, __m128d ex,
-                  __m128d ey) {
-    return _mm_mul_pd(sg, _mm_sub_pd(_mm_mul_pd(dx, _mm_sub_pd(Y, ey)),
-                                     _mm_mul_pd(dy, _mm_sub_pd(X, ex))));
-  };
-#endif
-  for (int py = py0; py <= py1; ++py) {
-    for (int px = px0; px <= px1; ++px) {
-      const size_t base = (size_t(py - spy0) * size_t(pw) + size_t(px - spx0)) * size_t(spp);
-      int k = 0;
-#if defined(__SSE2__)
-      for (; k + 2 <= spp; k += 2) {
-        const size_t s = base + size_t(k);
-        const __m128 fx = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(&sx_[s])));
-        const __m128 fy = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(&sy_[s])));
-        const __m128 inb = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(fx, vbx0), _mm_cmple_ps(fx, vbx1)),
-                                      _mm_and_ps(_mm_cmpge_ps(fy, vby0), _mm_cmple_ps(fy, vby1)));
-        const int bound = _mm_movemask_ps(inb) & 3;
-        if (!bound) continue;
-        tests += unsigned(bound & 1) + unsigned(bound >> 1);
-        const __m128d X = _mm_cvtps_pd(fx), Y = _mm_cvtps_pd(fy);
-        const __m128d e0 = edge(X, Y, vsg0, vdx0, vdy0, vex0, vey0);
-        const __m128d e1 = edge(X, Y, vsg1, vdx1, vdy1, vex1, vey1);
-        const __m128d e2 = edge(X, Y, vsg2, vdx2, vdy2, vex2, vey2);
-        const __m128d e3 = edge(X, Y, vsg3, vdx3, vdy3, vex3, vey3);
-        const int inside =
-            bound & _mm_movemask_pd(_mm_and_pd(_mm_and_pd(passes(e0, vown0), passes(e1, vown1)),
-                                               _mm_and_pd(passes(e2, vown2), passes(e3, vown3))));
-        if (inside & 1) hit(s);
-        if (inside & 2) hit(s + 1);
+  constexpr int kChunk = 64;
+  std::uint32_t cs[kChunk + 1];
+  int n = 0;
+  // The outline test of a non-folding patch over the chunk: the four edge functions in double
+  // (two samples at a time in SSE2 doubles where available: the same IEEE operations, so the
+  // same numbers, as one by one), combined branch-free; a dead (zero-length) edge passes.
+  auto flush = [&] {
+    if (state == 0) state = output_detail::setup_quad(qx, qy, q) ? 1 : -1;
+    if (state < 0) {  // no area: covers nothing (and is not counted as tested)
+      n = 0;
+      return;
+    }
+    tests += std::uint64_t(n);
+    if (q.folds) {
+      // A folding patch: the roots of its inversion, both layers where it overlaps itself.
+      for (int c = 0; c < n; ++c) {
+        const size_t s = cs[c];
+        if (zlow >= zcut[s]) continue;
+        float us[2], vs[2];
+        const int r = output_detail::folded_uv(q, sx_[s], sy_[s], us, vs);
+        for (int k = 0; k < r; ++k) hit_at(s, us[k], vs[k]);
       }
+      n = 0;
+      return;
+    }
+    const bool own0 = q.owns[0] | !q.live[0], own1 = q.owns[1] | !q.live[1];
+    const bool own2 = q.owns[2] | !q.live[2], own3 = q.owns[3] | !q.live[3];
+    int c = 0;
+#if defined(__SSE2__)
+    const __m128d all = _mm_castsi128_pd(_mm_set1_epi32(-1)), none = _mm_setzero_pd();
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d vown0 = own0 ? all : none, vown1 = own1 ? all : none;
+    const __m128d vown2 = own2 ? all : none, vown3 = own3 ? all : none;
+    auto passes = [&](__m128d e, __m128d own) {
+      return _mm_or_pd(_mm_cmpgt_pd(e, zero), _mm_and_pd(_mm_cmpeq_pd(e, zero), own));
+    };
+    // The edges' terms in registers (hit() writes memory the compiler cannot tell from q).
+    __m128d vsg[4], vdx[4], vdy[4], vex[4], vey[4];
+    for (int e = 0; e < 4; ++e) {
+      vsg[e] = _mm_set1_pd(q.sign[e]), vdx[e] = _mm_set1_pd(q.edx[e]);
+      vdy[e] = _mm_set1_pd(q.edy[e]), vex[e] = _mm_set1_pd(q.ex[e]), vey[e] = _mm_set1_pd(q.ey[e]);
+    }
+    auto edge = [&](__m128d X, __m128d Y, int e) {
+      return _mm_mul_pd(vsg[e], _mm_sub_pd(_mm_mul_pd(vdx[e], _mm_sub_pd(Y, vey[e])),
+                                           _mm_mul_pd(vdy[e], _mm_sub_pd(X, vex[e]))));
+    };
+    for (; c + 2 <= n; c += 2) {
+      const size_t s0 = cs[c], s1 = cs[c + 1];
+      const __m128d X = _mm_set_pd(double(sx_[s1]), double(sx_[s0]));
+      const __m128d Y = _mm_set_pd(double(sy_[s1]), double(sy_[s0]));
+      const int inside = _mm_movemask_pd(
+          _mm_and_pd(_mm_and_pd(passes(edge(X, Y, 0), vown0), passes(edge(X, Y, 1), vown1)),
+                     _mm_and_pd(passes(edge(X, Y, 2), vown2), passes(edge(X, Y, 3), vown3))));
+      if ((inside & 1) && !(zlow >= zcut[s0])) hit(s0);
+      if ((inside & 2) && !(zlow >= zcut[s1])) hit(s1);
+    }
 #endif
-      for (; k < spp; ++k) one(base + size_t(k));
+    for (; c < n; ++c) {
+      const size_t s = cs[c];
+      const double X = sx_[s], Y = sy_[s];
+      bool inside = true;
+      const bool own[4] = {own0, own1, own2, own3};
+      for (int e = 0; e < 4; ++e) {
+        const double v = q.sign[e] * (q.edx[e] * (Y - q.ey[e]) - q.edy[e] * (X - q.ex[e]));
+        inside = inside & ((v > 0.0) | ((v == 0.0) & own[e]));
+      }
+      if (inside && !(zlow >= zcut[s])) hit(s);
+    }
+    n = 0;
+  };
+  const int spp = xs_ * ys_;
+  const size_t row_samples = size_t(sample_pixels_.width()) * size_t(spp);
+  const int px0 = gx0 / xs_, i0 = gx0 % xs_;
+  for (int gy = gy0; gy <= gy1; ++gy) {
+    const size_t row = size_t(gy / ys_) * row_samples + size_t(gy % ys_) * size_t(xs_);
+    size_t pixel = row + size_t(px0) * size_t(spp);
+    int sub = i0;
+    for (int gx = gx0; gx <= gx1; ++gx) {
+      const size_t si = pixel + size_t(sub);
+      if (++sub == xs_) sub = 0, pixel += size_t(spp);
+      const float x = sx_[si], y = sy_[si];
+      cs[n] = std::uint32_t(si);
+      n += (x >= bx0) & (x <= bx1) & (y >= by0) & (y <= by1);
+      if (n == kChunk) flush();
     }
   }
+  if (n > 0) flush();
   stats_.sample_tests += tests;
 }
 

@@ -125,9 +125,10 @@ class SampleBuffer {
                  std::vector<std::int32_t>& order) const;
   // Appends the sample's visible CSG hits nearer than zo to `order` (sorted among themselves).
   void csg_survivors(size_t s, float zo, std::vector<std::int32_t>& order) const;
-  // One micropolygon (a bilinear patch, output_detail::BilinearQuad) with grid vertices vi
-  // (corner loop order) over the samples in its bound.
-  void insert_quad(const output_detail::BilinearQuad& q, const int* vi, const MicroGrid& grid,
+  // One micropolygon with raster corners qx, qy and grid vertices vi (corner loop order) over
+  // the samples in its bound: the bilinear patch (output_detail::BilinearQuad) is set up only
+  // when a sample lies in the bound.
+  void insert_quad(const float* qx, const float* qy, const int* vi, const MicroGrid& grid,
                    const int* aov_map);
   // The extents of a grid's vertex rows and columns (false when a vertex is not finite or not in
   // front of the eye).
