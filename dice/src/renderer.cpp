@@ -664,6 +664,7 @@ bool Renderer::walk_object(uint32_t id, const std::function<bool(const Primitive
   if (m.displacement_pad.size() != scene_.objects.size()) prepare();
   const Options& o = scene_.options;
   m.crop = o.hider.crop_or_full();
+  m.stitch = true;  // the debugger's grids are the default render's
   m.bw = std::max(1, o.bucket_size[0]), m.bh = std::max(1, o.bucket_size[1]);
   m.nbx = std::max(1, (m.crop.width() + m.bw - 1) / m.bw);
   m.nby = std::max(1, (m.crop.height() + m.bh - 1) / m.bh);
