@@ -34,11 +34,15 @@ buffy::LazyLibrary& gl() {
 
 }  // namespace
 
+namespace buffy::viewer {
+buffy::LazyLibrary& stb_library();  // stb_lazy.cpp: ImGui's font atlas
+}  // namespace buffy::viewer
+
 int glfwInit(void) {
   static const auto fn = [] {
     std::string error;
     auto f = reinterpret_cast<decltype(&::glfwInit)>(glfw().symbol("glfwInit", &error));
-    if (f && !gl().load(&error)) f = nullptr;
+    if (f && (!gl().load(&error) || !buffy::viewer::stb_library().load(&error))) f = nullptr;
     if (!f) std::fprintf(stderr, "buffy: %s\n", error.c_str());
     return f;
   }();

@@ -6,6 +6,9 @@
 // and of the CPU time (user + system of the child). On a loaded machine the CPU time and the
 // minimum wall time are the figures to compare.
 // The shared-library count is what the dynamic loader maps (LD_TRACE_LOADED_OBJECTS, as ldd).
+//   startup_bench [runs] [OTHER_BUFFY]: with another buffy executable (e.g. one built from an
+//   older commit), each buffy command also runs with it, alternating run by run, so both see the
+//   same machine load; its rows are marked "(other)".
 #include <fmt/core.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -95,24 +98,38 @@ int main(int argc, char** argv) {
       {"buffy shade plastic.slc", {buffy, "shade", plastic_slc, "--res", "32"}},
       {"buffy render sphere.rib (320x240 TIFF)", {buffy, "render", "sphere.rib"}},
   };
-  fmt::print("shared libraries loaded: buffy {}, giles {}\n", shared_libraries(buffy), shared_libraries(giles));
+  const std::string other = argc > 2 ? argv[2] : "";
+  fmt::print("shared libraries loaded: buffy {}, giles {}", shared_libraries(buffy), shared_libraries(giles));
+  if (!other.empty()) fmt::print(", other buffy {} ({})", shared_libraries(other), other);
+  fmt::print("\n");
   fmt::print("{:<42} {:>9} {:>9} {:>9} {:>9}   ({} runs; CPU = user + system)\n", "command",
              "wall min", "median", "CPU min", "median", runs);
   for (const Case& c : cases) {
-    if (run_once(c.argv, work.string()) < 0) {
+    // The variants: this buffy, and the other one in its place when given.
+    std::vector<std::vector<std::string>> variants = {c.argv};
+    if (!other.empty() && c.argv[0] == buffy) {
+      variants.push_back(c.argv);
+      variants.back()[0] = other;
+    }
+    std::vector<std::vector<double>> t(variants.size()), cpu(variants.size());
+    bool failed = false;
+    for (const auto& v : variants) failed = failed || run_once(v, work.string()) < 0;
+    if (failed) {
       fmt::print("{:<42} failed\n", c.name);
       continue;
     }
-    std::vector<double> t, cpu;
-    for (int i = 0; i < runs; ++i) {
-      double c_ms = 0;
-      t.push_back(run_once(c.argv, work.string(), false, nullptr, &c_ms));
-      cpu.push_back(c_ms);
+    for (int i = 0; i < runs; ++i)
+      for (size_t k = 0; k < variants.size(); ++k) {
+        double c_ms = 0;
+        t[k].push_back(run_once(variants[k], work.string(), false, nullptr, &c_ms));
+        cpu[k].push_back(c_ms);
+      }
+    for (size_t k = 0; k < variants.size(); ++k) {
+      std::sort(t[k].begin(), t[k].end());
+      std::sort(cpu[k].begin(), cpu[k].end());
+      fmt::print("{:<42} {:>9.1f} {:>9.1f} {:>9.1f} {:>9.1f}\n", k == 0 ? c.name : "  (other)", t[k].front(),
+                 t[k][t[k].size() / 2], cpu[k].front(), cpu[k][cpu[k].size() / 2]);
     }
-    std::sort(t.begin(), t.end());
-    std::sort(cpu.begin(), cpu.end());
-    fmt::print("{:<42} {:>9.1f} {:>9.1f} {:>9.1f} {:>9.1f}\n", c.name, t.front(), t[t.size() / 2],
-               cpu.front(), cpu[cpu.size() / 2]);
   }
   std::error_code ec;
   fs::remove_all(work, ec);

@@ -6,6 +6,10 @@ endif()
 add_test(NAME OiioPlugin.ExecutablesDoNotLinkOpenImageIO
          COMMAND ${CMAKE_COMMAND} "-DEXES=$<TARGET_FILE:buffy>;$<TARGET_FILE:giles_cli>"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/no_oiio_linked.cmake)
+# Likewise Embree, FFTW, GLFW/OpenGL, libtiff and libpng (buffy/lazy_library.h, docs/output.md).
+add_test(NAME Startup.LazyLibrariesAreNotLinked
+         COMMAND ${CMAKE_COMMAND} "-DEXES=$<TARGET_FILE:buffy>;$<TARGET_FILE:giles_cli>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/no_lazy_linked.cmake)
 set(_missing ${CMAKE_CURRENT_BINARY_DIR}/missing/libbuffy_oiio.so)
 set(_run ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
 set(_sphere ${PROJECT_SOURCE_DIR}/tests/bench/startup/sphere.rib)
