@@ -166,12 +166,28 @@ bool write_display_file(const Framebuffer& fb, const DisplayRequest& d, const st
   if (w <= 0 || h <= 0) return fail("display \"" + d.name + "\": the image is empty (crop window)");
   const size_t n = size_t(w) * size_t(h) * size_t(nch);
   const bool integer = store != Store::f32;
-  std::vector<float> fvals;          // float channels
-  std::vector<std::uint32_t> ivals;  // exact ids / quantized integers
-  if (integer)
-    ivals.resize(n);
-  else
+  // The pixels in the type they are written as (one buffer filled, no conversion pass).
+  std::vector<float> fvals;           // float channels
+  std::vector<std::uint8_t> bytes;    // quantized to 8 bits
+  std::vector<std::uint16_t> words;   // quantized to 16 bits
+  std::vector<std::uint32_t> ivals;   // exact ids / quantized to 32 bits
+  if (!integer)
     fvals.resize(n);
+  else if (store == Store::u8)
+    bytes.resize(n);
+  else if (store == Store::u16)
+    words.resize(n);
+  else
+    ivals.resize(n);
+  // Values fit the store (store_for: quantize's range within it; ids only in u32).
+  auto put = [&](size_t at, std::uint32_t v) {
+    if (store == Store::u8)
+      bytes[at] = std::uint8_t(v);
+    else if (store == Store::u16)
+      words[at] = std::uint16_t(v);
+    else
+      ivals[at] = v;
+  };
   size_t o = 0;
   for (int y = win.y0; y < win.y1; ++y)
     for (int x = win.x0; x < win.x1; ++x) {
@@ -192,7 +208,7 @@ bool write_display_file(const Framebuffer& fb, const DisplayRequest& d, const st
             break;
           case DisplayChannel::Kind::id:
             if (integer) {
-              ivals[o] = fb.id_at(x, y);
+              put(o, fb.id_at(x, y));
               continue;
             }
             v = float(fb.id_at(x, y));
@@ -204,7 +220,7 @@ bool write_display_file(const Framebuffer& fb, const DisplayRequest& d, const st
         }
         if (integer) {
           const float qv = quantize_value(v, *q, q->dither != 0.0f ? dither_noise(x, y, c, opt.seed) : 0.0f);
-          ivals[o] = std::uint32_t(std::max(0.0f, qv));
+          put(o, std::uint32_t(std::max(0.0f, qv)));
         } else {
           fvals[o] = v;
         }
@@ -232,11 +248,9 @@ bool write_display_file(const Framebuffer& fb, const DisplayRequest& d, const st
   if (!integer) {
     ok = write_image(path, format, layout, PixelType::f32, fvals.data(), err);
   } else if (store == Store::u8) {
-    std::vector<std::uint8_t> buf(ivals.begin(), ivals.end());
-    ok = write_image(path, format, layout, PixelType::u8, buf.data(), err);
+    ok = write_image(path, format, layout, PixelType::u8, bytes.data(), err);
   } else if (store == Store::u16) {
-    std::vector<std::uint16_t> buf(ivals.begin(), ivals.end());
-    ok = write_image(path, format, layout, PixelType::u16, buf.data(), err);
+    ok = write_image(path, format, layout, PixelType::u16, words.data(), err);
   } else {
     ok = write_image(path, format, layout, type_of(store), ivals.data(), err);
   }
