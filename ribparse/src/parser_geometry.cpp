@@ -50,6 +50,32 @@ static bool find_positions(Parser::Impl& im, bool allow_pz, size_t* n) {
   return true;
 }
 
+// "bilinear" or "bicubic" (Patch, PatchMesh).
+static bool patch_type(Parser::Impl& im, const std::string& type, bool* cubic) {
+  if (type == "bilinear") *cubic = false;
+  else if (type == "bicubic") *cubic = true;
+  else {
+    im.error_req("unknown patch type \"" + type.substr(0, 80) + "\" (bilinear or bicubic)",
+                 ErrorCode::BadToken);
+    return false;
+  }
+  return true;
+}
+
+// A mesh's positions (PatchMesh, NuPatch): P (or Pw/Pz) with nu x nv items.
+static bool find_mesh_positions(Parser::Impl& im, bool allow_pz, int nu, int nv) {
+  size_t n;
+  if (!find_positions(im, allow_pz, &n)) return false;
+  const size_t expected = size_t(nu) * size_t(nv);
+  if (n != expected) {
+    im.error_req("nu x nv = " + std::to_string(expected) + " control points, but \"P\" has " +
+                     std::to_string(n),
+                 ErrorCode::Consistency);
+    return false;
+  }
+  return true;
+}
+
 bool Parser::Impl::check_Polygon(const SourceLoc&, int& nvertices, ParamList&) {
   size_t n;
   if (!find_positions(*this, false, &n)) return false;
@@ -243,14 +269,9 @@ bool Parser::Impl::drop_degenerate_loops() {
 }
 
 bool Parser::Impl::check_Patch(const SourceLoc&, std::string& type, ParamList&) {
-  size_t need;
-  if (type == "bilinear") need = 4;
-  else if (type == "bicubic") need = 16;
-  else {
-    error_req("unknown patch type \"" + type.substr(0, 80) + "\" (bilinear or bicubic)",
-              ErrorCode::BadToken);
-    return false;
-  }
+  bool cubic;
+  if (!patch_type(*this, type, &cubic)) return false;
+  const size_t need = cubic ? 16 : 4;
   size_t n;
   if (!find_positions(*this, true, &n)) return false;
   if (n != need) {
@@ -269,13 +290,7 @@ bool Parser::Impl::check_Patch(const SourceLoc&, std::string& type, ParamList&) 
 bool Parser::Impl::check_PatchMesh(const SourceLoc&, std::string& type, int& nu, std::string& uwrap,
                                    int& nv, std::string& vwrap, ParamList&) {
   bool cubic;
-  if (type == "bilinear") cubic = false;
-  else if (type == "bicubic") cubic = true;
-  else {
-    error_req("unknown patch type \"" + type.substr(0, 80) + "\" (bilinear or bicubic)",
-              ErrorCode::BadToken);
-    return false;
-  }
+  if (!patch_type(*this, type, &cubic)) return false;
   bool periodic[2];
   std::string* wraps[2] = {&uwrap, &vwrap};
   for (int i = 0; i < 2; ++i) {
@@ -326,15 +341,8 @@ bool Parser::Impl::check_PatchMesh(const SourceLoc&, std::string& type, int& nu,
     }
     varying[i] = periodic[i] ? patches[i] : patches[i] + 1;
   }
-  size_t n;
-  if (!find_positions(*this, true, &n)) return false;
-  size_t expected = size_t(nu) * size_t(nv);
-  if (n != expected) {
-    error_req("nu x nv = " + std::to_string(expected) + " control points, but \"P\" has " +
-                  std::to_string(n),
-              ErrorCode::Consistency);
-    return false;
-  }
+  if (!find_mesh_positions(*this, true, nu, nv)) return false;
+  const size_t expected = size_t(nu) * size_t(nv);
   ClassCounts c;
   c.uniform = patches[0] * patches[1];
   c.varying = c.facevarying = c.facevertex = varying[0] * varying[1];
@@ -382,15 +390,8 @@ bool Parser::Impl::check_NuPatch(const SourceLoc&, int& nu, int& uorder, std::ve
   if (!check_nurbs_dir(*this, "u", nu, uorder, uknot, umin, umax) ||
       !check_nurbs_dir(*this, "v", nv, vorder, vknot, vmin, vmax))
     return false;
-  size_t n;
-  if (!find_positions(*this, false, &n)) return false;
-  size_t expected = size_t(nu) * size_t(nv);
-  if (n != expected) {
-    error_req("nu x nv = " + std::to_string(expected) + " control points, but \"P\" has " +
-                  std::to_string(n),
-              ErrorCode::Consistency);
-    return false;
-  }
+  if (!find_mesh_positions(*this, false, nu, nv)) return false;
+  const size_t expected = size_t(nu) * size_t(nv);
   ClassCounts c;
   size_t useg = size_t(1 + nu - uorder), vseg = size_t(1 + nv - vorder);
   c.uniform = useg * vseg;

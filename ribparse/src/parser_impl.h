@@ -189,6 +189,7 @@ struct Parser::Impl {
   bool arg_floats(float* out, size_t n, const char* what);  // n numbers or one n-array
   bool read_number(double* v, bool* is_int, const char* what);
   bool arg_float_array(std::vector<float>* out, const char* what);
+  bool arg_color(std::vector<float>& c, const char* what);
   bool arg_int_array(std::vector<int>* out, const char* what);
   bool arg_string_array(std::vector<std::string>* out, const char* what);
   bool at_request_end();  // next token starts a new request (or input ends)

@@ -308,44 +308,34 @@ void Parser::Impl::record_attributes(std::string_view name) {
 
 // ---- shading attributes ----
 
-void Parser::Impl::handle_Color() {
-  std::vector<float>& c = floats[0];
+// Color and Opacity: an array, or opt.ncomps floats, of exactly opt.ncomps components.
+bool Parser::Impl::arg_color(std::vector<float>& c, const char* what) {
   Token& t = lex->peek();
   if (t.kind == TokKind::ArrayBegin || t.kind == TokKind::FloatArray) {
-    if (!arg_float_array(&c, "color")) return;
+    if (!arg_float_array(&c, what)) return false;
   } else {
     c.assign(size_t(opt.ncomps), 0.f);
     for (int i = 0; i < opt.ncomps; ++i)
-      if (!arg_float(&c[size_t(i)], "color")) return;
+      if (!arg_float(&c[size_t(i)], what)) return false;
   }
-  if (!expect_no_args()) return;
+  if (!expect_no_args()) return false;
   if (c.size() != size_t(opt.ncomps)) {
     error_req("badcolor: expected " + std::to_string(opt.ncomps) + " components, found " +
                   std::to_string(c.size()),
               ErrorCode::Consistency);
-    return;
+    return false;
   }
-  target.color(req_loc, c);
+  return true;
+}
+
+void Parser::Impl::handle_Color() {
+  std::vector<float>& c = floats[0];
+  if (arg_color(c, "color")) target.color(req_loc, c);
 }
 
 void Parser::Impl::handle_Opacity() {
   std::vector<float>& c = floats[0];
-  Token& t = lex->peek();
-  if (t.kind == TokKind::ArrayBegin || t.kind == TokKind::FloatArray) {
-    if (!arg_float_array(&c, "opacity")) return;
-  } else {
-    c.assign(size_t(opt.ncomps), 0.f);
-    for (int i = 0; i < opt.ncomps; ++i)
-      if (!arg_float(&c[size_t(i)], "opacity")) return;
-  }
-  if (!expect_no_args()) return;
-  if (c.size() != size_t(opt.ncomps)) {
-    error_req("badcolor: expected " + std::to_string(opt.ncomps) + " components, found " +
-                  std::to_string(c.size()),
-              ErrorCode::Consistency);
-    return;
-  }
-  target.opacity(req_loc, c);
+  if (arg_color(c, "opacity")) target.opacity(req_loc, c);
 }
 
 bool Parser::Impl::check_LightSource(const SourceLoc&, std::string&, std::string& handle,
