@@ -246,6 +246,50 @@ Imath::M44f matrix_from(const float* m) {
                      m[12], m[13], m[14], m[15]);
 }
 
+// The per-point loop of texture() and environment() (`what`): the map found (else zeros and
+// false), then at each active point where `looks(i)`, `lookup(ts, handle, o, i, present,
+// result)` for the channels the map has (the others opt.fill). The first failed lookup is
+// reported, and it and every later point get zeros; points that do not look get zeros quietly.
+template <class Impl, class Looks, class Lookup>
+bool lookup_points(Impl& impl, std::string_view name, const char* what, const TextureOptions& opt,
+                   int nchannels, float* const* out, int n, Mask mask, const Looks& looks,
+                   const Lookup& lookup) {
+  nchannels = clamp_channels(nchannels);
+  const std::string file = impl.file_for(name, what);
+  if (file.empty()) {
+    zero_outputs(out, nchannels, n, mask);
+    return false;
+  }
+  buffy_oiio::Textures* ts = impl.systems(name, what);
+  if (!ts) {
+    zero_outputs(out, nchannels, n, mask);
+    return false;
+  }
+  impl.check_mipmapped(name, file, what);
+  void* handle = ts->handle(file);
+  buffy_oiio::LookupOptions o = Impl::base_options(opt);
+  const int present = Impl::channels_present(*ts, file, o.first_channel, nchannels);
+  float result[4];
+  bool ok = true;
+  for (int i = 0; i < n; ++i) {
+    if (!active(mask, i)) continue;
+    o.sblur = blur_at(opt.sblur, i);
+    o.tblur = blur_at(opt.tblur, i);
+    const bool aims = looks(i);
+    for (int c = present; c < nchannels; ++c) result[c] = opt.fill;
+    if (ok && aims && handle && (present == 0 || lookup(*ts, handle, o, i, present, result))) {
+      for (int c = 0; c < nchannels; ++c) out[c][i] = result[c];
+    } else {
+      if (ok && aims) {
+        impl.report_oiio(name, what);
+        ok = false;
+      }
+      for (int c = 0; c < nchannels; ++c) out[c][i] = 0.0f;
+    }
+  }
+  return ok;
+}
+
 }  // namespace
 
 std::shared_ptr<const detail::DepthMap> TextureAccess::Impl::depth_map(std::string_view name,
@@ -336,39 +380,13 @@ std::string TextureAccess::resolve(std::string_view name) const {
 bool TextureAccess::texture(std::string_view name, const TextureOptions& opt, FloatArg s,
                             FloatArg t, FloatArg dsdx, FloatArg dtdx, FloatArg dsdy,
                             FloatArg dtdy, int nchannels, float* const* out, int n, Mask mask) {
-  nchannels = clamp_channels(nchannels);
-  const std::string file = impl_->file_for(name, "texture");
-  if (file.empty()) {
-    zero_outputs(out, nchannels, n, mask);
-    return false;
-  }
-  buffy_oiio::Textures* ts = impl_->systems(name, "texture");
-  if (!ts) {
-    zero_outputs(out, nchannels, n, mask);
-    return false;
-  }
-  impl_->check_mipmapped(name, file, "texture");
-  void* handle = ts->handle(file);
-  buffy_oiio::LookupOptions o = Impl::base_options(opt);
-  const int present = Impl::channels_present(*ts, file, o.first_channel, nchannels);
-  float result[4];
-  bool ok = true;
-  for (int i = 0; i < n; ++i) {
-    if (!active(mask, i)) continue;
-    o.sblur = blur_at(opt.sblur, i);
-    o.tblur = blur_at(opt.tblur, i);
-    for (int c = present; c < nchannels; ++c) result[c] = opt.fill;
-    if (ok && handle &&
-        (present == 0 ||
-         ts->texture(handle, o, s[i], t[i], dsdx[i], dtdx[i], dsdy[i], dtdy[i], present, result))) {
-      for (int c = 0; c < nchannels; ++c) out[c][i] = result[c];
-    } else {
-      if (ok) impl_->report_oiio(name, "texture");
-      ok = false;
-      for (int c = 0; c < nchannels; ++c) out[c][i] = 0.0f;
-    }
-  }
-  return ok;
+  return lookup_points(
+      *impl_, name, "texture", opt, nchannels, out, n, mask, [](int) { return true; },
+      [&](buffy_oiio::Textures& ts, void* handle, const buffy_oiio::LookupOptions& o, int i,
+          int present, float* result) {
+        return ts.texture(handle, o, s[i], t[i], dsdx[i], dtdx[i], dsdy[i], dtdy[i], present,
+                          result);
+      });
 }
 
 bool TextureAccess::texture_quad(std::string_view name, const TextureOptions& opt,
@@ -406,44 +424,17 @@ bool TextureAccess::texture_quad(std::string_view name, const TextureOptions& op
 bool TextureAccess::environment(std::string_view name, const TextureOptions& opt,
                                 const TripleArg& R, const TripleArg& dRdx, const TripleArg& dRdy,
                                 int nchannels, float* const* out, int n, Mask mask) {
-  nchannels = clamp_channels(nchannels);
-  const std::string file = impl_->file_for(name, "environment");
-  if (file.empty()) {
-    zero_outputs(out, nchannels, n, mask);
-    return false;
-  }
-  buffy_oiio::Textures* ts = impl_->systems(name, "environment");
-  if (!ts) {
-    zero_outputs(out, nchannels, n, mask);
-    return false;
-  }
-  impl_->check_mipmapped(name, file, "environment");
-  void* handle = ts->handle(file);
-  buffy_oiio::LookupOptions o = Impl::base_options(opt);
-  const int present = Impl::channels_present(*ts, file, o.first_channel, nchannels);
-  float result[4];
-  bool ok = true;
-  for (int i = 0; i < n; ++i) {
-    if (!active(mask, i)) continue;
-    o.sblur = blur_at(opt.sblur, i);
-    o.tblur = blur_at(opt.tblur, i);
-    const float r[3] = {R.x[i], R.y[i], R.z[i]};
-    const float dx[3] = {dRdx.x[i], dRdx.y[i], dRdx.z[i]};
-    const float dy[3] = {dRdy.x[i], dRdy.y[i], dRdy.z[i]};
-    const bool looks = r[0] * r[0] + r[1] * r[1] + r[2] * r[2] > 0.0f;
-    for (int c = present; c < nchannels; ++c) result[c] = opt.fill;
-    if (ok && looks && handle &&
-        (present == 0 || ts->environment(handle, o, r, dx, dy, present, result))) {
-      for (int c = 0; c < nchannels; ++c) out[c][i] = result[c];
-    } else {
-      if (ok && looks) {
-        impl_->report_oiio(name, "environment");
-        ok = false;
-      }
-      for (int c = 0; c < nchannels; ++c) out[c][i] = 0.0f;  // a zero direction looks nowhere
-    }
-  }
-  return ok;
+  // A zero direction looks nowhere.
+  const auto looks = [&](int i) { return R.x[i] * R.x[i] + R.y[i] * R.y[i] + R.z[i] * R.z[i] > 0.0f; };
+  return lookup_points(
+      *impl_, name, "environment", opt, nchannels, out, n, mask, looks,
+      [&](buffy_oiio::Textures& ts, void* handle, const buffy_oiio::LookupOptions& o, int i,
+          int present, float* result) {
+        const float r[3] = {R.x[i], R.y[i], R.z[i]};
+        const float dx[3] = {dRdx.x[i], dRdx.y[i], dRdx.z[i]};
+        const float dy[3] = {dRdy.x[i], dRdy.y[i], dRdy.z[i]};
+        return ts.environment(handle, o, r, dx, dy, present, result);
+      });
 }
 
 bool TextureAccess::environment_quad(std::string_view name, const TextureOptions& opt,
