@@ -1,5 +1,5 @@
 // giles: the command-line SL compiler, a thin main over giles::Compiler.
-//   giles shader.sl            -> ./shader.slc
+//   giles shader.sl            -> ./NAME.slc (NAME: the shader the file defines)
 //   giles -o out.slc -I dir -D NAME=VAL shader.sl
 //   giles -E shader.sl         -> preprocessed text on stdout
 //   giles --info shader.slc|shader.sl  (read through slander's loader: tools/slc_info.cpp)
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   bool preprocess_only = false, no_warnings = false, werror = false;
   std::string info;
   app.add_option("files", inputs, "SL source files");
-  app.add_option("-o,--output", output, "output file (default: <shader file name>.slc in the current folder)");
+  app.add_option("-o,--output", output, "output file (default: <shader name>.slc in the current folder)");
   app.add_option("-I", includes, "add an #include search folder")->allow_extra_args(false);
   app.add_option("-D", defines, "define a macro: NAME or NAME=VALUE")->allow_extra_args(false);
   app.add_flag("-E", preprocess_only, "preprocess only, to standard output");
@@ -94,7 +94,11 @@ int main(int argc, char** argv) {
       continue;
     }
     if (r.no_shader) continue;  // functions only: checked, nothing to write (a note said so)
-    std::string out = output.empty() ? std::filesystem::path(in).stem().string() + ".slc" : output;
+    // Named after the shader, as PRMan's shader, Aqsis' aqsl and Pixie's sdrc name theirs: a RIB
+    // asks for the shader by that name (scales.sl defining fish_scales -> fish_scales.slc).
+    const std::string base =
+        r.shader_name.empty() ? std::filesystem::path(in).stem().string() : r.shader_name;
+    std::string out = output.empty() ? base + ".slc" : output;
     std::ofstream o(out, std::ios::binary);
     o << r.slc;
     if (!o) {

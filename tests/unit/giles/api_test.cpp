@@ -97,6 +97,11 @@ TEST(GilesCli, WritesSlcInTheCurrentFolderAndReturnsStatus) {
   std::string cd = "cd " + dir.string() + " && ";
   EXPECT_EQ(run(cd + exe + " src/api.sl"), 0);
   EXPECT_TRUE(fs::exists(dir / "api.slc"));
+  // The .slc is named after the shader, not the file (as PRMan, Aqsis and Pixie's compilers do).
+  giles_test::write_file((dir / "src" / "scales.sl").string(), "surface fish_scales() { Ci = s; }\n");
+  EXPECT_EQ(run(cd + exe + " src/scales.sl"), 0);
+  EXPECT_TRUE(fs::exists(dir / "fish_scales.slc"));
+  EXPECT_FALSE(fs::exists(dir / "scales.slc"));
   EXPECT_EQ(run(cd + exe + " src/bad.sl 2> err.txt"), 1);
   EXPECT_FALSE(fs::exists(dir / "bad.slc"));
   EXPECT_EQ(giles_test::read_file((dir / "err.txt").string()),
