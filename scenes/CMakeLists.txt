@@ -9,7 +9,7 @@ endif()
 
 set(BUFFY_STANDARD_SHADERS
   null constant matte metal shinymetal plastic paintedplastic
-  ambientlight distantlight pointlight spotlight shadowspot
+  ambientlight distantlight pointlight spotlight shadowspot shadowdistant shadowpoint
   depthcue fog bumpy background)
 
 set(BUFFY_EXAMPLE_SHADERS

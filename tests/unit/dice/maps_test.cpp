@@ -298,3 +298,72 @@ TEST_F(DiceMaps, TextureMemoryOptionReachesTheCache) {
     EXPECT_NEAR(fb_->rgba_at(4, 4)[0], float(kb) / 10000.0f, 1e-4f) << kb;
   }
 }
+
+// The standard library's shadowdistant: the same map and floor as above, lit by
+// `LightSource "shadowdistant"` pointing straight down: lit where x > 0.5.
+TEST_F(DiceMaps, ShadowDistantShadowsWhereTheMapSays) {
+  std::string rib = shadow_scene("  Display \"light.z\" \"zfile\" \"z\"\n",
+                                 "MakeShadow \"light.z\" \"light.shad\"\n", "light.shad");
+  const std::string light = "LightSource \"sunshadow\" 1 \"string shadowname\" \"light.shad\"";
+  ASSERT_NE(rib.find(light), std::string::npos);
+  rib.replace(rib.find(light), light.size(),
+              "LightSource \"shadowdistant\" 1 \"from\" [0 1 0] \"to\" [0 0 0] "
+              "\"shadowname\" \"light.shad\" \"bias\" 0.01");
+  int errors = -1;
+  const std::string log = run(rib, &errors);
+  ASSERT_EQ(errors, 0) << log;
+  ASSERT_TRUE(fb_);
+  for (int y : {5, 32, 60}) {
+    double lit = 0;
+    for (int x = 0; x < 64; ++x) lit += fb_->rgba_at(x, y)[0];
+    EXPECT_NEAR(lit, 24.0, 0.75) << "row " << y;
+    EXPECT_NEAR(fb_->rgba_at(38, y)[0], 0.0f, 0.02f);
+    EXPECT_NEAR(fb_->rgba_at(42, y)[0], 1.0f, 0.02f);
+  }
+}
+
+// The standard library's shadowpoint: six 90-degree depth maps from a light at (0, 2, 0), one
+// per world axis; five balls at height 1 (below the light and 1.5 out along +x, -x, +z, -z) cast
+// shadows centred on the floor at the origin and 3 out along each axis. The beauty frame sees
+// the floor alone from above (x, z in [-4, 4]). Each shadow is found only in its own face's
+// map: the floor 3 out along x is outside the -y map's frustum, so a light reading the wrong
+// map would leave it lit.
+TEST_F(DiceMaps, ShadowPointLooksUpEachDirectionInItsFacesMap) {
+  const char* faces[6][2] = {{"px", "Rotate -90 0 1 0"}, {"nx", "Rotate 90 0 1 0"},
+                             {"py", "Rotate 90 1 0 0"},  {"ny", "Rotate -90 1 0 0"},
+                             {"pz", ""},                 {"nz", "Rotate 180 0 1 0"}};
+  const std::string floor = "  Polygon \"P\" [-4 0 -4  4 0 -4  4 0 4  -4 0 4]\n";
+  std::string rib;
+  for (int f = 0; f < 6; ++f) {
+    const std::string n = faces[f][0];
+    rib += "FrameBegin " + std::to_string(f + 1) +
+           "\n  Format 64 64 1\n  PixelSamples 1 1\n  PixelFilter \"box\" 1 1\n"
+           "  Display \"" + n + ".z\" \"zfile\" \"z\"\n  Clipping 0.05 20\n"
+           "  Projection \"perspective\" \"fov\" 90\n  " + faces[f][1] +
+           "\n  Translate 0 -2 0\n  WorldBegin\n" + floor;
+    for (const char* at : {"0 1 0", "1.5 1 0", "-1.5 1 0", "0 1 1.5", "0 1 -1.5"})
+      rib += std::string("  TransformBegin Translate ") + at +
+             " Sphere 0.3 -0.3 0.3 360 TransformEnd\n";
+    rib += "  WorldEnd\nFrameEnd\nMakeShadow \"" + n + ".z\" \"" + n + ".shad\"\n";
+  }
+  rib += "FrameBegin 7\n  Format 64 64 1\n  PixelSamples 2 2\n  PixelFilter \"box\" 1 1\n"
+         "  Projection \"orthographic\"\n  ScreenWindow -4 4 -4 4\n"
+         "  Translate 0 0 5\n  Rotate -90 1 0 0\n  WorldBegin\n"
+         "  LightSource \"shadowpoint\" 1 \"from\" [0 2 0] \"intensity\" 20 \"bias\" 0.02"
+         " \"sfpx\" \"px.shad\" \"sfnx\" \"nx.shad\" \"sfpy\" \"py.shad\""
+         " \"sfny\" \"ny.shad\" \"sfpz\" \"pz.shad\" \"sfnz\" \"nz.shad\"\n"
+         "  Surface \"matte\" \"Ka\" 0 \"Kd\" 1\n" + floor + "  WorldEnd\nFrameEnd\n";
+  int errors = -1;
+  const std::string log = run(rib, &errors);
+  ASSERT_EQ(errors, 0) << log;
+  ASSERT_TRUE(fb_);
+  ASSERT_EQ(fb_->width(), 64);
+  // Pixel (c, r) sees the floor point x = (c + 0.5) / 8 - 4 (z likewise along the rows).
+  auto at = [&](int c, int r) { return fb_->rgba_at(c, r)[0]; };
+  // Shadow centres: the origin (-y map) and 3 out along +x, -x (x maps), +z, -z (z maps).
+  for (auto [c, r] : {std::pair{31, 31}, {55, 31}, {8, 31}, {31, 55}, {31, 8}})
+    EXPECT_LT(at(c, r), 0.03f) << "shadow at pixel " << c << "," << r;
+  // Lit floor 3 out along x, 2.5 to either side in z (x maps): 20 · 2 / 19.25^1.5 = 0.47.
+  for (auto [c, r] : {std::pair{55, 11}, {55, 51}, {8, 11}, {8, 51}})
+    EXPECT_NEAR(at(c, r), 0.47f, 0.05f) << "lit at pixel " << c << "," << r;
+}
