@@ -25,31 +25,18 @@ shadowpoint(
     illuminate(from) {
         vector Lw = vtransform("world", L);  /* from the light to the surface point */
         float ax = abs(xcomp(Lw)), ay = abs(ycomp(Lw)), az = abs(zcomp(Lw));
-        float occluded = 0;
-        /* One shadow() per face with a uniform name: the points of a grid may use different
-           faces (slander looks a varying texture name up by its first point's value). */
-        if (ax >= ay && ax >= az) {
-            if (xcomp(Lw) > 0) {
-                if (sfpx != "") occluded = shadow(sfpx, Ps, "samples", samples, "width", width,
-                                                  "blur", blur, "bias", bias);
-            } else if (sfnx != "")
-                occluded = shadow(sfnx, Ps, "samples", samples, "width", width, "blur", blur,
-                                  "bias", bias);
-        } else if (ay >= az) {
-            if (ycomp(Lw) > 0) {
-                if (sfpy != "") occluded = shadow(sfpy, Ps, "samples", samples, "width", width,
-                                                  "blur", blur, "bias", bias);
-            } else if (sfny != "")
-                occluded = shadow(sfny, Ps, "samples", samples, "width", width, "blur", blur,
-                                  "bias", bias);
-        } else {
-            if (zcomp(Lw) > 0) {
-                if (sfpz != "") occluded = shadow(sfpz, Ps, "samples", samples, "width", width,
-                                                  "blur", blur, "bias", bias);
-            } else if (sfnz != "")
-                occluded = shadow(sfnz, Ps, "samples", samples, "width", width, "blur", blur,
-                                  "bias", bias);
-        }
-        Cl = (1 - occluded) * intensity * lightcolor / (L . L);
+        /* A varying name: the points of one grid may look up different faces. */
+        string face;
+        if (ax >= ay && ax >= az)
+            face = xcomp(Lw) > 0 ? sfpx : sfnx;
+        else if (ay >= az)
+            face = ycomp(Lw) > 0 ? sfpy : sfny;
+        else
+            face = zcomp(Lw) > 0 ? sfpz : sfnz;
+        float unshadowed = 1;
+        if (face != "")
+            unshadowed = 1 - shadow(face, Ps, "samples", samples, "width", width, "blur", blur,
+                                    "bias", bias);
+        Cl = unshadowed * intensity * lightcolor / (L . L);
     }
 }

@@ -63,6 +63,26 @@ void fill_zero(Exec& x, int d) {
   for_points(x, dv.vs != 0, [&](int i) { for (int c = 0; c < nc; ++c) dv.fr(i, c) = 0.0f; });
 }
 
+// The lookup `call(name, mask)` once per distinct name among the active points. A uniform name
+// (the usual case) is one call with the grid's mask; a varying one (a light choosing a map per
+// point, e.g. shadowpoint's face) is one call per name over the points that hold it.
+template <class F>
+void for_each_name(Exec& x, int name_sym, int n, bool varying_dst, F&& call) {
+  const lib::Mask base = varying_dst ? lmask(x) : nullptr;
+  if (!x.v(name_sym) || n <= 1) return call(sval(x, name_sym), base);
+  std::vector<std::uint8_t> sub(static_cast<size_t>(n)), done(static_cast<size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    if (done[size_t(i)] || !lib::active(base, i)) continue;
+    const std::string& nm = sval(x, name_sym, i);
+    for (int j = 0; j < n; ++j) {
+      const bool on = j >= i && !done[size_t(j)] && lib::active(base, j) && sval(x, name_sym, j) == nm;
+      sub[size_t(j)] = on ? 1 : 0;
+      if (on) done[size_t(j)] = 1;
+    }
+    call(nm, sub.data());
+  }
+}
+
 template <int FORM>  // 0: (name) uses s,t; 1: (name, s, t); 2: (name, 8 coords)
 void k_texture(Exec& x, const Instruction& in) {
   int d = in.args[0];
@@ -72,12 +92,13 @@ void k_texture(Exec& x, const Instruction& in) {
   float* outs[3];
   for (int c = 0; c < nc; ++c) outs[c] = x.d(d) + c * x.cs(d);
   int n = npts(x, d);
-  const std::string& name = sval(x, in.args[1]);
   if (FORM == 2) {
     lib::TextureOptions o = options(x, in, 10);
     lib::FloatArg st[8];
     for (int k = 0; k < 8; ++k) st[k] = farg(x, in.args[2 + k]);
-    ta->texture_quad(name, o, st, nc, outs, n, x.v(d) ? lmask(x) : nullptr);
+    for_each_name(x, in.args[1], n, x.v(d), [&](const std::string& name, lib::Mask m) {
+      ta->texture_quad(name, o, st, nc, outs, n, m);
+    });
     return;
   }
   lib::TextureOptions o = options(x, in, FORM == 0 ? 2 : 4);
@@ -110,8 +131,9 @@ void k_texture(Exec& x, const Instruction& in) {
     footprint(x, in.args[3], tmp[1], tmp[3]);
   }
   int fs = n > 1 ? 1 : 0;
-  ta->texture(name, o, s, t, {tmp[0], fs}, {tmp[1], fs}, {tmp[2], fs}, {tmp[3], fs}, nc, outs, n,
-              x.v(d) ? lmask(x) : nullptr);
+  for_each_name(x, in.args[1], n, x.v(d), [&](const std::string& name, lib::Mask m) {
+    ta->texture(name, o, s, t, {tmp[0], fs}, {tmp[1], fs}, {tmp[2], fs}, {tmp[3], fs}, nc, outs, n, m);
+  });
 }
 
 void triple_footprint(Exec& x, int sym, float** ddx, float** ddy) {
@@ -143,18 +165,23 @@ void k_environment(Exec& x, const Instruction& in) {
   float* outs[3];
   for (int c = 0; c < nc; ++c) outs[c] = x.d(d) + c * x.cs(d);
   int n = npts(x, d);
-  const std::string& name = sval(x, in.args[1]);
   if (QUAD) {
     lib::TripleArg r4[4];
     for (int k = 0; k < 4; ++k) r4[k] = targ(x, in.args[2 + k]);
-    ta->environment_quad(name, options(x, in, 6), r4, nc, outs, n, x.v(d) ? lmask(x) : nullptr);
+    const lib::TextureOptions o = options(x, in, 6);
+    for_each_name(x, in.args[1], n, x.v(d), [&](const std::string& name, lib::Mask m) {
+      ta->environment_quad(name, o, r4, nc, outs, n, m);
+    });
     return;
   }
   float *ddx[3], *ddy[3];
   triple_footprint(x, in.args[2], ddx, ddy);
   int fs = n > 1 ? 1 : 0;
   lib::TripleArg dx{{ddx[0], fs}, {ddx[1], fs}, {ddx[2], fs}}, dy{{ddy[0], fs}, {ddy[1], fs}, {ddy[2], fs}};
-  ta->environment(name, options(x, in, 3), targ(x, in.args[2]), dx, dy, nc, outs, n, x.v(d) ? lmask(x) : nullptr);
+  const lib::TextureOptions o = options(x, in, 3);
+  for_each_name(x, in.args[1], n, x.v(d), [&](const std::string& name, lib::Mask m) {
+    ta->environment(name, o, targ(x, in.args[2]), dx, dy, nc, outs, n, m);
+  });
 }
 
 M44 current_to_world(Exec& x) {
@@ -170,19 +197,24 @@ void k_shadow(Exec& x, const Instruction& in) {
   lib::TextureAccess* ta = textures(x);
   if (!ta) return fill_zero(x, d);
   int n = npts(x, d);
-  const std::string& name = sval(x, in.args[1]);
   M44 c2w = current_to_world(x);
   if (QUAD) {
     lib::TripleArg p4[4];
     for (int k = 0; k < 4; ++k) p4[k] = targ(x, in.args[2 + k]);
-    ta->shadow_quad(name, options(x, in, 6), p4, c2w, x.d(d), n, x.v(d) ? lmask(x) : nullptr);
+    const lib::TextureOptions o = options(x, in, 6);
+    for_each_name(x, in.args[1], n, x.v(d), [&](const std::string& name, lib::Mask m) {
+      ta->shadow_quad(name, o, p4, c2w, x.d(d), n, m);
+    });
     return;
   }
   float *ddx[3], *ddy[3];
   triple_footprint(x, in.args[2], ddx, ddy);
   int fs = n > 1 ? 1 : 0;
   lib::TripleArg dx{{ddx[0], fs}, {ddx[1], fs}, {ddx[2], fs}}, dy{{ddy[0], fs}, {ddy[1], fs}, {ddy[2], fs}};
-  ta->shadow(name, options(x, in, 3), targ(x, in.args[2]), dx, dy, c2w, x.d(d), n, x.v(d) ? lmask(x) : nullptr);
+  const lib::TextureOptions o = options(x, in, 3);
+  for_each_name(x, in.args[1], n, x.v(d), [&](const std::string& name, lib::Mask m) {
+    ta->shadow(name, o, targ(x, in.args[2]), dx, dy, c2w, x.d(d), n, m);
+  });
 }
 
 void k_textureinfo(Exec& x, const Instruction& in) {
