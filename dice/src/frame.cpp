@@ -1,6 +1,7 @@
 // The frame driver (dice/frame.h).
 #include "dice/frame.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include <fmt/format.h>
@@ -81,8 +82,18 @@ FrameResult render_frame(const Scene& scene, ShaderLibrary& shaders, ribparse::D
   if (s.write_frame) {
     if (!s.write_frame(fb, resolved)) result.written = false;
   } else {
+    // Headless, a framebuffer display is written as a file; not over the file another display
+    // of the frame writes (Aqsis' examples pair Display "x.tif" "file" "rgba" with
+    // Display "+x.tif" "framebuffer" "rgb": the rgb window image replaced the rgba file).
+    auto file_written_by_another = [&](const DisplayRequest& d) {
+      if (d.driver != DisplayDriver::framebuffer || s.framebuffer) return false;
+      return std::any_of(resolved.begin(), resolved.end(), [&](const DisplayRequest& o) {
+        return o.driver != DisplayDriver::framebuffer && o.file_name == d.file_name;
+      });
+    };
     for (const auto& d : resolved)
-      if (!write_display(fb, d, s.framebuffer, say)) result.written = false;
+      if (!file_written_by_another(d) && !write_display(fb, d, s.framebuffer, say))
+        result.written = false;
   }
   result.stats = renderer.stats();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -107,3 +107,17 @@ TEST(DiceFrame, DisplayChannelDeclaresTheChannelADisplayNames) {
   EXPECT_EQ(channels_of(r->folder / "d.tif"), 3);
   EXPECT_EQ(channels_of(r->folder / "m.tif"), 1);
 }
+
+// Aqsis' example scenes pair a file display with a framebuffer display of the same name
+// (Display "x.tif" "file" "rgba" + Display "+x.tif" "framebuffer" "rgb"). Headless, the
+// framebuffer display is written as a file, but not over the one the file display wrote.
+TEST(DiceFrame, AFramebufferDisplayDoesNotOverwriteTheFileDisplaysFile) {
+  FrameSettings s;
+  auto r = run(std::string("Format 32 24 1\nDisplay \"x.tif\" \"file\" \"rgba\"\n"
+                           "Display \"+x.tif\" \"framebuffer\" \"rgb\"\n"
+                           "Display \"+window\" \"framebuffer\" \"rgb\"\n") + kWorld, "fbsame", s);
+  ASSERT_EQ(r->results.size(), 1u) << r->sink.text();
+  EXPECT_TRUE(r->results[0].written);
+  EXPECT_EQ(channels_of(r->folder / "x.tif"), 4);
+  EXPECT_EQ(channels_of(r->folder / "window.tif"), 3);  // a framebuffer of its own name is written
+}
