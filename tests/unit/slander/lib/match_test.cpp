@@ -70,11 +70,7 @@ TEST(SlanderLibMatch, HostilePatternsFinishQuickly) {
   EXPECT_EQ(sl::sl_match("^(a*|b*)*$", "abba"), 1.0f);
   EXPECT_EQ(sl::sl_match("()*x", "x"), 1.0f);
   // A long subject does not recurse.
-  // (Built up with +=: GCC 12 reports a false -Warray-bounds inside `std::string(...) + "..."`
-  // when gtest comes from the precompiled header.)
-  std::string haystack(1000000, 'h');
-  haystack += "needle";
-  EXPECT_EQ(sl::sl_match("needle", haystack), 1.0f);
+  EXPECT_EQ(sl::sl_match("needle", std::string(1000000, 'h') + "needle"), 1.0f);
   // Program size is bounded.
   std::string error;
   EXPECT_FALSE(sl::Regex::compile("((((a{255}){255}){255}){255})", &error).has_value());
