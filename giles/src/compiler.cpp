@@ -28,8 +28,9 @@ std::vector<Token> all_tokens(Preprocessor& pp) {
   std::vector<Token> toks;
   for (;;) {
     Token t = pp.next();
-    toks.push_back(t);
-    if (t.kind == TokKind::Eof) break;
+    bool eof = t.kind == TokKind::Eof;
+    toks.push_back(std::move(t));
+    if (eof) break;
   }
   return toks;
 }

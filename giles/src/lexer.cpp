@@ -148,6 +148,7 @@ Token Lexer::next() {
     return t;
   }
   for (const char* p : kPuncts) {
+    if (p[0] != c) continue;  // most candidates differ in the first character: no compare
     std::string_view ps(p);
     if (text_.substr(pos_, ps.size()) == ps) {
       t.kind = TokKind::Punct;

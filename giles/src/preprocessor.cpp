@@ -12,7 +12,6 @@ namespace giles {
 
 namespace {
 constexpr size_t kMaxIncludeDepth = 64;
-constexpr size_t kMaxExpandedTokens = 4'000'000;
 constexpr int kMaxArgDepth = 200;
 
 // A source or include file: only regular files (a folder named like a header is skipped).
@@ -78,7 +77,7 @@ Preprocessor::Raw Preprocessor::next_raw() {
   }
   while (!buffers_.empty()) {
     Buffer& b = buffers_.back();
-    if (b.pos < b.toks.size()) return {b.toks[b.pos++], false};
+    if (b.pos < b.toks.size()) return {std::move(b.toks[b.pos++]), false};  // read once
     if (b.sentinel) {
       Token eof;
       eof.kind = TokKind::Eof;
@@ -154,15 +153,16 @@ Token Preprocessor::next() {
           t.no_expand = true;  // painted: never expands again (stops recursion)
           return t;
         }
-        if (it->second.function_like) {
+        if (it->second->function_like) {
           Raw n = next_raw();
           while (n.file_end) n = next_raw();
           bool paren = n.t.punct("(");
           push_back(std::move(n));
           if (!paren) return t;
         }
-        Macro m = it->second;  // copy: the body may #undef nothing, but be safe with rehash
-        if (expand_macro(t, m)) continue;
+        // Held, not copied: the definition stays alive even if the map changes meanwhile.
+        std::shared_ptr<const Macro> m = it->second;
+        if (expand_macro(t, *m)) continue;
         return t;
       }
     }
@@ -215,6 +215,7 @@ std::vector<Token> Preprocessor::expand_tokens(std::vector<Token> toks) {
     --arg_depth_;
     return out;
   }
+  out.reserve(toks.size());  // an expansion is usually at least as long as its input
   size_t base = buffers_.size();
   std::vector<Raw> saved;
   saved.swap(lookahead_);
@@ -257,6 +258,7 @@ bool Preprocessor::expand_macro(const Token& name, const Macro& m) {
 
   std::vector<Token> out;
   const auto& body = m.body;
+  out.reserve(body.size());
   for (size_t i = 0; i < body.size(); ++i) {
     const Token& bt = body[i];
     if (m.function_like && bt.punct("#") && i + 1 < body.size() && param_index(body[i + 1]) >= 0) {
@@ -321,19 +323,22 @@ bool Preprocessor::expand_macro(const Token& name, const Macro& m) {
     }
     out.push_back(bt);
   }
-  std::vector<Token> result;
-  result.reserve(out.size());
-  for (auto& t : out) {
+  // Placemarkers dropped in place (no second vector of the whole expansion).
+  std::vector<Token> result = std::move(out);
+  size_t kept = 0;
+  for (auto& t : result) {
     if (t.kind == TokKind::Other && t.text.empty()) continue;
     t.loc = name.loc;
     t.bol = false;
-    result.push_back(std::move(t));
+    if (&result[kept] != &t) result[kept] = std::move(t);
+    ++kept;
   }
+  result.resize(kept);
   if (!result.empty()) result.front().space = name.space;
   expanded_tokens_ += result.size() + 1;
-  if (expanded_tokens_ > kMaxExpandedTokens) {
+  if (expanded_tokens_ > opts_.max_expanded_tokens) {
     diags_.error(name.loc, "macro expansion of '" + name.text + "' exceeds " +
-                               std::to_string(kMaxExpandedTokens) + " tokens");
+                               std::to_string(opts_.max_expanded_tokens) + " tokens");
     fatal_ = true;
     return false;
   }
@@ -472,13 +477,13 @@ void Preprocessor::do_define(const Token& at, std::vector<Token>& line) {
   }
   auto it = macros_.find(name);
   if (it != macros_.end()) {
-    bool same = it->second.function_like == m.function_like &&
-                it->second.params == m.params && it->second.body.size() == m.body.size();
-    for (size_t k = 0; same && k < m.body.size(); ++k)
-      same = it->second.body[k].text == m.body[k].text;
+    const Macro& old = *it->second;
+    bool same = old.function_like == m.function_like && old.params == m.params &&
+                old.body.size() == m.body.size();
+    for (size_t k = 0; same && k < m.body.size(); ++k) same = old.body[k].text == m.body[k].text;
     if (!same) diags_.warning(line[0].loc, "macro '" + name + "' redefined");
   }
-  macros_[name] = std::move(m);
+  macros_[name] = std::make_shared<const Macro>(std::move(m));
 }
 
 void Preprocessor::do_include(const Token& at, std::vector<Token>& line) {

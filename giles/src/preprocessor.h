@@ -86,7 +86,7 @@ class Preprocessor {
   std::vector<Buffer> buffers_;
   std::vector<Raw> lookahead_;
   std::vector<Cond> conds_;
-  std::unordered_map<std::string, Macro> macros_;
+  std::unordered_map<std::string, std::shared_ptr<const Macro>> macros_;
   std::unordered_map<std::string, int> active_macros_;
   size_t expanded_tokens_ = 0;
   int arg_depth_ = 0;

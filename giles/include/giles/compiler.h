@@ -20,6 +20,8 @@ struct Options {
   bool warnings = true;            // report warnings (unused variables, lost varying values, ...)
   bool warnings_as_errors = false;
   int max_errors = 50;             // stop after this many errors
+  // Tokens all macro expansions of one compilation may produce (then an error, not a hang).
+  size_t max_expanded_tokens = 4'000'000;
   DiagnosticSink* sink = nullptr;  // optional: gets each diagnostic as it is found (not owned)
   // After include_paths: the folders of $BUFFY_SHADER_INCLUDE (':'-separated), then the standard
   // headers (noises.h, patterns.h, filterwidth.h, rmannotes.sl, ...; standard_include_dir()).

@@ -129,3 +129,32 @@ TEST(RibCounts, SubdivisionMeshWithoutTagArrays) {
                         "\nWorldEnd\n");
   EXPECT_TRUE(r.ok) << r.diags;
 }
+
+TEST(RibCounts, BillionVertexCountsAreErrorsNotAllocations) {
+  // Issue 9's absurd sizes: a count of 10^9 vertices (or 10^9 x 10^9 patches) against a handful
+  // of values is reported and the primitive dropped; nothing is sized from the count first (the
+  // ASan build of this test would fail on a 4-GB allocation).
+  const std::string big = "1000000000";
+  const std::vector<std::string> prims = {
+      "GeneralPolygon [" + big + "] " + pts(3),
+      "PointsPolygons [" + big + "] [0 1 2] " + pts(3),
+      "PointsGeneralPolygons [1] [" + big + "] [0 1 2] " + pts(3),
+      "PatchMesh \"bilinear\" " + big + " \"nonperiodic\" " + big + " \"nonperiodic\" " + pts(4),
+      "PatchMesh \"bicubic\" " + big + " \"periodic\" " + big + " \"periodic\" " + pts(16),
+      "NuPatch " + big + " 2 [0 0 1 1] 0 1 2 2 [0 0 1 1] 0 1 \"Pw\" [0 0 0 1 1 0 0 1 0 1 0 1 1 1 0 1]",
+      "Curves \"linear\" [" + big + "] \"nonperiodic\" " + pts(2),
+      "Curves \"cubic\" [" + big + " " + big + "] \"periodic\" " + pts(4),
+      "SubdivisionMesh \"catmull-clark\" [" + big + "] [0 1 2 3] " + pts(4),
+      "SubdivisionMesh \"catmull-clark\" [4] [0 1 2 3] [\"crease\"] [" + big + " 0] [0 1] [] " + pts(4),
+      "Blobby " + big + " [1001 0] [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1] []",
+      "TrimCurve [" + big + "] [2] [0 0 1 1] [0] [1] [2] [0 1] [0 1] [1 1]",
+  };
+  for (const std::string& prim : prims) {
+    SCOPED_TRACE(prim);
+    auto r = ribtest::cat("WorldBegin\n" + prim + "\nWorldEnd\n");
+    EXPECT_FALSE(r.ok) << r.diags;
+    EXPECT_GE(r.errors, 1u) << r.diags;
+    const std::string name = prim.substr(0, prim.find(' '));
+    EXPECT_EQ(r.out.find(name), std::string::npos) << r.out;  // dropped, not half-written
+  }
+}
