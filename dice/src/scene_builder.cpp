@@ -564,8 +564,19 @@ void SceneBuilder::exterior(const ribparse::SourceLoc& loc, std::string_view nam
                             const ribparse::ParamList& params) {
   attrs_mut().exterior = make_shader(loc, name, params);
 }
-void SceneBuilder::shading_rate(const ribparse::SourceLoc&, float size) {
-  attrs_mut().shading_rate = std::max(size, 1e-3f);
+void SceneBuilder::shading_rate(const ribparse::SourceLoc& loc, float size) {
+  // A micropolygon smaller than a thousandth of a pixel only multiplies the work (and a
+  // ShadingRate of 1e-9 would ask for 10^9 micropolygons per pixel): clamp, and say so.
+  constexpr float kMinRate = 1e-3f;
+  if (!(size >= kMinRate)) {
+    ribparse::Diagnostic d;
+    d.loc = loc;
+    d.severity = ribparse::Severity::Warning;
+    d.code = ribparse::ErrorCode::Range;
+    d.message = fmt::format("ShadingRate {} is below {} (or not a number): using {}", size, kMinRate, kMinRate);
+    sink_.report(d);
+  }
+  attrs_mut().shading_rate = size >= kMinRate ? size : kMinRate;
 }
 void SceneBuilder::shading_interpolation(const ribparse::SourceLoc&, std::string_view type) {
   attrs_mut().smooth_shading = type == "smooth";

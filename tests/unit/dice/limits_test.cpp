@@ -98,3 +98,16 @@ TEST(DiceLimits, RunawayShaderStopsOnceAndFallsBackToTheDefaultSurface) {
   ASSERT_EQ(runaway->fb->rgba().size(), plain->fb->rgba().size());
   EXPECT_EQ(runaway->fb->rgba(), plain->fb->rgba());
 }
+
+TEST(DiceLimits, AbsurdShadingRateIsClampedWithAWarning) {
+  // ShadingRate 1e-9 asks for 10^9 micropolygons per pixel. The rate is clamped to 1e-3 (one
+  // warning naming the line) and the frame renders without errors.
+  auto r = render("Format 8 8 1\nPixelSamples 1 1\nProjection \"orthographic\"\nWorldBegin\n"
+                  "Translate 0 0 5\nShadingRate 1e-9\nSphere 0.5 -0.5 0.5 360\nWorldEnd\n",
+                  BUFFY_SHADER_DIR);
+  ASSERT_TRUE(r->ok);
+  const std::string text = r->sink.text();
+  EXPECT_EQ(occurrences(text, "ShadingRate 1e-09 is below 0.001"), 1u) << text;
+  EXPECT_NE(text.find("limits.rib:6"), std::string::npos) << text;
+  EXPECT_EQ(r->sink.errors(), 0) << text;
+}
