@@ -176,7 +176,7 @@ TEST(Shaders, ExampleShadersCompile) {
       {"brick", "surface"},          {"stripes", "surface"},  {"toon", "surface"},
       {"orennayar", "surface"},      {"ripples", "displacement"}, {"polkadots", "surface"},
       {"checker", "surface"},        {"mirror", "surface"},   {"occlusionmatte", "surface"},
-      {"speedcolor", "surface"},
+      {"speedcolor", "surface"},     {"arealight", "light"},
   };
   size_t seen = 0;
   for (const auto& entry : fs::directory_iterator(kScenes / "shaders" / "examples")) {
