@@ -190,7 +190,7 @@ void Lexer::lex(Token& t) {
           sc.col = int(start - line_start_) + 1 + col_base_;
           sc.offset = size_t(start - reinterpret_cast<const unsigned char*>(buf_.data()));
           const unsigned char* e = p_;
-          if (e > start + 2 && e[-1] == '\r') --e;
+          while (e > start + 2 && e[-1] == '\r') --e;  // CRLF, and any run of CRs before it
           sc.text.assign(reinterpret_cast<const char*>(start + 2), size_t(e - start - 2));
           structure_comments.push_back(std::move(sc));
         }

@@ -104,6 +104,14 @@ TEST(RibStructure, CommentsAreKeptInOrder) {
   EXPECT_EQ(r.out, "##Scene test\nWorldBegin\n##Include other\nWorldEnd\n");
 }
 
+// Found by fuzz_ribparse: the lexer stripped one CR of a run before the newline, so each pass
+// through the writer lost one more and the normal form was not a fixed point.
+TEST(RibStructure, TrailingCarriageReturnsAreAllStripped) {
+  auto once = cat("##x\r\r\r\nWorldBegin\nWorldEnd\n");
+  EXPECT_EQ(once.out, "##x\nWorldBegin\nWorldEnd\n");
+  EXPECT_EQ(cat(once.out).out, once.out);
+}
+
 TEST(RibCatrib, ExitCodesAndOutput) {
   std::string d = ribtest::temp_dir("catrib");
   ribtest::write_text(d + "/good.rib", "WorldBegin Sphere 1 -1 1 360 WorldEnd\n");
