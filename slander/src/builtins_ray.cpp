@@ -4,6 +4,8 @@
 // Embree); here the call's operands and token/value options become a RayBatch with a seed that
 // depends only on the grid and the call (never on the thread).
 #include <cmath>
+#include <deque>
+#include <vector>
 
 #include "builtins_common.h"
 
@@ -69,7 +71,7 @@ void ray_motion_and_width(Exec& x, RayBatch& r) {
   ShadingGrid* g = x.ctx->grid;
   if (!g) return;
   for (int c = 0; c < 3; ++c) r.dPdtime[c] = g->comp(Global::dPdtime, c);
-  float* w = x.scratch(18, x.stride);
+  float* w = x.scratch(kScratchRayWidth, x.stride);
   const float* du = g->comp(Global::du, 0);
   const float* dv = g->comp(Global::dv, 0);
   for (int i = 0; i < x.n; ++i) {
@@ -93,8 +95,8 @@ RayBatch rays(Exec& x, int org, int dir) {
       std::fill(s, s + x.n, x.d(sym)[c]);
       return s;
     };
-    r.org[c] = arr(org, 20);
-    r.dir[c] = arr(dir, 23);
+    r.org[c] = arr(org, kScratchRayOrigin);
+    r.dir[c] = arr(dir, kScratchRayDir);
   }
   ray_motion_and_width(x, r);
   return r;
@@ -121,8 +123,8 @@ void k_trace(Exec& x, const Instruction& in) {
   r.options = ray_options(x, in, 3);
   r.seed = call_seed(x, false);
   float* col[3];
-  scratch3(x, 41, col);
-  float* dist = x.scratch(44, x.stride);
+  scratch3(x, kScratchRayColour, col);
+  float* dist = x.scratch(kScratchRayResult, x.stride);
   if (DIST) services(x).trace(r, nullptr, nullptr, nullptr, dist);  // nothing is shaded
   else services(x).trace(r, col[0], col[1], col[2], dist);
   if (DIST) store(x, d, &dist, 1);
@@ -135,7 +137,7 @@ void k_transmission(Exec& x, const Instruction& in) {
   r.options = ray_options(x, in, 3);
   r.seed = call_seed(x, false);
   float* col[3];
-  scratch3(x, 41, col);
+  scratch3(x, kScratchRayColour, col);
   services(x).transmission(r, col[0], col[1], col[2]);
   store(x, d, col, 3);
 }
@@ -145,7 +147,7 @@ void k_visibility(Exec& x, const Instruction& in) {
   RayBatch r = rays(x, in.args[1], in.args[2]);
   r.seed = call_seed(x, false);
   float* col[3];
-  scratch3(x, 41, col);
+  scratch3(x, kScratchRayColour, col);
   services(x).transmission(r, col[0], col[1], col[2]);
   for (int i = 0; i < x.n; ++i) col[0][i] = (col[0][i] + col[1][i] + col[2][i]) / 3.0f;
   store(x, d, col, 1);
@@ -167,7 +169,7 @@ void k_occlusion(Exec& x, const Instruction& in) {
   }
   r.options = o;
   r.seed = call_seed(x, false);
-  float* out = x.scratch(44, x.stride);
+  float* out = x.scratch(kScratchRayResult, x.stride);
   services(x).occlusion(r, out);
   store(x, d, &out, 1);
 }
@@ -180,7 +182,7 @@ void k_indirectdiffuse(Exec& x, const Instruction& in) {
   r.options.samples = std::clamp(static_cast<int>(x.d(in.args[3])[0]), 1, 4096);
   r.seed = call_seed(x, false);
   float* col[3];
-  scratch3(x, 41, col);
+  scratch3(x, kScratchRayColour, col);
   services(x).indirectdiffuse(r, col[0], col[1], col[2]);
   store(x, d, col, 3);
 }
@@ -201,12 +203,12 @@ void k_gather(Exec& x, const Instruction& in) {
     std::fill(s, s + x.n, x.d(sym)[0]);
     return s;
   };
-  const float* index = arr(in.args[1], 45);
-  const float* angle = arr(in.args[5], 46);
-  const float* samples = arr(in.args[6], 47);
+  const float* index = arr(in.args[1], kScratchGatherIndex);
+  const float* angle = arr(in.args[5], kScratchGatherAngle);
+  const float* samples = arr(in.args[6], kScratchGatherSamples);
   std::vector<RayOutput> outs;
   std::vector<int> syms;
-  int slot = 50;
+  std::deque<std::vector<float>> buffers;  // the outputs' working arrays (any number of them)
   for_tokvals(x, in, 7, [&](const std::string& name, int val) {
     const Symbol& s = x.sym(val);
     if (name.find(':') == std::string::npos || s.type.base == BaseType::String || s.type.is_array() ||
@@ -216,14 +218,14 @@ void k_gather(Exec& x, const Instruction& in) {
     o.name = name;
     o.components = s.type.ncomp();
     for (int c = 0; c < o.components && c < 3; ++c) {
-      o.data[c] = x.scratch(slot++, x.stride);
+      o.data[c] = buffers.emplace_back(static_cast<std::size_t>(x.n)).data();
       // unchanged where nothing is written: start from the variable's value
       for (int i = 0; i < x.n; ++i) o.data[c][i] = x.d(val)[c * x.cs(val) + (x.v(val) ? i : 0)];
     }
     outs.push_back(o);
     syms.push_back(val);
   });
-  float* hit = x.scratch(44, x.stride);
+  float* hit = x.scratch(kScratchRayResult, x.stride);
   services(x).gather(r, index, angle, samples, outs, hit);
   for (std::size_t k = 0; k < outs.size(); ++k) store(x, syms[k], outs[k].data, std::min(outs[k].components, 3));
   store(x, d, &hit, 1);
@@ -292,7 +294,7 @@ void k_shadow_raytrace(Exec& x, const Instruction& in, int first_option) {
   int d = in.args[0];
   LightResult* lr = x.ctx->light_out;
   float* tr[3];
-  scratch3(x, 41, tr);
+  scratch3(x, kScratchRayColour, tr);
   if (!lr) {
     report_once(x, "shadow(\"raytrace\", ...) outside a light's illuminate(): no light position, 0 is returned");
     for (int i = 0; i < x.n; ++i) tr[0][i] = 0.0f;
@@ -300,7 +302,7 @@ void k_shadow_raytrace(Exec& x, const Instruction& in, int first_option) {
   }
   RayBatch r = rays(x, in.args[2], in.args[2]);
   float* end[3];
-  scratch3(x, 60, end);
+  scratch3(x, kScratchRayEnd, end);
   const float* ps[3] = {lr->L(0) + 9 * lr->stride, lr->L(0) + 10 * lr->stride, lr->L(0) + 11 * lr->stride};
   for (int c = 0; c < 3; ++c) {
     for (int i = 0; i < x.n; ++i) end[c][i] = ps[c][i] - lr->L(c)[i];
