@@ -43,6 +43,49 @@ WorldEnd
   }
 }
 
+// occlusion()'s options against the same disk (R = h = 1, half-angle a = 45 degrees). Cosine
+// rays in a cone of half-angle c hit it with probability sin^2 a / sin^2 c (1 when c <= a);
+// uniform rays over the hemisphere with (1 - cos a); "maxdist" short of the disk sees nothing.
+TEST_F(DiceRays, OcclusionHonoursMaxdistConeangleAndDistribution) {
+  struct Case {
+    const char* options;
+    float want;
+  };
+  const Case cases[] = {
+      {R"("maxdist", 0.5)", 0.0f},
+      {R"("maxdist", 2)", 0.5f},
+      {R"("coneangle", 1.0471976)", 0.5f / 0.75f},
+      {R"("coneangle", 0.5)", 1.0f},
+      {R"("distribution", "uniform")", 1.0f - std::sqrt(0.5f)},
+  };
+  int k = 0;
+  for (const Case& c : cases) {
+    const std::string name = "occopt" + std::to_string(k++);
+    shader(name, "surface " + name + std::string(R"(() {
+      normal Nf = faceforward(normalize(N), I);
+      Ci = occlusion(P, Nf, 256, )") + c.options + "); Oi = 1; }");
+    const std::string rib = std::string(kOrtho) + R"(
+WorldBegin
+AttributeBegin
+  Surface ")" + name + R"("
+  Polygon "P" [-0.1 -0.1 5  0.1 -0.1 5  0.1 0.1 5  -0.1 0.1 5]
+AttributeEnd
+AttributeBegin
+  Attribute "visibility" "camera" [0]
+  Translate 0 0 4
+  Disk 0 1 360
+AttributeEnd
+WorldEnd
+)";
+    auto fb = render(rib);
+    ASSERT_TRUE(fb) << c.options;
+    double sum = 0;
+    for (int y = 31; y < 33; ++y)
+      for (int x = 31; x < 33; ++x) sum += fb->rgba_at(x, y)[0];
+    EXPECT_NEAR(sum / 4, c.want, 0.02) << c.options;
+  }
+}
+
 TEST_F(DiceRays, OcclusionBesideAWallIsOneHalfAndInsideADomeIsOne) {
   shader("occ", R"(surface occ() { Ci = occlusion(P, faceforward(normalize(N), I), 256); Oi = 1; })");
   // A wall (the plane x = 0.2, 400 units wide) perpendicular to the receiver blocks half of the
