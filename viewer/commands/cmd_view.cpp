@@ -6,10 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include <fstream>
 #include <memory>
-#include <sstream>
 
+#include "buffy/read_file.h"
 #include "command.h"
 #include "imgshade/image_shade.h"
 #include "viewer/debug_session.h"
@@ -43,15 +42,12 @@ int run_view(const ViewArgs& args) {
   options.height = args.height;
   options.exit_after_script = args.exit_after_script;
   if (!args.script.empty()) {
-    std::ifstream in(args.script, std::ios::binary);
-    if (!in) {
+    std::string text, error;
+    if (!buffy::read_file(args.script, &text)) {
       print_error(fmt::format("buffy view: cannot read script {}", args.script));
       return 1;
     }
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string error;
-    auto commands = parse_script(text.str(), args.script, error);
+    auto commands = parse_script(text, args.script, error);
     if (!commands) {
       print_error(error);
       return 1;

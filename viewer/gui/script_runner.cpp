@@ -2,13 +2,12 @@
 // as the buttons, so a script exercises exactly what a user's clicks do.
 #include "script_runner.h"
 
+#include "buffy/read_file.h"
 #include "panels.h"
 
 #include <fmt/format.h>
 #include <filesystem>
-#include <fstream>
 #include <cstdio>
-#include <sstream>
 
 namespace buffy::viewer::gui {
 
@@ -168,12 +167,10 @@ bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
       std::error_code ec;
       if (!std::filesystem::exists(path, ec) && std::filesystem::path(path).is_relative())
         path = (std::filesystem::path(path_).parent_path() / path).string();
-      std::ifstream in(path, std::ios::binary);
-      if (!in) return fail(cmd, "cannot read " + cmd.path);
-      std::stringstream text;
-      text << in.rdbuf();
+      std::string text;
+      if (!buffy::read_file(path, &text)) return fail(cmd, "cannot read " + cmd.path);
       app.editing = true;
-      app.edit_buffer = text.str();
+      app.edit_buffer = std::move(text);
       // Compile errors are not a failed command: they are shown at their lines (and listed in
       // the state's compile_errors) until a later edit fixes them.
       app.recompile(app.edit_buffer);

@@ -3,13 +3,13 @@
 // breakpoints, the inspectors, where execution stands, and turns that into JSON.
 #include "viewer/debug_session.h"
 
+#include "buffy/read_file.h"
 #include "session_json.h"
 
 #include <algorithm>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <tuple>
 
@@ -296,8 +296,7 @@ const std::string& DebugSession::shown_text() {
   if (file != shown_path_) {
     shown_path_ = file;
     shown_text_.clear();
-    std::ifstream in(file, std::ios::binary);
-    shown_text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!buffy::read_file(file, &shown_text_)) shown_text_.clear();  // shown as empty
   }
   return shown_text_;
 }

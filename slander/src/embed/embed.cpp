@@ -5,13 +5,12 @@
 
 #include <algorithm>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "buffy/read_file.h"
 #include "giles/compiler.h"
 #include "slander/program.h"
 #include "slander/shading_engine.h"
@@ -145,14 +144,12 @@ slander_shader* slander_shader_load(const char* path, const char* const* include
   }
   std::string p(path);
   if (ends_with(p, ".sl")) return from_giles(giles::Compiler(giles_options(include_paths)).compile(p), p);
-  std::ifstream f(p, std::ios::binary);
-  if (!f) {
-    set_error(p + ": error: cannot read the shader");
+  std::string text, error;
+  if (!buffy::read_file(p, &text, &error)) {
+    set_error(p + ": error: " + error);
     return nullptr;
   }
-  std::stringstream text;
-  text << f.rdbuf();
-  return make_shader(text.str(), p);
+  return make_shader(text, p);
 }
 
 slander_shader* slander_shader_compile(const char* source, const char* name, const char* const* include_paths) {
