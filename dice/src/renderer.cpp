@@ -34,7 +34,6 @@ namespace {
 // at most 31 bits (child_key), so 96 keeps every key within PieceKey::kMaxDepth.
 constexpr int kMaxSplitDepth = 96;
 static_assert(kMaxSplitDepth + 31 <= PieceKey::kMaxDepth);
-constexpr int kMaxEyeSplitDepth = 24;
 
 // CPU time of the calling thread (descheduled time excluded), for the per-bucket cost figures.
 double thread_cpu_seconds() {
@@ -141,6 +140,28 @@ struct Renderer::Impl : detail::StageHost {
   std::vector<std::unique_ptr<Inbox>> inboxes;
 
   std::atomic<uint64_t> grids{0}, micropolygons{0}, splits{0}, culled{0};
+  // Pieces culled at the eyesplits limit this frame that reached in front of the near plane (so
+  // something visible may be lost), and the first one's object (reported once per frame).
+  mutable std::atomic<uint64_t> eye_limit_culls{0};
+  mutable std::atomic<int64_t> eye_limit_object{-1};
+
+  void note_eye_split_limit(const Primitive& p) const {
+    if (eye_limit_culls.fetch_add(1) == 0) eye_limit_object = int64_t(p.object);
+  }
+  // One warning per frame when pieces were culled at the eyesplits limit.
+  void report_eye_split_limit() {
+    if (eye_limit_culls == 0) return;
+    ribparse::Diagnostic d;
+    d.severity = ribparse::Severity::Warning;
+    const int64_t o = eye_limit_object;
+    if (o >= 0 && size_t(o) < scene.objects.size()) d.loc = scene.objects[size_t(o)].loc;
+    d.message = fmt::format(
+        "{} piece(s) reaching from the eye plane past the near plane were culled after {} eye splits: "
+        "geometry near the camera may be missing (Option \"limits\" \"eyesplits\" raises the limit)",
+        uint64_t(eye_limit_culls), scene.options.eye_splits);
+    shared_sink.report(d);
+    eye_limit_culls = 0;
+  }
   std::atomic<size_t> live_bytes{0}, peak_bytes{0};
   std::vector<AovSpec> aovs;
 
@@ -156,6 +177,14 @@ struct Renderer::Impl : detail::StageHost {
     int bx = 0, by = 0;  // start bucket
     Box2 raster;         // margin-grown raster bound
   };
+
+  // Splits a piece the way `pl` decided; the children count the eye split.
+  static void split_piece(const Primitive& p, const Placement& pl, std::vector<PrimitivePtr>& children) {
+    children.clear();
+    p.split(pl.estimate, children);
+    const int eye = p.eye_splits + (pl.decision == Decision::EyeSplit ? 1 : 0);
+    for (auto& c : children) c->eye_splits = uint8_t(std::min(eye, 255));
+  }
 
   Placement place(const Primitive& p) const {
     Placement pl;
@@ -181,7 +210,10 @@ struct Renderer::Impl : detail::StageHost {
       // eye-split plane. A piece still crossing at the limit is tiny and lies (almost) wholly
       // behind the near plane: it is culled, as Aqsis and PRMan cull at their eyesplits limit.
       // (Estimating it instead could never dice it: it would split to kMaxSplitDepth, 2^72 pieces.)
-      if (depth >= kMaxEyeSplitDepth) return pl;
+      if (p.eye_splits >= scene.options.eye_splits || depth >= kMaxSplitDepth) {
+        if (b.max.z > cam.near_clip()) note_eye_split_limit(p);  // part of it could be seen
+        return pl;
+      }
       pl.bx = pl.by = 0;
       pl.raster = Box2(V2(-1e30f), V2(1e30f));
       pl.decision = Decision::EyeSplit;
@@ -412,8 +444,7 @@ struct Renderer::Impl : detail::StageHost {
         continue;
       }
       if (pl.decision == Decision::EyeSplit || pl.decision == Decision::Split) {
-        children.clear();
-        p->split(pl.estimate, children);
+        split_piece(*p, pl, children);
         splits.fetch_add(1);
         for (auto it = children.rbegin(); it != children.rend(); ++it)
           stack.push_back(std::shared_ptr<const Primitive>(std::move(*it)));
@@ -666,6 +697,7 @@ bool Renderer::render(Framebuffer& fb, const RenderOptions& ro) {
         tbb::simple_partitioner());
   });
   m.inboxes.clear();
+  m.report_eye_split_limit();
   stats_.grids = m.grids, stats_.micropolygons = m.micropolygons;
   stats_.splits = m.splits, stats_.culled = m.culled;
   stats_.buckets = uint64_t(total);
@@ -701,8 +733,7 @@ bool Renderer::walk_object(uint32_t id, const std::function<bool(const Primitive
       Impl::Placement pl = m.place(*p);
       if (pl.decision == Impl::Decision::Cull) continue;
       if (pl.decision == Impl::Decision::EyeSplit || pl.decision == Impl::Decision::Split) {
-        children.clear();
-        p->split(pl.estimate, children);
+        Impl::split_piece(*p, pl, children);
         for (auto it = children.rbegin(); it != children.rend(); ++it)
           stack.push_back(std::shared_ptr<const Primitive>(std::move(*it)));
         continue;

@@ -441,6 +441,9 @@ void SceneBuilder::option(const ribparse::SourceLoc& loc, std::string_view name,
     if (auto g = params.get_ints("gridsize"); !g.empty()) o.grid_size = std::clamp(g[0], 1, 1 << 16);
     else if (auto gf = params.get_floats("gridsize"); !gf.empty())
       o.grid_size = std::clamp(int(gf[0]), 1, 1 << 16);
+    if (auto e = params.get_ints("eyesplits"); !e.empty()) o.eye_splits = std::clamp(e[0], 1, 64);
+    else if (auto ef = params.get_floats("eyesplits"); !ef.empty())
+      o.eye_splits = std::clamp(int(std::clamp(ef[0], 1.0f, 64.0f)), 1, 64);
     if (auto n = params.get_floats("shaderinstructions"); !n.empty())
       o.shader_instructions = n[0] >= 1 ? std::uint64_t(std::min(n[0], 1e18f)) : 0;
     else if (auto ni = params.get_ints("shaderinstructions"); !ni.empty())

@@ -86,6 +86,9 @@ class Primitive {
   // Which scene object this piece belongs to (index into Scene::objects).
   uint32_t object = 0;
   PieceKey key;
+  // Eye splits among the splits that made this piece (set by the renderer; Option "limits"
+  // "eyesplits" bounds them).
+  uint8_t eye_splits = 0;
 };
 
 using PrimitivePtr = std::unique_ptr<Primitive>;

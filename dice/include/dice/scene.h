@@ -51,6 +51,9 @@ struct Options {
   ShaderUse imager;
   int bucket_size[2] = {16, 16};          // Option "limits" "bucketsize"
   int grid_size = 256;                    // Option "limits" "gridsize": micropolygons per grid
+  // Option "limits" "eyesplits": eye splits a piece crossing the eye-split plane may take before
+  // it is culled (PRMan's and Aqsis' default is 10; Buffy's 24 loses less near the eye).
+  int eye_splits = 24;
   // Option "limits" "shaderinstructions": instructions one shader may execute on one grid
   // (0 = unlimited) before it is stopped as a runaway and not run again this frame.
   std::uint64_t shader_instructions = 50'000'000;

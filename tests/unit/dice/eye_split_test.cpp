@@ -16,6 +16,7 @@ using namespace dice;
 namespace {
 
 struct Rendered {
+  std::string log;
   double alpha_sum = 0;
   std::vector<double> row_alpha;
   RenderStats stats;
@@ -52,6 +53,7 @@ Rendered render_floor(const char* clipping) {
     for (int x = 0; x < 64; ++x) out.row_alpha[size_t(y)] += fb.rgba()[size_t(y * 64 + x) * 4 + 3];
   for (double a : out.row_alpha) out.alpha_sum += a;
   out.stats = r.stats();
+  out.log = sink.text();
   return out;
 }
 
@@ -76,3 +78,21 @@ TEST(DiceEyeSplit, NearPlaneAcrossTheVisibleFloorClipsPerSample) {
   for (int y = 50; y < 64; ++y) EXPECT_EQ(r.row_alpha[size_t(y)], 0.0) << "row " << y;
   EXPECT_LT(r.stats.splits, 200000u);
 }
+
+// Option "limits" "eyesplits": with 2, the floor's first two eye splits leave quadrants that
+// are behind the near plane (culled) or still reach nearer than the eye-split plane: culled at
+// the limit, so nothing of the floor is left, and the warning says why and what to change.
+// The default loses only slivers wholly behind the near plane, and says nothing.
+TEST(DiceEyeSplit, EyesplitsOptionBoundsTheSplitsAndWarnsWhenGeometryIsLost) {
+  Rendered two = render_floor("Clipping 0.2 100\nOption \"limits\" \"eyesplits\" [2]");
+  EXPECT_EQ(two.alpha_sum, 0.0);
+  EXPECT_NE(two.log.find("culled after 2 eye splits"), std::string::npos) << two.log;
+  EXPECT_NE(two.log.find("floor.rib:11:"), std::string::npos) << two.log;  // the Patch
+  Rendered six = render_floor("Clipping 0.2 100\nOption \"limits\" \"eyesplits\" 6");
+  EXPECT_GT(six.alpha_sum, 0.0);
+  EXPECT_LT(six.alpha_sum, 0.45 * 64 * 64 - 64.0);  // the nearest rows are lost
+  EXPECT_NE(six.log.find("culled after 6 eye splits"), std::string::npos) << six.log;
+  Rendered def = render_floor("Clipping 0.2 100");
+  EXPECT_EQ(def.log.find("eye splits"), std::string::npos) << def.log;
+}
+
