@@ -40,11 +40,9 @@ std::vector<FaultTracker::Operand> FaultTracker::operands(const Program& p, cons
       // call: [dst] then the row's arguments ('?' = written); token/value lists are read.
       if (in.op == Op::op_call && in.builtin >= 0) {
         const BuiltinRow& row = builtin_rows()[in.builtin];
-        std::size_t k = 0;
-        if (row.has_result() && ai < in.args.size()) out.push_back({in.args[ai++], true}), ++k;
+        if (row.has_result() && ai < in.args.size()) out.push_back({in.args[ai++], true});
         for (std::size_t f = 0; ai < in.args.size(); ++ai, ++f)
           out.push_back({in.args[ai], f < row.fixed.size() && row.fixed[f].output});
-        (void)k;
       } else {
         for (; ai < in.args.size(); ++ai) out.push_back({in.args[ai], false});
       }
