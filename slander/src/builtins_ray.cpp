@@ -185,14 +185,24 @@ void k_indirectdiffuse(Exec& x, const Instruction& in) {
   store(x, d, col, 3);
 }
 
+// gather's category: "illuminance" or "samplepattern"; any other is reported (once per call
+// site) and taken as "illuminance".
+GatherCategory gather_category(Exec& x, int sym) {
+  const std::string name = sval(x, sym);
+  if (name == "samplepattern") return GatherCategory::SamplePattern;
+  if (name != "illuminance")
+    report_once(x, "gather category \"" + name + "\" is not \"illuminance\" or \"samplepattern\": \"illuminance\" is used",
+                true);
+  return GatherCategory::Illuminance;
+}
+
 // gather(i, category, P, dir, angle, samples, params...): sample i of the statement's loop.
 // Outputs: every token/value pair whose name has a "surface:", "ray:", "primitive:" (and
 // "displacement:"/"atmosphere:", which the hit never runs: left unchanged) prefix.
 void k_gather(Exec& x, const Instruction& in) {
   int d = in.args[0];
   RayBatch r = rays(x, in.args[3], in.args[4]);
-  std::string category = sval(x, in.args[2]);
-  (void)category;  // "illuminance" and "samplepattern" categories: every ray is traced
+  const GatherCategory category = gather_category(x, in.args[2]);
   r.options = ray_options(x, in, 7);
   r.seed = call_seed(x, true);
   auto arr = [&](int sym, int slot) -> const float* {
@@ -224,7 +234,7 @@ void k_gather(Exec& x, const Instruction& in) {
     syms.push_back(val);
   });
   float* hit = x.scratch(44, x.stride);
-  services(x).gather(r, index, angle, samples, outs, hit);
+  services(x).gather(r, category, index, angle, samples, outs, hit);
   for (std::size_t k = 0; k < outs.size(); ++k) store(x, syms[k], outs[k].data, std::min(outs[k].components, 3));
   store(x, d, &hit, 1);
 }

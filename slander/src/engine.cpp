@@ -69,7 +69,7 @@ void RendererServices::indirectdiffuse(const RayBatch& r, float* red, float* g, 
   for (int i = 0; i < r.n; ++i)
     if (!r.mask || r.mask[i]) red[i] = g[i] = b[i] = 0.0f;
 }
-void RendererServices::gather(const RayBatch& r, const float*, const float*, const float*,
+void RendererServices::gather(const RayBatch& r, GatherCategory, const float*, const float*, const float*,
                               std::vector<RayOutput>&, float* hit) {
   for (int i = 0; i < r.n; ++i)
     if (!r.mask || r.mask[i]) hit[i] = 0.0f;
@@ -95,11 +95,12 @@ lib::TextureAccess& Textures::access() { return *access_; }
 
 namespace detail {
 
-void report_once(Exec& x, const std::string& message) {
+void report_once(Exec& x, const std::string& message, bool per_site) {
   if (!x.ctx) return;
+  const std::string key = per_site ? std::to_string(x.pc) + "@" + message : message;
   for (const auto& m : x.ctx->reported)
-    if (m == message) return;
-  x.ctx->reported.push_back(message);
+    if (m == key) return;
+  x.ctx->reported.push_back(key);
   if (!x.ctx->sink) return;
   Diagnostic d;
   d.severity = Severity::Warning;

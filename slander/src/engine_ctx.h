@@ -55,15 +55,16 @@ struct EngineCtx {
   // For a light run: the light-private arrays P/L/Cl/Ol and the illuminated points.
   bool is_light = false;
   LightResult* light_out = nullptr;  // a light run writes its L/Cl/Ol here
-  std::vector<std::string> reported;  // faults reported once per message
+  std::vector<std::string> reported;  // faults reported once per message (or site)
   std::uint32_t ray_calls = 0;        // ray calls of this run so far (seeds their samples)
   LookupLog* lookups = nullptr;       // the debugger's record of texture lookups (lookup_log.h)
 };
 
 // "space" -> matrix mapping its points to current. false (and a one-time report) if unknown.
 bool space_to_current(Exec& x, std::string_view space, Imath::M44f& m);
-// Reports a runtime warning once per distinct text (texture missing, unknown space ...).
-void report_once(Exec& x, const std::string& message);
+// Reports a runtime warning once per distinct text (texture missing, unknown space ...) in a
+// run; per_site: once per text and instruction (each call site reports its own).
+void report_once(Exec& x, const std::string& message, bool per_site = false);
 
 // Lights (lighting.cpp): the cached result of light `li` for positions P (SoA pointers with
 // component step), running it if needed.

@@ -529,10 +529,11 @@ void RayServices::occlusion(const slander::RayBatch& rb, float* out) {
   }
 }
 
-void RayServices::gather(const slander::RayBatch& rb, const float* index, const float* angle,
-                         const float* samples, std::vector<slander::RayOutput>& outputs, float* hit) {
+void RayServices::gather(const slander::RayBatch& rb, slander::GatherCategory category, const float* index,
+                         const float* angle, const float* samples, std::vector<slander::RayOutput>& outputs,
+                         float* hit) {
   if (const StencilCall sc(rb); sc.reduced()) {
-    gather(*sc.reduced(), index, angle, samples, outputs, hit);
+    gather(*sc.reduced(), category, index, angle, samples, outputs, hit);
     sc.copy({hit});
     for (slander::RayOutput& out : outputs) sc.copy({out.data[0], out.data[1], out.data[2]});
     return;
@@ -542,6 +543,7 @@ void RayServices::gather(const slander::RayBatch& rb, const float* index, const 
   const float bias = o.bias >= 0 ? o.bias : bias_;
   const bool cosine = o.distribution != "uniform";
   const HitSides sides = sides_of(o);
+  const bool trace = category == slander::GatherCategory::Illuminance;  // samplepattern: directions only
   std::vector<RayHit> hits(size_t(rb.n));
   std::vector<V3> origins(size_t(rb.n)), dirs(size_t(rb.n));
   std::vector<float> widths(size_t(rb.n), 0.0f);
@@ -559,9 +561,9 @@ void RayServices::gather(const slander::RayBatch& rb, const float* index, const 
     const float time = ray_time(rb, i, int(k));
     origins[size_t(i)] = moved(rb, i, at(rb.org, i), time);
     dirs[size_t(i)] = d;
-    if (t_state.level < max_depth_)
+    if (trace && t_state.level < max_depth_)
       hits[size_t(i)] = rays_.intersect(RayKind::Trace, origins[size_t(i)], d, bias, o.maxdist, sides, &o.subset, time);
-    hit[i] = hits[size_t(i)].hit ? 1.0f : 0.0f;
+    hit[i] = !trace || hits[size_t(i)].hit ? 1.0f : 0.0f;
     Ray cone;
     cone.org = origins[size_t(i)];
     start_cone(rb, i, std::clamp(angle[i], 0.0f, 3.1415926f), int(n), cone);
@@ -572,6 +574,7 @@ void RayServices::gather(const slander::RayBatch& rb, const float* index, const 
   bool shade = false;
   for (slander::RayOutput& out : outputs) {
     const std::string& nm = out.name;
+    if (!trace && nm != "ray:direction" && nm != "ray:origin") continue;  // nothing was hit
     shade |= nm.rfind("surface:", 0) == 0;
     for (int i = 0; i < rb.n; ++i) {
       if (!active(rb, i)) continue;

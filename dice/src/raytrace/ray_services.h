@@ -36,8 +36,9 @@ class RayServices : public Services {
   void transmission(const slander::RayBatch& rays, float* r, float* g, float* b) override;
   void occlusion(const slander::RayBatch& rays, float* out) override;
   void indirectdiffuse(const slander::RayBatch& rays, float* r, float* g, float* b) override;
-  void gather(const slander::RayBatch& rays, const float* index, const float* angle,
-              const float* samples, std::vector<slander::RayOutput>& outputs, float* hit) override;
+  void gather(const slander::RayBatch& rays, slander::GatherCategory category, const float* index,
+              const float* angle, const float* samples, std::vector<slander::RayOutput>& outputs,
+              float* hit) override;
   int ray_level() override;
   bool is_shadow_ray() override;
   bool rayinfo(std::string_view name, slander::ParamValue& out) override;

@@ -159,6 +159,11 @@ struct RayOutput {
   float* data[3] = {nullptr, nullptr, nullptr};
 };
 
+// gather()'s category: "illuminance" traces the rays; "samplepattern" (PRMan) traces none, it
+// only makes the sample directions (every sample runs the hit branch with "ray:origin" and
+// "ray:direction" set, the other outputs unchanged).
+enum class GatherCategory { Illuminance, SamplePattern };
+
 // What the VM asks of the renderer. Every method has a defined default (no renderer: black
 // rays, identity-less spaces unknown, no attributes).
 class RendererServices {
@@ -182,9 +187,11 @@ class RendererServices {
   // indirectdiffuse(P, N) (dir = N): mean colour seen over the cone around N. Default black.
   virtual void indirectdiffuse(const RayBatch& rays, float* r, float* g, float* b);
   // One gather() sample: sample index[i] of samples[i] in the cone of half-angle angle[i] around
-  // dir; hit[i] = 1 where the ray hit something (outputs filled there). Default: every ray misses.
-  virtual void gather(const RayBatch& rays, const float* index, const float* angle,
-                      const float* samples, std::vector<RayOutput>& outputs, float* hit);
+  // dir; hit[i] = 1 where the ray hit something (outputs filled there), or, for SamplePattern,
+  // wherever a direction was made (no ray is traced). Default: no samples, every ray misses.
+  virtual void gather(const RayBatch& rays, GatherCategory category, const float* index,
+                      const float* angle, const float* samples, std::vector<RayOutput>& outputs,
+                      float* hit);
   // The ray being shaded: raylevel() (0 for camera rays), isshadowray(), and rayinfo's
   // uniform answers ("depth", "label", "shadow"); origin/direction/length come from P and I.
   virtual int ray_level() { return 0; }

@@ -44,7 +44,7 @@ if(TARGET dice)
   gtest_discover_tests(dice_maps_tests DISCOVERY_TIMEOUT 60)
 
   # Ray tracing (Embree) through whole frames, against analytic answers.
-  add_executable(dice_rays_tests rays_test.cpp ray_motion_test.cpp ray_cones_test.cpp area_lights_test.cpp)
+  add_executable(dice_rays_tests rays_test.cpp gather_test.cpp ray_motion_test.cpp ray_cones_test.cpp area_lights_test.cpp)
   target_link_libraries(dice_rays_tests PRIVATE dice buffy_warnings GTest::gtest_main)
   target_compile_definitions(dice_rays_tests PRIVATE BUFFY_SHADER_DIR="${CMAKE_BINARY_DIR}/shaders"
                              BUFFY_CHECK_TIF="${PROJECT_SOURCE_DIR}/tests/suite/scenes/maps_texture/check.tif")
