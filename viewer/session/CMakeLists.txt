@@ -12,7 +12,9 @@ add_library(buffy_session STATIC
   range_check.cpp
   range_watch.cpp
   grid_debugger.cpp
-  engine_image.cpp)
+  engine_image.cpp
+  render_worker.cpp
+  session_messages.cpp)
 target_include_directories(buffy_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(buffy_session PUBLIC buffy_warnings fmt::fmt nlohmann_json::nlohmann_json
   PRIVATE dice slander ribparse giles buffy_imgshade)

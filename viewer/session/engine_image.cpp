@@ -2,8 +2,8 @@
 //
 //   open:         imgshade::load_shader (.sl via giles, or .slc) → ShaderInstance + params →
 //                 imgshade::ImageJob::prepare (inputs bound as textures, resolution, tiles)
-//   start_render: a worker thread runs ImageJob::shade; each finished tile's Ci and alpha are
-//                 copied into `frame_` under a mutex (every pixel belongs to object 1)
+//   start_render: the RenderWorker's thread runs ImageJob::shade; each finished tile's Ci and
+//                 alpha are copied into its frame (every pixel belongs to object 1)
 //   begin_debug:  every tile's grid as imgshade makes it (ImageJob::make_grid), each with a
 //                 slander::Execution of the shader (or of a program recompiled from edited
 //                 source), on one ShadingEngine over the job's services (spaces, textures)
@@ -18,12 +18,11 @@
 
 #include <fmt/format.h>
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
-#include <mutex>
-#include <thread>
 
 #include "grid_debugger.h"
+#include "render_worker.h"
+#include "session_messages.h"
 #include "viewer/image_engine.h"
 
 namespace buffy::viewer {
@@ -33,27 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::uint32_t kImageId = 1;
-
-// Collects formatted diagnostics (errors and warnings) for the session's messages.
-class TextSink : public slander::DiagnosticSink {
- public:
-  void report(const slander::Diagnostic& d) override {
-    std::lock_guard lock(mutex_);
-    std::string text = slander::format_diagnostic(d);
-    while (!text.empty() && text.back() == '\n') text.pop_back();
-    messages_.push_back(text);
-  }
-  std::string take() {
-    std::lock_guard lock(mutex_);
-    std::string out = fmt::format("{}", fmt::join(messages_, "\n"));
-    messages_.clear();
-    return out;
-  }
-
- private:
-  std::mutex mutex_;
-  std::vector<std::string> messages_;
-};
 
 class ImageEngine : public SessionEngine {
  public:
@@ -73,7 +51,7 @@ class ImageEngine : public SessionEngine {
       error = fmt::format("{}: error: no such file", path);
       return false;
     }
-    TextSink load_sink;
+    MessageCollector load_sink;
     program_ = imgshade::load_shader(path, options_.include_paths, load_sink);
     if (!program_) {
       error = load_sink.take();
@@ -120,51 +98,23 @@ class ImageEngine : public SessionEngine {
         }
     }
     document_ = path;
-    std::lock_guard lock(frame_mutex_);
-    frame_ = RenderFrame{};
+    render_.reset();
     return true;
   }
 
   void start_render() override {
-    if (!job_ || rendering_) return;
-    wait_render();
-    {
-      std::lock_guard lock(frame_mutex_);
-      const int w = job_->xres(), h = job_->yres();
-      const std::uint64_t version = frame_.version + 1;
-      frame_ = RenderFrame{};
-      frame_.width = w;
-      frame_.height = h;
-      frame_.rgba.assign(std::size_t(w) * h * 4, 0.0f);
-      frame_.ids.assign(std::size_t(w) * h, 0);
-      frame_.version = version;
-      frame_.buckets_total = job_->tile_count();
-    }
-    rendering_ = true;
-    worker_ = std::thread([this] {
+    if (!job_ || render_.running()) return;
+    render_.start(job_->xres(), job_->yres(), job_->tile_count(), [this] {
       const bool ok = job_->shade({}, [this](int tile) { copy_tile(tile); });
       const std::string messages = job_sink_.take();
       if (!messages.empty() && sink_) sink_(messages);
       if (!ok && sink_)
         sink_(fmt::format("{}: error: some tiles failed to shade (see above)", document_));
-      std::lock_guard lock(frame_mutex_);
-      frame_.done = true;
-      ++frame_.version;
-      rendering_ = false;
     });
   }
 
-  void snapshot(RenderFrame& frame) override {
-    std::lock_guard lock(frame_mutex_);
-    if (frame.version == frame_.version && frame.done == frame_.done &&
-        frame.width == frame_.width && !frame.rgba.empty())
-      return;
-    frame = frame_;
-  }
-
-  void wait_render() override {
-    if (worker_.joinable()) worker_.join();
-  }
+  void snapshot(RenderFrame& frame) override { render_.snapshot(frame); }
+  void wait_render() override { render_.wait(); }
 
   std::optional<ObjectInfo> object(std::uint32_t id) override {
     if (!job_ || id != kImageId) return std::nullopt;
@@ -178,7 +128,7 @@ class ImageEngine : public SessionEngine {
 
   bool begin_debug(std::uint32_t id, const std::string& source, std::vector<CompileError>& errors,
                    std::string& error) override {
-    if (rendering_) {
+    if (render_.running()) {
       error = "the image is still being shaded: pick when it is done";
       return false;
     }
@@ -195,13 +145,9 @@ class ImageEngine : public SessionEngine {
       gopt.include_paths = options_.include_paths;
       const giles::Result result = giles::Compiler(gopt).compile_buffer(source, name);
       for (const giles::Diagnostic& d : result.diagnostics)
-        if (d.severity == giles::Severity::Error) {
-          std::string text = giles::format_diagnostic(d);
-          while (!text.empty() && text.back() == '\n') text.pop_back();
-          errors.push_back(CompileError{d.loc.line, d.loc.col, text});
-        }
+        if (d.severity == giles::Severity::Error) errors.push_back(compile_error(d));
       if (!result.ok) return false;
-      TextSink load_sink;
+      MessageCollector load_sink;
       auto edited = slander::load_slc_text(result.slc, name, load_sink);
       if (!edited) {
         error = fmt::format("the recompiled shader does not load:\n{}", load_sink.take());
@@ -289,15 +235,16 @@ class ImageEngine : public SessionEngine {
     job_->tile_rect(tile, x0, y0, w, h);
     const std::vector<float>& px = job_->pixels();
     const std::size_t nch = job_->channels().size();
-    std::lock_guard lock(frame_mutex_);
-    for (int y = y0; y < y0 + h; ++y)
-      for (int x = x0; x < x0 + w; ++x) {
-        const std::size_t i = std::size_t(y) * frame_.width + x;
-        std::copy_n(&px[i * nch], 4, &frame_.rgba[i * 4]);
-        frame_.ids[i] = kImageId;
-      }
-    ++frame_.buckets_done;
-    ++frame_.version;
+    render_.update([&](RenderFrame& frame) {
+      for (int y = y0; y < y0 + h; ++y)
+        for (int x = x0; x < x0 + w; ++x) {
+          const std::size_t i = std::size_t(y) * frame.width + x;
+          std::copy_n(&px[i * nch], 4, &frame.rgba[i * 4]);
+          frame.ids[i] = kImageId;
+        }
+      ++frame.buckets_done;
+      ++frame.version;
+    });
   }
 
   void end_debug() {
@@ -308,16 +255,13 @@ class ImageEngine : public SessionEngine {
 
   ImageDebugOptions options_;
   MessageSink sink_;
-  TextSink job_sink_;
-  TextSink vm_sink_;
+  MessageCollector job_sink_;
+  MessageCollector vm_sink_;
   std::string document_;
   std::shared_ptr<const slander::Program> program_;
   std::shared_ptr<slander::ShaderInstance> instance_;
   std::unique_ptr<imgshade::ImageJob> job_;
-  std::thread worker_;
-  std::atomic<bool> rendering_{false};
-  std::mutex frame_mutex_;
-  RenderFrame frame_;
+  RenderWorker render_;  // after the job its render runs
 
   std::unique_ptr<slander::ShadingEngine> shading_;
   std::unique_ptr<slander::ShaderInstance> edited_instance_;

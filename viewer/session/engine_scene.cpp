@@ -3,8 +3,8 @@
 //   open:         RIB --ribparse--> dice::SceneBuilder --> Scene --> dice::Renderer (prepared)
 //                 (an .sl document: compiled by giles to learn its name, then a preview RIB
 //                 with that surface on a sphere goes the same way)
-//   start_render: a worker thread renders into a dice::Framebuffer; its bucket callback copies
-//                 each finished bucket into `frame_` under a mutex, which the GUI snapshots
+//   start_render: the RenderWorker's thread renders into a dice::Framebuffer; its bucket
+//                 callback copies each finished bucket into the worker's frame (the GUI snapshots)
 //   begin_debug:  Renderer::shade_object_grids(id, Stage::Displacement) re-dices the object as
 //                 the render did and fills each grid's globals (dice::GridShading, the render's
 //                 own shading path); each grid's stages (displacement, surface, atmosphere) then
@@ -27,16 +27,15 @@
 #include <slander/shading_engine.h>
 
 #include <algorithm>
-#include <atomic>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
-#include <mutex>
 #include <sstream>
-#include <thread>
 #include <unistd.h>
 
 #include "grid_debugger.h"
+#include "render_worker.h"
+#include "session_messages.h"
 #include "viewer/scene_engine.h"
 
 namespace buffy::viewer {
@@ -63,7 +62,7 @@ class RibSink : public ribparse::DiagnosticSink {
   void report(const ribparse::Diagnostic& d) override {
     if (d.severity == ribparse::Severity::Info) return;
     std::string text = ribparse::format_diagnostic(d);
-    while (!text.empty() && text.back() == '\n') text.pop_back();
+    trim_newlines(text);
     if (d.severity != ribparse::Severity::Warning) ++errors_;
     if (out_) out_(text);
   }
@@ -73,22 +72,6 @@ class RibSink : public ribparse::DiagnosticSink {
   MessageSink out_;
   int errors_ = 0;
 };
-
-class SlanderSink : public slander::DiagnosticSink {
- public:
-  void report(const slander::Diagnostic& d) override {
-    std::string text = slander::format_diagnostic(d);
-    while (!text.empty() && text.back() == '\n') text.pop_back();
-    messages.push_back(text);
-  }
-  std::vector<std::string> messages;
-};
-
-CompileError to_compile_error(const giles::Diagnostic& d) {
-  std::string text = giles::format_diagnostic(d);
-  while (!text.empty() && text.back() == '\n') text.pop_back();
-  return CompileError{d.loc.line, d.loc.col, text};
-}
 
 // The debugger over an object's grids, each running its stages (displacement, surface,
 // atmosphere) one after the other as the render shades it (dice::GridShading): a stage's
@@ -198,7 +181,7 @@ class SceneEngine : public SessionEngine {
       const giles::Result result = compiler.compile(path);
       if (!result.ok) {
         error = result.diagnostics_text();
-        while (!error.empty() && error.back() == '\n') error.pop_back();
+        trim_newlines(error);
         return false;
       }
       ribparse::parse_string(preview_rib(result), path + " (preview)", builder, rib_sink_);
@@ -216,54 +199,28 @@ class SceneEngine : public SessionEngine {
       error = fmt::format("{}: error: the scene's shaders could not be prepared", path);
       return false;
     }
-    std::lock_guard lock(frame_mutex_);
-    frame_ = RenderFrame{};
+    render_.reset();
     return true;
   }
 
   void start_render() override {
-    if (!renderer_ || rendering_) return;
-    wait_render();
-    {
-      std::lock_guard lock(frame_mutex_);
-      const int w = scene_->options.hider.xres, h = scene_->options.hider.yres;
-      const std::uint64_t version = frame_.version + 1;
-      frame_ = RenderFrame{};
-      frame_.width = w;
-      frame_.height = h;
-      frame_.rgba.assign(std::size_t(w) * h * 4, 0.0f);
-      frame_.ids.assign(std::size_t(w) * h, 0);
-      frame_.version = version;
-    }
-    rendering_ = true;
-    worker_ = std::thread([this] {
+    if (!renderer_ || render_.running()) return;
+    render_.start(scene_->options.hider.xres, scene_->options.hider.yres, 0, [this] {
       dice::Framebuffer fb(scene_->options.hider, {});
       fb.set_bucket_callback([this](const dice::Framebuffer& f, const dice::PixelRect& b) { copy_bucket(f, b); });
       dice::RenderOptions options;
       options.progress = [this](int done, int total) {
-        std::lock_guard lock(frame_mutex_);
-        frame_.buckets_done = done;
-        frame_.buckets_total = total;
+        render_.update([&](RenderFrame& frame) {
+          frame.buckets_done = done;
+          frame.buckets_total = total;
+        });
       };
       renderer_->render(fb, options);
-      std::lock_guard lock(frame_mutex_);
-      frame_.done = true;
-      ++frame_.version;
-      rendering_ = false;
     });
   }
 
-  void snapshot(RenderFrame& frame) override {
-    std::lock_guard lock(frame_mutex_);
-    if (frame.version == frame_.version && frame.done == frame_.done && frame.width == frame_.width &&
-        !frame.rgba.empty())
-      return;
-    frame = frame_;
-  }
-
-  void wait_render() override {
-    if (worker_.joinable()) worker_.join();
-  }
+  void snapshot(RenderFrame& frame) override { render_.snapshot(frame); }
+  void wait_render() override { render_.wait(); }
 
   std::optional<ObjectInfo> object(std::uint32_t id) override {
     if (!renderer_) return std::nullopt;
@@ -285,7 +242,7 @@ class SceneEngine : public SessionEngine {
 
   bool begin_debug(std::uint32_t id, const std::string& source, std::vector<CompileError>& errors,
                    std::string& error) override {
-    if (rendering_) {
+    if (render_.running()) {
       error = "the render is still running: pick when it is done";
       return false;
     }
@@ -303,12 +260,12 @@ class SceneEngine : public SessionEngine {
       const std::string name = source_path_.empty() ? info->surface + ".sl" : source_path_;
       const giles::Result result = compiler.compile_buffer(source, name);
       for (const giles::Diagnostic& d : result.diagnostics)
-        if (d.severity == giles::Severity::Error) errors.push_back(to_compile_error(d));
+        if (d.severity == giles::Severity::Error) errors.push_back(compile_error(d));
       if (!result.ok) return false;
-      SlanderSink load_sink;
+      MessageCollector load_sink;
       edited = slander::load_slc_text(result.slc, name, load_sink);
       if (!edited) {
-        error = fmt::format("the recompiled shader does not load:\n{}", fmt::join(load_sink.messages, "\n"));
+        error = fmt::format("the recompiled shader does not load:\n{}", load_sink.take());
         return false;
       }
       source_text_ = source;
@@ -417,15 +374,16 @@ class SceneEngine : public SessionEngine {
   }
 
   void copy_bucket(const dice::Framebuffer& f, const dice::PixelRect& b) {
-    std::lock_guard lock(frame_mutex_);
-    for (int y = b.y0; y < b.y1; ++y)
-      for (int x = b.x0; x < b.x1; ++x) {
-        if (!f.contains(x, y) || x < 0 || y < 0 || x >= frame_.width || y >= frame_.height) continue;
-        const std::size_t i = std::size_t(y) * frame_.width + x;
-        std::copy_n(f.rgba_at(x, y), 4, &frame_.rgba[i * 4]);
-        frame_.ids[i] = f.id_at(x, y);
-      }
-    ++frame_.version;
+    render_.update([&](RenderFrame& frame) {
+      for (int y = b.y0; y < b.y1; ++y)
+        for (int x = b.x0; x < b.x1; ++x) {
+          if (!f.contains(x, y) || x < 0 || y < 0 || x >= frame.width || y >= frame.height) continue;
+          const std::size_t i = std::size_t(y) * frame.width + x;
+          std::copy_n(f.rgba_at(x, y), 4, &frame.rgba[i * 4]);
+          frame.ids[i] = f.id_at(x, y);
+        }
+      ++frame.version;
+    });
   }
 
   void end_debug() {
@@ -436,14 +394,11 @@ class SceneEngine : public SessionEngine {
 
   MessageSink sink_;
   RibSink rib_sink_;
-  SlanderSink vm_sink_;
+  MessageCollector vm_sink_;
   std::unique_ptr<dice::Scene> scene_;
   std::unique_ptr<dice::ShaderLibrary> library_;
   std::unique_ptr<dice::Renderer> renderer_;
-  std::thread worker_;
-  std::atomic<bool> rendering_{false};
-  std::mutex frame_mutex_;
-  RenderFrame frame_;
+  RenderWorker render_;  // after the scene and renderer its render uses
 
   std::unique_ptr<slander::ShadingEngine> shading_;
   std::unique_ptr<slander::ShaderInstance> edited_instance_;

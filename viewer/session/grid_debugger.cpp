@@ -10,26 +10,9 @@
 #include <tuple>
 
 #include "range_watch.h"
+#include "session_messages.h"
 
 namespace buffy::viewer {
-
-namespace {
-
-class CollectSink : public slander::DiagnosticSink {
- public:
-  void report(const slander::Diagnostic& d) override {
-    std::string text = slander::format_diagnostic(d);
-    while (!text.empty() && text.back() == '\n') text.pop_back();
-    messages.push_back(text);
-  }
-  std::vector<std::string> messages;
-};
-
-void trim_newlines(std::string& text) {
-  while (!text.empty() && text.back() == '\n') text.pop_back();
-}
-
-}  // namespace
 
 void GridDebugger::start(std::vector<DebuggedGrid> grids, const slander::Program& program,
                          std::string shader_name, std::string source_path, std::string slc_text) {
@@ -356,11 +339,11 @@ bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValue
       compiled.error = r.diagnostics_text();
       trim_newlines(compiled.error);
     } else {
-      CollectSink load_sink;
+      MessageCollector load_sink;
       compiled.program = slander::load_slc_text(r.slc, "<watch>", load_sink);
       compiled.result = r.result;
       if (!compiled.program)
-        compiled.error = fmt::format("{}", fmt::join(load_sink.messages, "\n"));
+        compiled.error = load_sink.take();
     }
     it = watch_cache_.emplace(key, std::move(compiled)).first;
   }
@@ -692,10 +675,10 @@ std::optional<slander::BreakCondition> GridDebugger::compile_condition(const std
     trim_newlines(error);
     return std::nullopt;
   }
-  CollectSink load_sink;
+  MessageCollector load_sink;
   auto program = slander::load_slc_text(r.slc, "<condition>", load_sink);
   if (!program) {
-    error = fmt::format("{}", fmt::join(load_sink.messages, "\n"));
+    error = load_sink.take();
     return std::nullopt;
   }
   slander::BreakCondition condition;

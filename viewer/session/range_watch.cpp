@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "session_messages.h"
+
 namespace buffy::viewer {
 
 namespace {
@@ -94,7 +96,7 @@ RangeRun run_to_out_of_range(slander::Execution& x, const std::string& symbol, i
   if (r == slander::StopReason::Error) {
     run.error = true;
     for (const auto& d : x.errors()) run.message += slander::format_diagnostic(d);
-    while (!run.message.empty() && run.message.back() == '\n') run.message.pop_back();
+    trim_newlines(run.message);
     if (run.message.empty()) run.message = "the shader stopped with a runtime error";
     return run;
   }
