@@ -195,6 +195,10 @@ struct Parser::Impl {
   bool arg_color(std::vector<float>& c, const char* what);
   bool arg_int_array(std::vector<int>* out, const char* what);
   bool arg_string_array(std::vector<std::string>* out, const char* what);
+  // What an array reader's step did with a token: not its kind, took it, or reported an error.
+  enum class Took { No, Yes, Failed };
+  template <class Bare, class Fast, class Element, class Over>
+  bool read_array(const char* kind, const char* what, Bare bare, Fast fast, Element element, Over over);
   bool at_request_end();  // next token starts a new request (or input ends)
   bool read_params(detail::ParamContext ctx);
   bool read_param_value(Param& p, const detail::Token& name_tok, bool inferred,

@@ -184,82 +184,95 @@ bool Parser::Impl::arg_handle(std::string* out, const char* what) {
   return arg_string(out, what);
 }
 
-bool Parser::Impl::arg_float_array(std::vector<float>* out, const char* what) {
-  out->clear();
+// The shape every array argument shares: "missing" at the request's end; `bare` takes what may
+// stand without brackets (a binary float array, a lone number or string); else after a '['
+// `fast` may take a run of plain values at once, then `element` takes one token at a time and
+// `over` reports a limit after each. Anything else is "expected an array of <kind>" outside the
+// brackets and "array of <kind> ... holds" inside.
+template <class Bare, class Fast, class Element, class Over>
+bool Parser::Impl::read_array(const char* kind, const char* what, Bare bare, Fast fast, Element element,
+                              Over over) {
   Token& t = lex->peek();
   if (t.kind == TokKind::Request || t.kind == TokKind::End) {
     error_req(std::string("missing ") + what, ErrorCode::MissingData);
     return false;
   }
-  if (t.kind == TokKind::FloatArray) {
-    Token& a = lex->next();
-    if (a.count > opts.max_array_values) {
-      error_at(a, req_name() + ": array of " + std::to_string(a.count) + " values exceeds the limit",
-               ErrorCode::Limit);
-      return false;
-    }
-    out->resize(a.count);
-    for (size_t i = 0; i < a.count; ++i) {
-      float f = decode_be_float(a.raw + 4 * i);
-      if (!std::isfinite(f)) {
-        error_at(a, req_name() + ": " + what + " holds a NaN or infinite value", ErrorCode::Range);
-        return false;
-      }
-      (*out)[i] = f;
-    }
-    return true;
-  }
-  if (t.kind == TokKind::Int || t.kind == TokKind::Float) {
-    Token& x = lex->next();
-    out->push_back(x.kind == TokKind::Int ? float(x.ival) : float(x.fval));
-    return true;
-  }
+  if (const Took b = bare(t); b != Took::No) return b == Took::Yes;
   if (t.kind != TokKind::ArrayBegin) {
     Token& x = lex->next();
     if (x.kind == TokKind::Error) error_at(x, x.message, x.code);
-    else error_at(x, req_name() + ": expected an array of numbers for " + what + ", found " +
+    else error_at(x, req_name() + ": expected an array of " + kind + " for " + what + ", found " +
                          describe_token(x));
     return false;
   }
   lex->next();
-  const size_t limit = opts.max_array_values;
-  lex->scan_floats(*out, limit + 1);
+  fast();
   for (;;) {
     Token& x = lex->peek();
-    if (x.kind == TokKind::Float) {
-      out->push_back(float(x.fval));
-    } else if (x.kind == TokKind::Int) {
-      out->push_back(float(x.ival));
-    } else if (x.kind == TokKind::ArrayEnd) {
+    if (x.kind == TokKind::ArrayEnd) {
       lex->next();
       return true;
-    } else if (x.kind == TokKind::Request || x.kind == TokKind::End) {
+    }
+    const Took e = element(x);
+    if (e == Took::No && (x.kind == TokKind::Request || x.kind == TokKind::End)) {
       error_at(x, req_name() + ": unterminated array for " + what + " (missing ']')");
-      return false;
-    } else {
-      lex->next();
-      if (x.kind == TokKind::Error) error_at(x, x.message, x.code);
-      else error_at(x, req_name() + ": array of numbers for " + what + " holds " + describe_token(x),
-                    ErrorCode::Syntax);
       return false;
     }
     lex->next();
-    if (out->size() > limit) {
-      error_req(std::string(what) + ": array of more than " + std::to_string(limit) +
-                    " values exceeds the limit",
-                ErrorCode::Limit);
+    if (e == Took::Failed) return false;  // reported
+    if (e == Took::No) {
+      if (x.kind == TokKind::Error) error_at(x, x.message, x.code);
+      else error_at(x, req_name() + ": array of " + kind + " for " + what + " holds " + describe_token(x));
       return false;
     }
+    if (over()) return false;
   }
+}
+
+bool Parser::Impl::arg_float_array(std::vector<float>* out, const char* what) {
+  out->clear();
+  const size_t limit = opts.max_array_values;
+  auto bare = [&](Token& t) {
+    if (t.kind == TokKind::FloatArray) {
+      Token& a = lex->next();
+      if (a.count > limit) {
+        error_at(a, req_name() + ": array of " + std::to_string(a.count) + " values exceeds the limit",
+                 ErrorCode::Limit);
+        return Took::Failed;
+      }
+      out->resize(a.count);
+      for (size_t i = 0; i < a.count; ++i) {
+        float f = decode_be_float(a.raw + 4 * i);
+        if (!std::isfinite(f)) {
+          error_at(a, req_name() + ": " + what + " holds a NaN or infinite value", ErrorCode::Range);
+          return Took::Failed;
+        }
+        (*out)[i] = f;
+      }
+      return Took::Yes;
+    }
+    if (t.kind != TokKind::Int && t.kind != TokKind::Float) return Took::No;
+    Token& x = lex->next();
+    out->push_back(x.kind == TokKind::Int ? float(x.ival) : float(x.fval));
+    return Took::Yes;
+  };
+  auto element = [&](Token& x) {
+    if (x.kind == TokKind::Float) out->push_back(float(x.fval));
+    else if (x.kind == TokKind::Int) out->push_back(float(x.ival));
+    else return Took::No;
+    return Took::Yes;
+  };
+  auto over = [&] {
+    if (out->size() <= limit) return false;
+    error_req(std::string(what) + ": array of more than " + std::to_string(limit) + " values exceeds the limit",
+              ErrorCode::Limit);
+    return true;
+  };
+  return read_array("numbers", what, bare, [&] { lex->scan_floats(*out, limit + 1); }, element, over);
 }
 
 bool Parser::Impl::arg_int_array(std::vector<int>* out, const char* what) {
   out->clear();
-  Token& t = lex->peek();
-  if (t.kind == TokKind::Request || t.kind == TokKind::End) {
-    error_req(std::string("missing ") + what, ErrorCode::MissingData);
-    return false;
-  }
   auto push = [&](double v, const Token& at) -> bool {
     if (v != std::floor(v)) {
       error_at(at, req_name() + ": " + what + " must hold integers, found " + fmt_number(v));
@@ -274,117 +287,70 @@ bool Parser::Impl::arg_int_array(std::vector<int>* out, const char* what) {
     out->push_back(int(v));
     return true;
   };
-  if (t.kind == TokKind::FloatArray) {
-    Token& a = lex->next();
-    if (a.count > opts.max_array_values) {
-      error_at(a, req_name() + ": array exceeds the limit", ErrorCode::Limit);
-      return false;
-    }
-    for (size_t i = 0; i < a.count; ++i) {
-      float f = decode_be_float(a.raw + 4 * i);
-      if (!std::isfinite(f) || !push(f, a)) {
-        if (!std::isfinite(f)) error_at(a, req_name() + ": " + what + " holds a NaN", ErrorCode::Range);
-        return false;
+  auto bare = [&](Token& t) {
+    if (t.kind == TokKind::FloatArray) {
+      Token& a = lex->next();
+      if (a.count > opts.max_array_values) {
+        error_at(a, req_name() + ": array exceeds the limit", ErrorCode::Limit);
+        return Took::Failed;
       }
+      for (size_t i = 0; i < a.count; ++i) {
+        float f = decode_be_float(a.raw + 4 * i);
+        if (!std::isfinite(f) || !push(f, a)) {
+          if (!std::isfinite(f)) error_at(a, req_name() + ": " + what + " holds a NaN", ErrorCode::Range);
+          return Took::Failed;
+        }
+      }
+      return Took::Yes;
     }
-    return true;
-  }
-  if (t.kind == TokKind::Int || t.kind == TokKind::Float) {
+    if (t.kind != TokKind::Int && t.kind != TokKind::Float) return Took::No;
     Token& x = lex->next();
-    return push(x.kind == TokKind::Int ? double(x.ival) : x.fval, x);
-  }
-  if (t.kind != TokKind::ArrayBegin) {
-    Token& x = lex->next();
-    if (x.kind == TokKind::Error) error_at(x, x.message, x.code);
-    else error_at(x, req_name() + ": expected an array of integers for " + what + ", found " +
-                         describe_token(x));
-    return false;
-  }
-  lex->next();
-  lex->scan_ints(*out, opts.max_array_values + 1);
-  for (;;) {
-    Token& x = lex->peek();
+    return push(x.kind == TokKind::Int ? double(x.ival) : x.fval, x) ? Took::Yes : Took::Failed;
+  };
+  auto element = [&](Token& x) {
     if (x.kind == TokKind::Int) {
       if (x.ival < std::numeric_limits<int>::min() || x.ival > std::numeric_limits<int>::max()) {
-        lex->next();
-        error_at(x, req_name() + ": integer " + std::to_string(x.ival) + " in " + what +
-                        " is out of range",
+        error_at(x, req_name() + ": integer " + std::to_string(x.ival) + " in " + what + " is out of range",
                  ErrorCode::Range);
-        return false;
+        return Took::Failed;
       }
       out->push_back(int(x.ival));
-    } else if (x.kind == TokKind::Float) {
-      if (!push(x.fval, x)) {
-        lex->next();
-        return false;
-      }
-    } else if (x.kind == TokKind::ArrayEnd) {
-      lex->next();
-      return true;
-    } else if (x.kind == TokKind::Request || x.kind == TokKind::End) {
-      error_at(x, req_name() + ": unterminated array for " + what + " (missing ']')");
-      return false;
-    } else {
-      lex->next();
-      if (x.kind == TokKind::Error) error_at(x, x.message, x.code);
-      else error_at(x, req_name() + ": array of integers for " + what + " holds " +
-                           describe_token(x));
-      return false;
+      return Took::Yes;
     }
-    lex->next();
-    if (out->size() > opts.max_array_values) {
-      error_req(std::string(what) + ": array exceeds the limit of " +
-                    std::to_string(opts.max_array_values) + " values",
-                ErrorCode::Limit);
-      return false;
-    }
-  }
+    if (x.kind == TokKind::Float) return push(x.fval, x) ? Took::Yes : Took::Failed;
+    return Took::No;
+  };
+  auto over = [&] {
+    if (out->size() <= opts.max_array_values) return false;
+    error_req(std::string(what) + ": array exceeds the limit of " + std::to_string(opts.max_array_values) +
+                  " values",
+              ErrorCode::Limit);
+    return true;
+  };
+  return read_array("integers", what, bare, [&] { lex->scan_ints(*out, opts.max_array_values + 1); }, element,
+                    over);
 }
 
 bool Parser::Impl::arg_string_array(std::vector<std::string>* out, const char* what) {
   out->clear();
-  Token& t = lex->peek();
-  if (t.kind == TokKind::Request || t.kind == TokKind::End) {
-    error_req(std::string("missing ") + what, ErrorCode::MissingData);
-    return false;
-  }
-  if (t.kind == TokKind::String) {
+  auto bare = [&](Token& t) {
+    if (t.kind != TokKind::String) return Took::No;
     out->push_back(lex->next().str);
-    return true;
-  }
-  if (t.kind != TokKind::ArrayBegin) {
-    Token& x = lex->next();
-    if (x.kind == TokKind::Error) error_at(x, x.message, x.code);
-    else error_at(x, req_name() + ": expected an array of strings for " + what + ", found " +
-                         describe_token(x));
-    return false;
-  }
-  lex->next();
+    return Took::Yes;
+  };
   size_t bytes = 0;
-  for (;;) {
-    Token& x = lex->peek();
-    if (x.kind == TokKind::String) {
-      bytes += x.str.size();
-      out->push_back(x.str);
-    } else if (x.kind == TokKind::ArrayEnd) {
-      lex->next();
-      return true;
-    } else if (x.kind == TokKind::Request || x.kind == TokKind::End) {
-      error_at(x, req_name() + ": unterminated array for " + what + " (missing ']')");
-      return false;
-    } else {
-      lex->next();
-      if (x.kind == TokKind::Error) error_at(x, x.message, x.code);
-      else error_at(x, req_name() + ": array of strings for " + what + " holds " +
-                           describe_token(x));
-      return false;
-    }
-    lex->next();
-    if (out->size() > opts.max_array_values || bytes > opts.max_file_bytes) {
-      error_req(std::string(what) + ": array exceeds the limit", ErrorCode::Limit);
-      return false;
-    }
-  }
+  auto element = [&](Token& x) {
+    if (x.kind != TokKind::String) return Took::No;
+    bytes += x.str.size();
+    out->push_back(x.str);
+    return Took::Yes;
+  };
+  auto over = [&] {
+    if (out->size() <= opts.max_array_values && bytes <= opts.max_file_bytes) return false;
+    error_req(std::string(what) + ": array exceeds the limit", ErrorCode::Limit);
+    return true;
+  };
+  return read_array("strings", what, bare, [] {}, element, over);
 }
 
 bool Parser::Impl::arg_floats(float* out, size_t n, const char* what) {
