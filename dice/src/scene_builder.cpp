@@ -840,13 +840,20 @@ void SceneBuilder::add_object(const ribparse::SourceLoc& loc, std::string_view r
   st_->objects.push_back(std::move(o));
 }
 
+std::shared_ptr<detail::PrimitiveInfo> SceneBuilder::primitive_info(const ribparse::ParamList& params) {
+  st_->attrs_shared = true;
+  auto info = detail::make_info(params, to_camera(), st_->attrs);
+  attach_motion(*info);
+  return info;
+}
+
+bool SceneBuilder::perspective() const { return st_->options.camera.projection == ProjectionKind::Perspective; }
+
 void SceneBuilder::quadric(const ribparse::SourceLoc& loc, std::string_view request,
                            const void* qp, const ribparse::ParamList& params) {
   if (st_->attrs->lod_hidden) return;
   const auto& q = *static_cast<const detail::QuadricParams*>(qp);
-  st_->attrs_shared = true;
-  auto info = detail::make_info(params, to_camera(), st_->attrs);
-  attach_motion(*info);
+  auto info = primitive_info(params);
   std::vector<PrimitivePtr> prims;
   detail::build_quadric(q, info, uint32_t(st_->objects.size()), st_->seq, prims);
   add_object(loc, request, std::move(prims));
@@ -919,9 +926,7 @@ void SceneBuilder::polygons_common(const ribparse::SourceLoc& loc, std::string_v
     error(loc, fmt::format("{}: no \"P\" given", request));
     return;
   }
-  st_->attrs_shared = true;
-  auto info = detail::make_info(params, to_camera(), st_->attrs);
-  attach_motion(*info);
+  auto info = primitive_info(params);
   info->polygon = true;
   std::vector<PrimitivePtr> prims;
   std::string err;
@@ -1001,9 +1006,7 @@ void SceneBuilder::patch_mesh_impl(const ribparse::SourceLoc& loc, std::string_v
     error(loc, fmt::format("{}: no \"P\", \"Pw\" or \"Pz\" given", request));
     return;
   }
-  st_->attrs_shared = true;
-  auto info = detail::make_info(params, to_camera(), st_->attrs);
-  attach_motion(*info);
+  auto info = primitive_info(params);
   std::vector<PrimitivePtr> prims;
   std::string err;
   if (!detail::build_patch_mesh(bicubic, nu, uwrap == "periodic", nv, vwrap == "periodic", P,
@@ -1063,9 +1066,7 @@ void SceneBuilder::nu_patch(const ribparse::SourceLoc& loc, int nu, int uorder,
       np.trim = a.trim;
     }
   }
-  st_->attrs_shared = true;
-  auto info = detail::make_info(params, to_camera(), st_->attrs);
-  attach_motion(*info);
+  auto info = primitive_info(params);
   std::vector<PrimitivePtr> prims;
   std::string err;
   if (!detail::build_nupatch(np, info, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
@@ -1097,9 +1098,7 @@ void SceneBuilder::subdivision_mesh(const ribparse::SourceLoc& loc, std::string_
     error(loc, "SubdivisionMesh: no \"P\" given");
     return;
   }
-  st_->attrs_shared = true;
-  auto info = detail::make_info(params, to_camera(), st_->attrs);
-  attach_motion(*info);
+  auto info = primitive_info(params);
   std::vector<PrimitivePtr> prims;
   std::string err, warn;
   if (!detail::build_subdivision_mesh(in, info, uint32_t(st_->objects.size()), st_->seq, prims,
@@ -1126,13 +1125,10 @@ void SceneBuilder::points(const ribparse::SourceLoc& loc, int npoints,
     error(loc, "Points: \"P\" must hold npoints points");
     return;
   }
-  st_->attrs_shared = true;
-  auto info = detail::make_info(params, to_camera(), st_->attrs);
-  attach_motion(*info);
+  auto info = primitive_info(params);
   std::vector<PrimitivePtr> prims;
   std::string err;
-  bool persp = st_->options.camera.projection == ProjectionKind::Perspective;
-  if (!detail::build_points(P, info, persp, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
+  if (!detail::build_points(P, info, perspective(), uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
     error(loc, fmt::format("Points: {}", err));
     return;
   }
@@ -1160,13 +1156,10 @@ void SceneBuilder::curves(const ribparse::SourceLoc& loc, std::string_view type,
   in.P = detail::read_positions(params);
   in.vbasis = st_->attrs->vbasis;
   in.vstep = st_->attrs->vstep;
-  st_->attrs_shared = true;
-  auto info = detail::make_info(params, to_camera(), st_->attrs);
-  attach_motion(*info);
+  auto info = primitive_info(params);
   std::vector<PrimitivePtr> prims;
   std::string err;
-  bool persp = st_->options.camera.projection == ProjectionKind::Perspective;
-  if (!detail::build_curves(in, info, persp, uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
+  if (!detail::build_curves(in, info, perspective(), uint32_t(st_->objects.size()), st_->seq, prims, &err)) {
     error(loc, fmt::format("Curves: {}", err));
     return;
   }
@@ -1197,9 +1190,7 @@ void SceneBuilder::blobby(const ribparse::SourceLoc& loc, int nleaf, std::span<c
     error(loc, fmt::format("Blobby: {}", err));
     return;
   }
-  st_->attrs_shared = true;
-  auto info = detail::make_info(params, to_camera(), st_->attrs);
-  attach_motion(*info);
+  auto info = primitive_info(params);
   std::vector<PrimitivePtr> prims;
   const float cell = detail::blobby_cell_size(Camera(st_->options.camera), *field, *info);
   if (!detail::build_blobby(field, info, nleaf, cell, uint32_t(st_->objects.size()), st_->seq,

@@ -236,6 +236,10 @@ class SceneBuilder : public ribparse::RiTarget {
   void apply_transform(const M44& m, bool replace);
   // Gives a new primitive the motion of the CTM (and of the camera).
   void attach_motion(detail::PrimitiveInfo& info) const;
+  // The info of a new primitive of the current attributes: its variables, CTM and motion.
+  std::shared_ptr<detail::PrimitiveInfo> primitive_info(const ribparse::ParamList& params);
+  // The camera projects in perspective (Points and Curves build their camera-facing geometry for it).
+  bool perspective() const;
   // Records the call for ObjectInstance when inside ObjectBegin/End; returns true if recorded.
   bool record(const ribparse::SourceLoc& loc, std::function<void()> call);
   void warn_once(const ribparse::SourceLoc& loc, const std::string& what, const std::string& why);
