@@ -24,8 +24,10 @@ import re
 import shutil
 import subprocess
 import sys
+import types
 
 THRESH = 30.0
+MARK = "== pack_test:"  # separates the sections of convert_and_diff's oiiotool output
 
 
 def load_pack_tools(pack):
@@ -117,6 +119,73 @@ def diff_all(png, refs):
     return [parse_diff(b) for b in blocks]
 
 
+def to_png_commands(mr, src, dst, mode, rest, info):
+    """The oiiotool command lines the pack's make_refs.to_png(src, dst, mode, rest) runs for an
+    image whose `oiiotool --info -v` report is info: its own code, with subprocess.run recorded
+    instead of run (the first call is the --info one, answered with info)."""
+    calls = []
+
+    def run(cmd, **kw):
+        calls.append(list(cmd))
+        return types.SimpleNamespace(returncode=0, stdout=info.encode() if len(calls) == 1 else b"")
+    real = mr.subprocess
+    mr.subprocess = types.SimpleNamespace(run=run, PIPE=subprocess.PIPE, STDOUT=subprocess.STDOUT)
+    try:
+        mr.to_png(src, dst, mode, rest)
+    finally:
+        mr.subprocess = real
+    return calls
+
+
+def convert_and_diff(mr, src, png, mode, rest, refs):
+    """make_refs.to_png(src, png, mode, rest), then diff_all(png, refs): the same oiiotool
+    operations in one oiiotool process instead of three (each start maps ~260 shared libraries,
+    ~0.5 CPU-s). to_png reads `oiiotool --info -v src` first and picks the conversion from it, so
+    the one process converts src every way to_png can (each variant to its own PNG, read back
+    and diffed like the final PNG), prints src's --info -v report last, and the variant whose
+    command to_png would run for that report is kept as png. Anything unexpected (an oiiotool
+    error, a to_png that works differently) falls back to the three processes. Returns
+    diff_all's list, or None when src cannot be converted (to_png failed)."""
+    probes = ["", "full/display size", "uint16", "full/display size uint16"]
+    variants = []  # (conversion command, its PNG)
+    for info in probes:
+        calls = to_png_commands(mr, src, png, mode, rest, info)
+        if (len(calls) != 2 or calls[0] != ["oiiotool", "--info", "-v", src] or
+                calls[1][0] != "oiiotool" or calls[1][-2:] != ["-o", png]):
+            variants = None
+            break
+        if all(c != calls[1] for c, _ in variants):
+            variants.append((calls[1], "%s.v%d.png" % (png[:-4], len(variants))))
+    if variants:
+        cmd = ["oiiotool"]
+        for k, (conv, out) in enumerate(variants):
+            if os.path.exists(out):
+                os.remove(out)
+            cmd += conv[1:-1] + [out, "--echo", "%s variant %d" % (MARK, k), out]
+            for i, ref in enumerate(refs):
+                cmd += (["--pop"] if i else []) + [ref, "--diff"]
+        cmd += ["--echo", "%s info" % MARK, "--info", "-v", src]
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        sections = p.stdout.decode("utf-8", "replace").split(MARK + " ")
+        info = sections[-1][len("info\n"):] if sections[-1].startswith("info\n") else None
+        chosen = None
+        if info is not None and len(sections) == len(variants) + 2:
+            want = to_png_commands(mr, src, png, mode, rest, info)[1]
+            chosen = next((k for k, (conv, _) in enumerate(variants) if conv == want), None)
+        if chosen is not None and os.path.exists(variants[chosen][1]):
+            os.replace(variants[chosen][1], png)
+            for _, out in variants:
+                if os.path.exists(out):
+                    os.remove(out)
+            blocks = sections[1 + chosen].split("Computing diff of")[1:]
+            if len(blocks) == len(refs):
+                return [parse_diff(b) for b in blocks]
+    # The pack's own three steps.
+    if not mr.to_png(src, png, mode, rest)[0]:
+        return None
+    return diff_all(png, refs)
+
+
 def compare(a):
     mr = load_pack_tools(a.pack)
     kind, reason = expectation(a.expect, a.scene, a.image)
@@ -130,10 +199,11 @@ def compare(a):
     fname, _, mode, rest = displays[0]
     src, png = os.path.join(w, fname), os.path.join(w, a.image + ".test.png")
     psnr = {}
-    if os.path.exists(src) and mr.to_png(src, png, mode, rest)[0]:
-        refs = [(r, os.path.join(a.pack, folder, "%s.%s.png" % (a.image, r))) for r in mr.RENDERERS]
-        refs = [(r, f) for r, f in refs if os.path.exists(f)]
-        for (r, _), res in zip(refs, diff_all(png, [f for _, f in refs])):
+    refs = [(r, os.path.join(a.pack, folder, "%s.%s.png" % (a.image, r))) for r in mr.RENDERERS]
+    refs = [(r, f) for r, f in refs if os.path.exists(f)]
+    results = convert_and_diff(mr, src, png, mode, rest, [f for _, f in refs]) if os.path.exists(src) else None
+    if results is not None:
+        for (r, _), res in zip(refs, results):
             psnr[r] = res.get("psnr")
     else:
         print("no image: %s" % src)
