@@ -172,11 +172,13 @@ def convert_and_diff(mr, src, png, mode, rest, refs):
         if info is not None and len(sections) == len(variants) + 2:
             want = to_png_commands(mr, src, png, mode, rest, info)[1]
             chosen = next((k for k, (conv, _) in enumerate(variants) if conv == want), None)
-        if chosen is not None and os.path.exists(variants[chosen][1]):
+        kept = chosen is not None and os.path.exists(variants[chosen][1])
+        if kept:
             os.replace(variants[chosen][1], png)
-            for _, out in variants:
-                if os.path.exists(out):
-                    os.remove(out)
+        for _, out in variants:
+            if os.path.exists(out):
+                os.remove(out)
+        if kept:
             blocks = sections[1 + chosen].split("Computing diff of")[1:]
             if len(blocks) == len(refs):
                 return [parse_diff(b) for b in blocks]
