@@ -11,3 +11,7 @@ target_link_libraries(buffy PRIVATE buffy_warnings CLI11::CLI11 fmt::fmt
 if(BUFFY_BUILD_VIEWER)
   target_link_libraries(buffy PRIVATE buffy_gui)
 endif()
+# Unity build: the command files share most of their headers (CLI11, fmt, the modules' APIs), so
+# they compile as two translation units of six files (both cores busy) instead of twelve; each
+# file's helpers are in their own namespace (command.h).
+set_target_properties(buffy PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)

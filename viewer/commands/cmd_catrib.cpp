@@ -14,6 +14,7 @@
 #include "ribparse/parser.h"
 #include "ribparse/rib_writer.h"
 
+namespace buffy::cmd_catrib {
 namespace {
 
 class StderrSink : public ribparse::DiagnosticSink {
@@ -81,3 +82,4 @@ buffy::CommandRegistration reg{
     }};
 
 }  // namespace
+}  // namespace buffy::cmd_catrib

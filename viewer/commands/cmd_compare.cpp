@@ -15,6 +15,7 @@
 #include "command.h"
 #include "dice/output/image_compare.h"
 
+namespace buffy::cmd_compare {
 namespace {
 
 struct CompareArgs {
@@ -77,3 +78,4 @@ buffy::CommandRegistration reg{
     }};
 
 }  // namespace
+}  // namespace buffy::cmd_compare

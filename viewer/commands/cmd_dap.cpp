@@ -9,6 +9,7 @@
 #include "viewer/dap_server.h"
 #include "viewer/scene_engine.h"
 
+namespace buffy::cmd_dap {
 namespace {
 
 buffy::CommandRegistration reg{"dap", "Debug Adapter Protocol server on stdin/stdout (VS Code, any DAP client)",
@@ -22,3 +23,4 @@ buffy::CommandRegistration reg{"dap", "Debug Adapter Protocol server on stdin/st
                                }};
 
 }  // namespace
+}  // namespace buffy::cmd_dap

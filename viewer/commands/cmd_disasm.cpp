@@ -8,6 +8,7 @@
 #include "command.h"
 #include "slander/program.h"
 
+namespace buffy::cmd_disasm {
 namespace {
 
 class StderrSink : public slander::DiagnosticSink {
@@ -30,3 +31,4 @@ buffy::CommandRegistration reg{"disasm", "Print a compiled shader (.slc) readabl
 }};
 
 }  // namespace
+}  // namespace buffy::cmd_disasm

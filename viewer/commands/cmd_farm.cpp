@@ -22,6 +22,7 @@
 
 extern char** environ;
 
+namespace buffy::cmd_farm {
 namespace {
 
 namespace fs = std::filesystem;
@@ -327,3 +328,4 @@ buffy::CommandRegistration reg{
     }};
 
 }  // namespace
+}  // namespace buffy::cmd_farm

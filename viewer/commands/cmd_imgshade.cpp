@@ -13,6 +13,7 @@
 #include "command.h"
 #include "imgshade/image_shade.h"
 
+namespace buffy::cmd_imgshade {
 namespace {
 
 class StderrSink : public slander::DiagnosticSink {
@@ -88,3 +89,4 @@ buffy::CommandRegistration reg{"imgshade", "Run a surface or imager shader over 
 }};
 
 }  // namespace
+}  // namespace buffy::cmd_imgshade

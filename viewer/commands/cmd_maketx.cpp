@@ -13,6 +13,7 @@
 #include "command.h"
 #include "dice/output/maps.h"
 
+namespace buffy::cmd_maketx {
 namespace {
 
 struct MaketxArgs {
@@ -77,3 +78,4 @@ buffy::CommandRegistration reg{
     }};
 
 }  // namespace
+}  // namespace buffy::cmd_maketx

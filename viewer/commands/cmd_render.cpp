@@ -23,6 +23,7 @@
 #include "dice/tile.h"
 #include "ribparse/parser.h"
 
+namespace buffy::cmd_render {
 namespace {
 
 class PrintSink : public ribparse::DiagnosticSink {
@@ -186,3 +187,4 @@ buffy::CommandRegistration reg{
     }};
 
 }  // namespace
+}  // namespace buffy::cmd_render

@@ -23,6 +23,7 @@
 #include "buffy/read_file.h"
 #include "giles/compiler.h"
 
+namespace buffy::cmd_shade {
 namespace {
 
 using slander::Global;
@@ -410,3 +411,4 @@ buffy::CommandRegistration reg{"shade", "Run one shader over a plane or sphere a
 }};
 
 }  // namespace
+}  // namespace buffy::cmd_shade

@@ -13,6 +13,7 @@
 #include "command.h"
 #include "dice/tile.h"
 
+namespace buffy::cmd_stitch {
 namespace {
 
 struct Args {
@@ -53,3 +54,4 @@ buffy::CommandRegistration reg{
     }};
 
 }  // namespace
+}  // namespace buffy::cmd_stitch

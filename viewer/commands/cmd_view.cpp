@@ -18,6 +18,7 @@
 #include "viewer/script.h"
 #include "viewer/viewer_app.h"
 
+namespace buffy::cmd_view {
 namespace {
 
 struct ViewArgs {
@@ -117,3 +118,4 @@ buffy::CommandRegistration reg{
     }};
 
 }  // namespace
+}  // namespace buffy::cmd_view

@@ -1,6 +1,9 @@
 // The buffy command line is a set of subcommands (render, view, shade, catrib, disasm, compare, ...).
 // Each lives in its own viewer/commands/cmd_<name>.cpp and registers itself here with a static
 // CommandRegistration; main.cpp builds the CLI11 app from the registry and runs the chosen one.
+// A command's own helpers live in namespace buffy::cmd_<name> (inside an anonymous namespace):
+// the command files are compiled as unity sources (CMakeLists.txt), several files to one
+// translation unit, so file-local names such as StderrSink, Args or reg must not meet.
 #pragma once
 
 #include <functional>
