@@ -17,6 +17,7 @@
 #include "viewer/script.h"
 #include "viewer/viewer_app.h"
 
+namespace buffy::cmd_view {
 namespace {
 
 struct ViewArgs {
@@ -113,3 +114,4 @@ buffy::CommandRegistration reg{
     }};
 
 }  // namespace
+}  // namespace buffy::cmd_view
