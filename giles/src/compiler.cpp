@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <sstream>
 #include <system_error>
 
 #include "diag_engine.h"
@@ -13,6 +12,8 @@
 #include "lower.h"
 #include "parser.h"
 #include "preprocessor.h"
+#include "slander/program.h"
+#include "slc_symbols.h"
 
 namespace giles {
 
@@ -140,247 +141,84 @@ Result Compiler::preprocess_buffer(std::string_view source, std::string_view nam
   return r;
 }
 
-// ---- reading a .slc symbol table (for --info and conditions) ----
-
 namespace {
 
-// Splits a .slc line into tokens (strings kept quoted); comments dropped.
-std::vector<std::string> slc_tokens(const std::string& line) {
-  std::vector<std::string> out;
-  size_t i = 0;
-  while (i < line.size()) {
-    char c = line[i];
-    if (c == ' ' || c == '\t' || c == '\r') {
-      ++i;
-      continue;
-    }
-    if (c == '#') break;
-    std::string tok;
-    if (c == '"') {
-      tok += c;
-      ++i;
-      while (i < line.size() && line[i] != '"') {
-        if (line[i] == '\\' && i + 1 < line.size()) tok += line[i++];
-        tok += line[i++];
-      }
-      tok += '"';
-      ++i;
-    } else {
-      while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') tok += line[i++];
-    }
-    out.push_back(tok);
-  }
-  return out;
-}
-
-bool parse_base(const std::string& s, Type& t) {
-  std::string b = s;
-  t.array = -1;
-  size_t lb = s.find('[');
-  if (lb != std::string::npos) {
-    b = s.substr(0, lb);
-    t.array = std::atoi(s.c_str() + lb + 1);
-    if (t.array <= 0) return false;
-  }
-  return parse_type_keyword(b, t.base) && t.base != Base::Void;
-}
-
-struct SlcSymbol {
-  SymKind kind;
-  bool output = false;
-  bool varying = false;
-  Type type;
-  std::string name;
-  std::vector<std::string> values;
-  std::string line;
-  int lineno = 0;
-};
-
-bool read_symbols(std::string_view slc, std::string& kind, std::string& name,
-                  std::vector<SlcSymbol>& syms, std::vector<std::string>& init_params,
-                  std::string& problem, int& problem_line) {
-  std::istringstream in{std::string(slc)};
-  std::string line;
-  int n = 0;
-  bool in_code = false;
-  while (std::getline(in, line)) {
-    ++n;
-    auto t = slc_tokens(line);
-    if (t.empty()) continue;
-    if (n == 1 || (kind.empty() && t[0] == "SLC")) {
-      if (t.size() != 2 || t[0] != "SLC" || t[1] != "1") {
-        problem = "not a .slc file (expected 'SLC 1')";
-        problem_line = n;
-        return false;
-      }
-      kind = "?";
-      continue;
-    }
-    if (kind == "?") {
-      if (t.size() != 2 && !(t.size() == 3 && t[2] == "dtime")) {
-        problem = "expected '<shadertype> <name> [dtime]'";
-        problem_line = n;
-        return false;
-      }
-      kind = t[0];
-      name = t[1];
-      continue;
-    }
-    if (t[0] == ".code") {
-      in_code = true;
-      continue;
-    }
-    if (in_code) {
-      if (t[0] == ".init" && t.size() == 2) init_params.push_back(t[1]);
-      continue;
-    }
-    SlcSymbol s;
-    s.line = line;
-    s.lineno = n;
-    size_t k = 0;
-    const std::string& kw = t[k++];
-    if (kw == "param") s.kind = SymKind::Param;
-    else if (kw == "global") s.kind = SymKind::Global;
-    else if (kw == "local") s.kind = SymKind::Local;
-    else if (kw == "temp") s.kind = SymKind::Temp;
-    else if (kw == "const") s.kind = SymKind::Const;
-    else {
-      problem = "unknown symbol kind '" + kw + "'";
-      problem_line = n;
-      return false;
-    }
-    if (k < t.size() && t[k] == "output") {
-      s.output = true;
-      ++k;
-    }
-    if (k + 3 > t.size() || (t[k] != "uniform" && t[k] != "varying") || !parse_base(t[k + 1], s.type)) {
-      problem = "malformed symbol line";
-      problem_line = n;
-      return false;
-    }
-    s.varying = t[k] == "varying";
-    s.name = t[k + 2];
-    s.values.assign(t.begin() + static_cast<long>(k + 3), t.end());
-    syms.push_back(std::move(s));
-  }
-  if (kind.empty() || kind == "?") {
-    problem = "not a .slc file (expected 'SLC 1')";
-    problem_line = 1;
-    return false;
-  }
-  return true;
-}
-
-Diagnostic slc_error(const std::string& msg, int line) {
-  Diagnostic d;
-  d.loc.file = buffy::intern_file_name("<slc>");
-  d.loc.line = line;
-  d.loc.col = 1;
-  d.message = msg;
-  return d;
-}
-
-}  // namespace
-
-bool read_shader_info(std::string_view slc, ShaderInfo& out, std::vector<Diagnostic>& diags) {
-  std::vector<SlcSymbol> syms;
-  std::vector<std::string> inits;
-  std::string problem;
-  int pl = 0;
-  out = ShaderInfo{};
-  if (!read_symbols(slc, out.type, out.name, syms, inits, problem, pl)) {
-    diags.push_back(slc_error(problem, pl));
-    return false;
-  }
-  for (const auto& s : syms) {
-    if (s.kind != SymKind::Param) continue;
-    ParamInfo p;
-    p.name = s.name;
-    p.type = base_name(s.type.base);
-    if (s.type.array > 0) p.type += "[" + std::to_string(s.type.array) + "]";
-    p.storage = s.varying ? "varying" : "uniform";
-    p.output = s.output;
-    bool computed = std::find(inits.begin(), inits.end(), s.name) != inits.end();
-    if (computed) {
-      p.default_value = "<expr>";
-    } else {
-      std::string v;
-      for (const auto& x : s.values) v += (v.empty() ? "" : " ") + x;
-      if (s.values.size() > 1) v = (s.type.is_array() ? "{" : "(") + v + (s.type.is_array() ? "}" : ")");
-      p.default_value = v;
-    }
-    out.params.push_back(std::move(p));
-  }
-  return true;
-}
-
-std::string format_shader_info(const ShaderInfo& info) {
-  std::string s = info.type + " \"" + info.name + "\"\n";
-  for (const auto& p : info.params) {
-    s += "    \"" + p.name + "\" \"" + (p.output ? "output " : "") + p.storage + " " + p.type + "\"\n";
-    s += "\t\tDefault value: " + p.default_value + "\n";
-  }
-  return s;
-}
-
-ExpressionResult Compiler::compile_expression(std::string_view shader_slc, std::string_view expression,
-                                              const std::vector<std::pair<std::string, std::string>>& names) const {
-  return compile_debug_expression(shader_slc, expression, names, false);
-}
-
-ExpressionResult Compiler::compile_watch(std::string_view shader_slc, std::string_view expression,
-                                         const std::vector<std::pair<std::string, std::string>>& names) const {
-  return compile_debug_expression(shader_slc, expression, names, true);
-}
-
-ExpressionResult Compiler::compile_debug_expression(std::string_view shader_slc, std::string_view expression,
-                                                    const std::vector<std::pair<std::string, std::string>>& names,
-                                                    bool as_value) const {
-  ExpressionResult r;
-  std::vector<SlcSymbol> syms;
-  std::vector<std::string> inits;
-  std::string kind, name, problem;
-  int pl = 0;
-  if (!read_symbols(shader_slc, kind, name, syms, inits, problem, pl)) {
-    r.diagnostics.push_back(slc_error(problem, pl));
-    return r;
-  }
+// The shader's symbols a debugger expression may read, from its loaded Program. Params, globals and
+// locals are listed without their values (the expression reads the running shader's storage).
+// A temporary or constant is read only when a source name is bound to it (a formal that shares
+// its argument's symbol). It is listed as `$bound:NAME` (a `local` the VM binds to NAME, or a
+// constant with its values) so that it cannot clash with the expression's own temporaries.
+std::vector<ExternalSymbol> external_symbols(const slander::Program& shader, NameBindings& bindings) {
+  const NameBindings names = bindings;
   std::vector<ExternalSymbol> ext;
-  // A temporary or constant is read only when a source name is bound to it (a formal that shares
-  // its argument's symbol). It is listed as `$bound:NAME` (a `local` the VM binds to NAME, or a
-  // constant with its values) so that it cannot clash with the expression's own temporaries.
-  std::vector<std::pair<std::string, std::string>> bindings = names;
-  for (const auto& s : syms) {
-    if (s.kind == SymKind::Temp || s.kind == SymKind::Const) {
+  for (const slander::Symbol& s : shader.symbols()) {
+    const bool temp = s.kind == slander::SymKind::Temp, constant = s.kind == slander::SymKind::Const;
+    ExternalSymbol e;
+    e.type = giles_type(s.type);
+    e.varying = s.varying;
+    const std::string type_text = (s.varying ? " varying " : " uniform ") + slander::type_name(s.type) + " ";
+    if (temp || constant) {
       const bool bound = std::any_of(names.begin(), names.end(), [&](const auto& n) { return n.second == s.name; });
       if (!bound) continue;
-      ExternalSymbol e;
       e.name = "$bound:" + s.name;
-      e.kind = s.kind == SymKind::Const ? SymKind::Const : SymKind::Local;
-      e.type = s.type;
-      e.varying = s.varying;
-      e.line = std::string(s.kind == SymKind::Const ? "const" : "local") + (s.varying ? " varying " : " uniform ") +
-               base_name(s.type.base) + (s.type.array > 0 ? "[" + std::to_string(s.type.array) + "]" : "") + " " + e.name;
-      if (s.kind == SymKind::Const)
-        for (const auto& v : s.values) e.line += " " + v;
+      e.kind = constant ? SymKind::Const : SymKind::Local;
+      e.line = std::string(constant ? "const" : "local") + type_text + e.name;
+      if (constant && (!s.values.empty() || !s.strings.empty())) e.line += " " + slc_values(s);
       for (auto& b : bindings)
         if (b.second == s.name) b.second = e.name;
       ext.push_back(std::move(e));
       continue;
     }
-    ExternalSymbol e;
-    std::string line = s.line;
-    // Copy the line without its values: the condition reads the running shader's storage.
-    std::string kw = s.kind == SymKind::Param ? "param" : s.kind == SymKind::Global ? "global" : "local";
-    e.line = kw + (s.output ? " output" : "") + (s.varying ? " varying " : " uniform ") +
-             base_name(s.type.base) + (s.type.array > 0 ? "[" + std::to_string(s.type.array) + "]" : "") +
-             " " + s.name;
     e.name = s.name;
-    e.kind = s.kind;
-    e.type = s.type;
-    e.varying = s.varying;
+    e.kind = s.kind == slander::SymKind::Param ? SymKind::Param
+             : s.kind == slander::SymKind::Global ? SymKind::Global
+                                                  : SymKind::Local;
+    e.line = std::string(sym_kind_name(s.kind)) + (s.output ? " output" : "") + type_text + s.name;
     ext.push_back(std::move(e));
   }
+  return ext;
+}
+
+}  // namespace
+
+ExpressionResult Compiler::compile_expression(std::string_view shader_slc, std::string_view expression,
+                                              const NameBindings& names) const {
+  return compile_debug_expression(shader_slc, expression, names, false);
+}
+
+ExpressionResult Compiler::compile_watch(std::string_view shader_slc, std::string_view expression,
+                                         const NameBindings& names) const {
+  return compile_debug_expression(shader_slc, expression, names, true);
+}
+
+ExpressionResult Compiler::compile_expression(const slander::Program& shader, std::string_view expression,
+                                              const NameBindings& names) const {
+  return compile_debug_expression(shader, expression, names, false);
+}
+
+ExpressionResult Compiler::compile_watch(const slander::Program& shader, std::string_view expression,
+                                         const NameBindings& names) const {
+  return compile_debug_expression(shader, expression, names, true);
+}
+
+ExpressionResult Compiler::compile_debug_expression(std::string_view shader_slc, std::string_view expression,
+                                                    const NameBindings& names, bool as_value) const {
+  CollectingSink sink;
+  auto shader = slander::load_slc_text(shader_slc, "<slc>", sink);
+  if (!shader) {
+    ExpressionResult r;
+    r.diagnostics = std::move(sink.diagnostics);
+    return r;
+  }
+  return compile_debug_expression(*shader, expression, names, as_value);
+}
+
+ExpressionResult Compiler::compile_debug_expression(const slander::Program& shader, std::string_view expression,
+                                                    const NameBindings& names, bool as_value) const {
+  ExpressionResult r;
+  NameBindings bindings = names;
+  const std::vector<ExternalSymbol> ext = external_symbols(shader, bindings);
+  const std::string kind(slander::shader_type_name(shader.type()));
   SourceManager sm;
   Options o = options_;
   o.warnings = false;

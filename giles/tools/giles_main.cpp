@@ -2,7 +2,7 @@
 //   giles shader.sl            -> ./NAME.slc (NAME: the shader the file defines)
 //   giles -o out.slc -I dir -D NAME=VAL shader.sl
 //   giles -E shader.sl         -> preprocessed text on stdout
-//   giles --info shader.slc|shader.sl  (read through slander's loader: tools/slc_info.cpp)
+//   giles --info shader.slc|shader.sl  (read through slander's loader: giles::read_shader_info)
 // Exit status 0 on success, 1 on any error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
@@ -12,7 +12,6 @@
 
 #include "buffy/read_file.h"
 #include "giles/compiler.h"
-#include "slc_info.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"giles: RenderMan Shading Language compiler (writes .slc)"};
@@ -58,7 +57,7 @@ int main(int argc, char** argv) {
     }
     giles::ShaderInfo si;
     buffy::StderrSink sink;
-    if (!giles_cli::slc_shader_info(slc, info, si, sink)) return 1;
+    if (!giles::read_shader_info(slc, info, si, sink)) return 1;
     std::cout << giles::format_shader_info(si);
     return 0;
   }

@@ -12,6 +12,10 @@
 
 #include "giles/diagnostic.h"
 
+namespace slander {
+class Program;  // a loaded .slc (slander/program.h): giles reads .slc only through slander's loader
+}
+
 namespace giles {
 
 struct Options {
@@ -69,15 +73,21 @@ class Compiler {
   Result preprocess(const std::string& path) const;
   Result preprocess_buffer(std::string_view source, std::string_view name) const;
 
-  // Compiles `expression` (e.g. "s > 0.5 && Ci[0] < 0.1") against the variables of the shader
-  // compiled to `shader_slc`: its params, globals and locals, by .slc name or by the name as
-  // written (the part before '@' or '.'; the first such symbol in the table wins).
+  // Compiles `expression` (e.g. "s > 0.5 && Ci[0] < 0.1") against the variables of the loaded
+  // shader `shader`: its params, globals and locals, by .slc name or by the name as written (the
+  // part before '@' or '.'; the first such symbol in the table wins).
   // `names` binds source names to other symbols of the shader first (the variables the debugger
   // sees in scope at a stop: ("x", "x@half")).
-  ExpressionResult compile_expression(std::string_view shader_slc, std::string_view expression,
+  ExpressionResult compile_expression(const slander::Program& shader, std::string_view expression,
                                       const std::vector<std::pair<std::string, std::string>>& names = {}) const;
   // The same for a debugger watch: `result` is a varying temp holding the expression's value, of
   // its own type (float, a triple, matrix or string; not a whole array).
+  ExpressionResult compile_watch(const slander::Program& shader, std::string_view expression,
+                                 const std::vector<std::pair<std::string, std::string>>& names = {}) const;
+  // The same against the shader's .slc text, loaded first with slander::load_slc_text (its
+  // diagnostics, named "<slc>", are the result's when it does not load).
+  ExpressionResult compile_expression(std::string_view shader_slc, std::string_view expression,
+                                      const std::vector<std::pair<std::string, std::string>>& names = {}) const;
   ExpressionResult compile_watch(std::string_view shader_slc, std::string_view expression,
                                  const std::vector<std::pair<std::string, std::string>>& names = {}) const;
 
@@ -85,6 +95,9 @@ class Compiler {
 
  private:
   ExpressionResult compile_debug_expression(std::string_view shader_slc, std::string_view expression,
+                                            const std::vector<std::pair<std::string, std::string>>& names,
+                                            bool as_value) const;
+  ExpressionResult compile_debug_expression(const slander::Program& shader, std::string_view expression,
                                             const std::vector<std::pair<std::string, std::string>>& names,
                                             bool as_value) const;
   Options options_;
@@ -103,7 +116,12 @@ struct ShaderInfo {
   std::string name;
   std::vector<ParamInfo> params;
 };
-// Reads the header and symbol table of a .slc; false (and a diagnostic) if it is not one.
+// The summary of a loaded shader.
+ShaderInfo shader_info(const slander::Program& shader);
+// Loads `slc` with slander::load_slc_text (`name` names it in diagnostics: the file name) and
+// summarises it; false after reporting every load error to `sink`.
+bool read_shader_info(std::string_view slc, std::string_view name, ShaderInfo& out, DiagnosticSink& sink);
+// The same, named "<slc>", appending the diagnostics to `diags`.
 bool read_shader_info(std::string_view slc, ShaderInfo& out, std::vector<Diagnostic>& diags);
 // The sloinfo-style text for `info`.
 std::string format_shader_info(const ShaderInfo& info);
