@@ -108,11 +108,9 @@ class ImageEngine : public SessionEngine {
     }
     // The source the debugger shows: the .sl itself, else the .sl the compiled code names.
     source_path_.clear();
-    slc_text_.clear();
     if (fs::path(path).extension() == ".sl") {
       source_path_ = path;
     } else {
-      buffy::read_file(path, &slc_text_);
       for (const std::string& file : program_->files())
         if (fs::path(file).extension() == ".sl" && fs::is_regular_file(file, ec)) {
           source_path_ = file;
@@ -187,7 +185,6 @@ class ImageEngine : public SessionEngine {
       error = fmt::format("unknown object id {}", id);
       return false;
     }
-    std::string slc = slc_text_;
     const slander::ShaderInstance* shader = instance_.get();
     if (!source.empty()) {
       const std::string name = source_path_.empty() ? program_->name() + ".sl" : source_path_;
@@ -217,7 +214,6 @@ class ImageEngine : public SessionEngine {
       edited_instance_->params = instance_->params;
       edited_instance_->shader_to_current = instance_->shader_to_current;
       shader = edited_instance_.get();
-      slc = result.slc;
       source_text_ = source;
     } else {
       source_text_.clear();
@@ -240,7 +236,7 @@ class ImageEngine : public SessionEngine {
       g.exec = std::make_unique<slander::Execution>(*shading_, *g.grid, *shader,
                                                     imager ? nullptr : &g.group);
     }
-    debugger_.start(std::move(grids), *shader->program, program_->name(), source_path_, slc);
+    debugger_.start(std::move(grids), *shader->program, program_->name());
     shader_name_ = program_->name();
     return true;
   }
@@ -323,7 +319,6 @@ class ImageEngine : public SessionEngine {
   std::unique_ptr<slander::ShaderInstance> edited_instance_;
   GridDebugger debugger_;
   std::string shader_name_, source_path_, source_text_;
-  std::string slc_text_;  // of a .slc document (a .sl is compiled when a condition needs it)
 };
 
 }  // namespace

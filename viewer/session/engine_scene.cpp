@@ -99,8 +99,7 @@ class StagedDebugger : public GridDebugger {
   ~StagedDebugger() override { end(); }
 
   void begin(std::vector<std::unique_ptr<dice::GridShading>> grids, slander::ShadingEngine& engine,
-             const slander::ShaderInstance* edited_surface, const slander::Program& surface,
-             std::string source_path, std::string slc_text) {
+             const slander::ShaderInstance* edited_surface, const slander::Program& surface) {
     end();
     engine_ = &engine;
     edited_ = edited_surface;
@@ -109,7 +108,7 @@ class StagedDebugger : public GridDebugger {
       stages_.push_back({std::move(grids[i])});
       make_exec(stages_.back(), debugged[i]);
     }
-    start(std::move(debugged), surface, surface.name(), std::move(source_path), std::move(slc_text));
+    start(std::move(debugged), surface, surface.name());
   }
 
   void end() {
@@ -312,9 +311,7 @@ class SceneEngine : public SessionEngine {
         return false;
       }
       source_text_ = source;
-      slc_text_ = result.slc;
     } else {
-      slc_text_.clear();
       source_text_ = source_path_.empty() ? std::string() : read_file(source_path_);
     }
     // The render's own engine (its services: spaces, textures, rays) and its grids.
@@ -332,7 +329,7 @@ class SceneEngine : public SessionEngine {
       edited_instance_->shader_to_current = base->shader_to_current;
     }
     const slander::Program& surface = edited_instance_ ? *edited_instance_->program : *base->program;
-    debugger_.begin(std::move(grids), *shading_, edited_instance_.get(), surface, source_path_, slc_text_);
+    debugger_.begin(std::move(grids), *shading_, edited_instance_.get(), surface);
     shader_name_ = surface.name();
     return true;
   }
@@ -449,7 +446,6 @@ class SceneEngine : public SessionEngine {
   std::unique_ptr<slander::ShaderInstance> edited_instance_;
   StagedDebugger debugger_;  // after the engine and instance its executions use
   std::string shader_name_, source_path_, source_text_;
-  std::string slc_text_;  // of an edited surface (else compiled from its source when needed)
 };
 
 

@@ -32,20 +32,17 @@ void trim_newlines(std::string& text) {
 }  // namespace
 
 void GridDebugger::start(std::vector<DebuggedGrid> grids, const slander::Program& program,
-                         std::string shader_name, std::string source_path, std::string slc_text) {
+                         std::string shader_name) {
   clear();
   grids_ = std::move(grids);
   for (DebuggedGrid& g : grids_) prepare(*g.exec);
   program_ = &program;
   shader_name_ = std::move(shader_name);
-  source_path_ = std::move(source_path);
-  slc_text_ = std::move(slc_text);
 }
 
 void GridDebugger::clear() {
   grids_.clear();
   program_ = nullptr;
-  other_slc_.clear();
   installed_.clear();
   breakpoints_.clear();
   watch_cache_.clear();
@@ -349,9 +346,7 @@ bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValue
   auto it = watch_cache_.find(key);
   if (it == watch_cache_.end()) {
     CompiledWatch compiled;
-    const std::string* slc = slc_for(*prog, error);
-    if (!slc) return false;
-    const giles::ExpressionResult r = giles::Compiler().compile_watch(*slc, expression, names);
+    const giles::ExpressionResult r = giles::Compiler().compile_watch(*prog, expression, names);
     if (!r.ok) {
       compiled.error = r.diagnostics_text();
       trim_newlines(compiled.error);
@@ -579,34 +574,29 @@ bool GridDebugger::to_grid(const slander::SymbolValues& values, const SymbolRef&
   return true;
 }
 
-// A shader's .slc text (for compiling conditions and watches), compiled lazily from its source:
-// the debugged shader's (or its edited text), or another shader's (a light, the displacement)
-// from the .sl its code names.
-const std::string* GridDebugger::slc_for(const slander::Program& prog, std::string& error) {
-  if (&prog == program_) {
-    if (slc_text_.empty() && !source_path_.empty()) {
-      const giles::Result r = giles::Compiler().compile(source_path_);
-      if (r.ok) slc_text_ = r.slc;
+// The shader a breakpoint at `file`:`line` is in (its condition compiles against that shader's
+// symbols): the debugged shader, or another one its grids run (a light, the displacement, the
+// atmosphere) whose code has the line, else whose source files include `file`; else the debugged.
+const slander::Program* GridDebugger::program_for(const std::string& file, int line) const {
+  if (!program_) return nullptr;
+  std::vector<const slander::Program*> progs{program_};
+  auto add = [&](const slander::ShaderInstance* s) {
+    if (s && s->program) progs.push_back(s->program.get());
+  };
+  for (const DebuggedGrid& g : grids_) {
+    progs.push_back(&g.exec->program());
+    if (const slander::ShaderGroup* gr = g.exec->group()) {
+      for (const slander::ShaderInstance* s : {gr->displacement, gr->surface, gr->atmosphere}) add(s);
+      for (const slander::ShaderInstance* s : gr->lights) add(s);
     }
-    if (!slc_text_.empty()) return &slc_text_;
-  } else {
-    auto it = other_slc_.find(&prog);
-    if (it == other_slc_.end()) {
-      std::string slc;
-      std::error_code ec;
-      for (const std::string& file : prog.files())
-        if (std::filesystem::path(file).extension() == ".sl" &&
-            std::filesystem::exists(file, ec)) {
-          const giles::Result r = giles::Compiler().compile(file);
-          if (r.ok) slc = r.slc;
-          break;
-        }
-      it = other_slc_.emplace(&prog, std::move(slc)).first;
-    }
-    if (!it->second.empty()) return &it->second;
   }
-  error = fmt::format("the compiled form of shader {} is not available", prog.name());
-  return nullptr;
+  for (const slander::Program* p : progs)
+    if (!p->pcs_for_line(file, line).empty()) return p;
+  const std::string base = std::filesystem::path(file).filename().string();
+  for (const slander::Program* p : progs)
+    for (const std::string& f : p->files())
+      if (f == file || std::filesystem::path(f).filename() == base) return p;
+  return program_;
 }
 
 std::string GridDebugger::main_file() const {
@@ -635,7 +625,7 @@ bool GridDebugger::install_breakpoints(const std::vector<Breakpoint>& breakpoint
       else if (text.rfind("any ", 0) == 0)
         text = text.substr(4);
       condition = slander::parse_break_condition(text);
-      if (!condition) condition = compile_condition(text, error);
+      if (!condition) condition = compile_condition(program_for(b.file.empty() ? file : b.file, b.line), text, error);
       if (!condition) {
         error = fmt::format("breakpoint at line {}: cannot use the condition '{}': {}", b.line,
                             b.condition, error);
@@ -682,11 +672,14 @@ std::string GridDebugger::resolve_symbol(const std::string& name, int frame) con
 }
 
 // A full SL expression: compiled by giles against the shader's symbols, loaded by slander.
-std::optional<slander::BreakCondition> GridDebugger::compile_condition(const std::string& text,
+std::optional<slander::BreakCondition> GridDebugger::compile_condition(const slander::Program* prog,
+                                                                       const std::string& text,
                                                                        std::string& error) {
-  const std::string* slc = program_ ? slc_for(*program_, error) : nullptr;
-  if (!slc) return std::nullopt;
-  const giles::ExpressionResult r = giles::Compiler().compile_expression(*slc, text);
+  if (!prog) {
+    error = "no shader is being debugged";
+    return std::nullopt;
+  }
+  const giles::ExpressionResult r = giles::Compiler().compile_expression(*prog, text);
   if (!r.ok) {
     error = r.diagnostics_text();
     trim_newlines(error);

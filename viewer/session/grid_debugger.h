@@ -45,11 +45,9 @@ class GridDebugger {
   virtual ~GridDebugger() = default;
 
   // Takes grids whose `exec` is made (each is prepared here: budget, fault tracking, reset).
-  // `program` is the shader being debugged (breakpoints without a file are in its main file);
-  // `slc_text` its compiled text (conditions and watches compile against it; empty: compiled
-  // from `source_path` when first needed).
-  void start(std::vector<DebuggedGrid> grids, const slander::Program& program,
-             std::string shader_name, std::string source_path, std::string slc_text);
+  // `program` is the shader being debugged (breakpoints without a file are in its main file).
+  // Conditions and watches compile (giles) against the loaded Program of the shader they are in.
+  void start(std::vector<DebuggedGrid> grids, const slander::Program& program, std::string shader_name);
   void clear();
   bool empty() const { return grids_.empty(); }
   std::vector<DebuggedGrid>& grids() { return grids_; }
@@ -118,12 +116,13 @@ class GridDebugger {
                GridValues& grid, std::string& error, int frame) const;
   bool read_lookup(const std::string& name, std::vector<GridValues>& out,
                    std::string& error) const;
-  const std::string* slc_for(const slander::Program& prog, std::string& error);
   std::string main_file() const;
   void apply_breakpoints(slander::Execution& x) const;
   bool install_breakpoints(const std::vector<Breakpoint>& breakpoints, std::string& error);
   std::string resolve_symbol(const std::string& name, int frame) const;
-  std::optional<slander::BreakCondition> compile_condition(const std::string& text,
+  const slander::Program* program_for(const std::string& file, int line) const;
+  std::optional<slander::BreakCondition> compile_condition(const slander::Program* prog,
+                                                           const std::string& text,
                                                            std::string& error);
   bool all_finished() const;
   const DebuggedGrid* current_grid() const;
@@ -131,8 +130,7 @@ class GridDebugger {
   const slander::Program* frame_program(int frame) const;
 
   const slander::Program* program_ = nullptr;  // the shader being debugged
-  std::string shader_name_, source_path_, slc_text_;
-  std::map<const slander::Program*, std::string> other_slc_;  // other shaders' .slc, lazily
+  std::string shader_name_;
   std::vector<Breakpoint> installed_;
   std::vector<ParsedBreakpoint> breakpoints_;         // as installed in every Execution
   std::map<std::string, CompiledWatch> watch_cache_;  // by shader, expression, names in scope

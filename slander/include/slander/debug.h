@@ -8,7 +8,7 @@
 // Conditional breakpoints: a condition is "SYMBOL OP NUMBER" (OP one of < <= > >= == !=) over a
 // float symbol (a triple compares its component .x/.y/.z or [0..2] if written NAME[i]), true at
 // ANY active point or at ALL active points; or a full SL boolean expression compiled by giles'
-// in-process API (giles::Compiler::compile_expression(shader_slc, "s > 0.5 && Ci[0] < 0.1")):
+// in-process API (giles::Compiler::compile_expression(program, "s > 0.5 && Ci[0] < 0.1")):
 // load its .slc with load_slc_text and set BreakCondition::program and ::result. Its param,
 // global and local symbols are bound to the running shader's symbols of the same name, and it
 // runs over the current mask each time the breakpoint's line is reached.
@@ -214,6 +214,7 @@ class Execution {
   void set_instruction_budget(std::uint64_t n);
   const std::vector<Diagnostic>& errors() const;
   const Program& program() const;  // the Execution's own shader
+  const ShaderGroup* group() const { return group_; }  // its lights and partners (may be null)
   // Lights run under the debugger: when the shader is about to query a light that is not cached
   // for its positions (illuminance, ambient, diffuse, specular, phong, or an illuminance loop
   // moving on to its next light), that light runs as part of this Execution, on this grid, at

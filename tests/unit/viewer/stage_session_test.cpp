@@ -177,6 +177,38 @@ TEST(ViewerStages, BreakpointInTheLightsSource) {
   EXPECT_EQ(sc.session.stop_reason(), StopReason::Finished);
 }
 
+// A condition on a breakpoint in the light's source is an expression over the light's own
+// variables (its local d2, its parameter intensity): giles compiles it against the light's
+// Program, not the surface's (which has neither). A condition that never holds never stops there.
+TEST(ViewerStages, ConditionOnABreakpointInTheLightsSource) {
+  Stages sc;
+  sc.session.set_breakpoint(kKeyCl, "d2 * intensity > 200 && intensity > 1", 0, "dbg_key.sl");
+  ASSERT_TRUE(sc.session.run()) << sc.log();
+  ASSERT_EQ(sc.session.stop_reason(), StopReason::Breakpoint) << sc.log();
+  EXPECT_EQ(sc.file(), "dbg_key.sl");
+  EXPECT_EQ(sc.session.location().line, kKeyCl);
+  EXPECT_EQ(sc.session.stack_shaders().front(), "dbg_key light 'key'");
+  // The first grid stands where some active point meets the condition (intensity is 16).
+  const auto d2 = sc.read("d2");
+  ASSERT_FALSE(d2.empty());
+  bool met = false;
+  for (int i = 0; i < d2[0].npoints(); ++i)
+    if (d2[0].is_active(i) && d2[0].value(i, 0) * 16 > 200) met = true;
+  EXPECT_TRUE(met);
+  // A watch there reads the light's variables too.
+  std::vector<GridValues> w;
+  std::string error;
+  ASSERT_TRUE(sc.session.evaluate("d2 * intensity", w, error)) << error;
+  ASSERT_EQ(w.size(), d2.size());
+  for (int i = 0; i < d2[0].npoints(); ++i)
+    if (d2[0].is_active(i)) EXPECT_FLOAT_EQ(w[0].value(i, 0), d2[0].value(i, 0) * 16) << i;
+
+  sc.session.clear_breakpoints();
+  sc.session.set_breakpoint(kKeyCl, "d2 * intensity < 0 && intensity > 1", 0, "dbg_key.sl");
+  ASSERT_TRUE(sc.session.run()) << sc.log();
+  EXPECT_EQ(sc.session.stop_reason(), StopReason::Finished) << sc.log();
+}
+
 // After the surface, the atmosphere of the same grid: d = length(I) there.
 TEST(ViewerStages, StepIntoTheAtmosphere) {
   Stages sc;
