@@ -13,6 +13,7 @@ add_library(buffy_session STATIC
   range_watch.cpp
   grid_debugger.cpp
   engine_image.cpp
+  edited_shader.cpp
   render_worker.cpp
   session_messages.cpp)
 target_include_directories(buffy_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

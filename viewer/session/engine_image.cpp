@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "edited_shader.h"
 #include "grid_debugger.h"
 #include "render_worker.h"
 #include "session_messages.h"
@@ -141,29 +142,18 @@ class ImageEngine : public SessionEngine {
     const slander::ShaderInstance* shader = instance_.get();
     if (!source.empty()) {
       const std::string name = source_path_.empty() ? program_->name() + ".sl" : source_path_;
-      giles::Options gopt;
-      gopt.include_paths = options_.include_paths;
-      const giles::Result result = giles::Compiler(gopt).compile_buffer(source, name);
-      for (const giles::Diagnostic& d : result.diagnostics)
-        if (d.severity == giles::Severity::Error) errors.push_back(compile_error(d));
-      if (!result.ok) return false;
-      MessageCollector load_sink;
-      auto edited = slander::load_slc_text(result.slc, name, load_sink);
-      if (!edited) {
-        error = fmt::format("the recompiled shader does not load:\n{}", load_sink.take());
-        return false;
-      }
+      std::string edited_slc;
+      auto edited = compile_edited(source, name, options_.include_paths, edited_slc, errors, error);
+      if (!edited) return false;
       if (edited->type() != program_->type()) {
         error = fmt::format("the edited shader is a {} shader; the image runs a {} shader",
                             slander::shader_type_name(edited->type()),
                             slander::shader_type_name(program_->type()));
         return false;
       }
-      edited_instance_ = std::make_unique<slander::ShaderInstance>(edited);
-      edited_instance_->params = instance_->params;
-      edited_instance_->shader_to_current = instance_->shader_to_current;
+      edited_instance_ = edited_instance(edited, *instance_);
       shader = edited_instance_.get();
-      slc = result.slc;
+      slc = edited_slc;
       source_text_ = source;
     } else {
       source_text_.clear();

@@ -33,6 +33,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "edited_shader.h"
 #include "grid_debugger.h"
 #include "render_worker.h"
 #include "session_messages.h"
@@ -256,20 +257,10 @@ class SceneEngine : public SessionEngine {
     source_path_ = source_for(info->surface, dirs);
     std::shared_ptr<const slander::Program> edited;
     if (!source.empty()) {
-      giles::Compiler compiler;
       const std::string name = source_path_.empty() ? info->surface + ".sl" : source_path_;
-      const giles::Result result = compiler.compile_buffer(source, name);
-      for (const giles::Diagnostic& d : result.diagnostics)
-        if (d.severity == giles::Severity::Error) errors.push_back(compile_error(d));
-      if (!result.ok) return false;
-      MessageCollector load_sink;
-      edited = slander::load_slc_text(result.slc, name, load_sink);
-      if (!edited) {
-        error = fmt::format("the recompiled shader does not load:\n{}", load_sink.take());
-        return false;
-      }
+      edited = compile_edited(source, name, {}, slc_text_, errors, error);
+      if (!edited) return false;
       source_text_ = source;
-      slc_text_ = result.slc;
     } else {
       slc_text_.clear();
       source_text_ = source_path_.empty() ? std::string() : read_file(source_path_);
@@ -283,11 +274,7 @@ class SceneEngine : public SessionEngine {
       return false;
     }
     const slander::ShaderInstance* base = grids.front()->group().surface;
-    if (edited) {
-      edited_instance_ = std::make_unique<slander::ShaderInstance>(edited);
-      edited_instance_->params = base->params;
-      edited_instance_->shader_to_current = base->shader_to_current;
-    }
+    if (edited) edited_instance_ = edited_instance(edited, *base);
     const slander::Program& surface = edited_instance_ ? *edited_instance_->program : *base->program;
     debugger_.begin(std::move(grids), *shading_, edited_instance_.get(), surface, source_path_, slc_text_);
     shader_name_ = surface.name();
