@@ -100,6 +100,14 @@ RayBatch rays(Exec& x, int org, int dir) {
   return r;
 }
 
+// The batch of a call (P, dir, options from args[first_option] on) with a fresh seed.
+RayBatch ray_call(Exec& x, const Instruction& in, int first_option) {
+  RayBatch r = rays(x, in.args[1], in.args[2]);
+  r.options = ray_options(x, in, first_option);
+  r.seed = call_seed(x, false);
+  return r;
+}
+
 // Writes n-point arrays into a result symbol (varying: masked points; uniform: point 0).
 void store(Exec& x, int d, float* const* src, int ncomp) {
   View dv = view(x, d);
@@ -117,9 +125,7 @@ float* scratch3(Exec& x, int slot, float** out) {
 template <bool DIST>
 void k_trace(Exec& x, const Instruction& in) {
   int d = in.args[0];
-  RayBatch r = rays(x, in.args[1], in.args[2]);
-  r.options = ray_options(x, in, 3);
-  r.seed = call_seed(x, false);
+  RayBatch r = ray_call(x, in, 3);
   float* col[3];
   scratch3(x, 41, col);
   float* dist = x.scratch(44, x.stride);
@@ -131,9 +137,7 @@ void k_trace(Exec& x, const Instruction& in) {
 
 void k_transmission(Exec& x, const Instruction& in) {
   int d = in.args[0];
-  RayBatch r = rays(x, in.args[1], in.args[2]);
-  r.options = ray_options(x, in, 3);
-  r.seed = call_seed(x, false);
+  RayBatch r = ray_call(x, in, 3);
   float* col[3];
   scratch3(x, 41, col);
   services(x).transmission(r, col[0], col[1], col[2]);
@@ -175,10 +179,8 @@ void k_occlusion(Exec& x, const Instruction& in) {
 // indirectdiffuse(P, N, samples, options...)
 void k_indirectdiffuse(Exec& x, const Instruction& in) {
   int d = in.args[0];
-  RayBatch r = rays(x, in.args[1], in.args[2]);
-  r.options = ray_options(x, in, 4);
+  RayBatch r = ray_call(x, in, 4);
   r.options.samples = std::clamp(static_cast<int>(x.d(in.args[3])[0]), 1, 4096);
-  r.seed = call_seed(x, false);
   float* col[3];
   scratch3(x, 41, col);
   services(x).indirectdiffuse(r, col[0], col[1], col[2]);

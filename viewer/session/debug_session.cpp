@@ -193,7 +193,7 @@ bool DebugSession::recompile(const std::string& text) {
   return true;
 }
 
-bool DebugSession::move(SessionEngine::Step kind, int target_line) {
+bool DebugSession::ready_to_run() const {
   if (!selected_) {
     report("no object selected: pick one first");
     return false;
@@ -202,6 +202,11 @@ bool DebugSession::move(SessionEngine::Step kind, int target_line) {
     report("the selected object's shader is not ready to run (see the errors above)");
     return false;
   }
+  return true;
+}
+
+bool DebugSession::move(SessionEngine::Step kind, int target_line) {
+  if (!ready_to_run()) return false;
   if (!history_.live()) {
     // Viewing the past: steps replay the recorded stops; the others return to the newest.
     const bool step = kind == SessionEngine::Step::Instruction || kind == SessionEngine::Step::Line ||

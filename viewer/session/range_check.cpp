@@ -60,14 +60,7 @@ bool DebugSession::run_to_range(const std::string& var) {
     report("range: " + var + " has no range check (range VAR LO HI first)");
     return false;
   }
-  if (!selected_) {
-    report("no object selected: pick one first");
-    return false;
-  }
-  if (!debugging_) {
-    report("the selected object's shader is not ready to run (see the errors above)");
-    return false;
-  }
+  if (!ready_to_run()) return false;
   if (!history_.live()) return history_seek(history_.size() - 1);
   if (stop_ == StopReason::Finished && !reset()) return false;
   const DisplayRange range = in->check;

@@ -352,6 +352,8 @@ class DebugSession {
   MessageSink set_sink(MessageSink sink);
 
  private:
+  // An object is selected and its shader is ready to run (else reported).
+  bool ready_to_run() const;
   bool move(SessionEngine::Step kind, int target_line);
   void record_stop();
   void update_stack_shaders();
