@@ -201,7 +201,9 @@ TEST(ViewerStages, ConditionOnABreakpointInTheLightsSource) {
   ASSERT_TRUE(sc.session.evaluate("d2 * intensity", w, error)) << error;
   ASSERT_EQ(w.size(), d2.size());
   for (int i = 0; i < d2[0].npoints(); ++i)
-    if (d2[0].is_active(i)) EXPECT_FLOAT_EQ(w[0].value(i, 0), d2[0].value(i, 0) * 16) << i;
+    if (d2[0].is_active(i)) {
+      EXPECT_FLOAT_EQ(w[0].value(i, 0), d2[0].value(i, 0) * 16) << i;
+    }
 
   sc.session.clear_breakpoints();
   sc.session.set_breakpoint(kKeyCl, "d2 * intensity < 0 && intensity > 1", 0, "dbg_key.sl");
