@@ -6,6 +6,7 @@
 #include "slander/debug.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 
@@ -32,6 +33,26 @@ float SymbolValues::at(int point, int comp, int elem) const {
   return k < floats.size() ? floats[k] : 0.0f;
 }
 
+namespace {
+
+// A variable, optionally with one component: "x", "x@f", "Ci[1]", "P.z". Anything else ("d2 *
+// intensity", "-x", "f(x)") is an expression for the compiled path.
+bool simple_operand(std::string_view s) {
+  auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '@' || c == '$'; };
+  std::size_t i = 0;
+  if (s.empty() || std::isdigit(static_cast<unsigned char>(s[0]))) return false;
+  while (i < s.size() && ident(s[i])) ++i;
+  if (i == 0) return false;
+  if (i == s.size()) return true;
+  if (s[i] == '.') return i + 2 == s.size() && std::string_view("xyzrgb").find(s[i + 1]) != std::string_view::npos;
+  if (s[i] != '[' || s.back() != ']' || i + 2 >= s.size()) return false;
+  for (std::size_t k = i + 1; k + 1 < s.size(); ++k)
+    if (!std::isdigit(static_cast<unsigned char>(s[k]))) return false;
+  return true;
+}
+
+}  // namespace
+
 std::optional<BreakCondition> parse_break_condition(std::string_view text) {
   static const std::pair<std::string_view, BreakCondition::Cmp> ops[] = {
       {"<=", BreakCondition::Cmp::Le}, {">=", BreakCondition::Cmp::Ge}, {"==", BreakCondition::Cmp::Eq},
@@ -45,7 +66,7 @@ std::optional<BreakCondition> parse_break_condition(std::string_view text) {
       return s;
     };
     std::string_view lhs = trim(text.substr(0, p)), rhs = trim(text.substr(p + tok.size()));
-    if (lhs.empty() || rhs.empty()) return std::nullopt;
+    if (lhs.empty() || rhs.empty() || !simple_operand(lhs)) return std::nullopt;
     std::string num(rhs);
     char* end = nullptr;
     float v = std::strtof(num.c_str(), &end);

@@ -110,6 +110,17 @@ TEST(SlanderDebug, BreakpointHitCountsAndConditions) {
   EXPECT_EQ(hits, 3);
   EXPECT_TRUE(h.ex.finished());
   EXPECT_FALSE(parse_break_condition("x >"));
+  // Only a variable (with one component) takes the simple path; an expression on the left
+  // ("d2 * intensity > 200" once became a "symbol" that never exists, so the breakpoint
+  // silently never stopped) is left to the compiled path.
+  EXPECT_TRUE(parse_break_condition("Ci[1] <= 1"));
+  EXPECT_TRUE(parse_break_condition("P.z > 0"));
+  EXPECT_TRUE(parse_break_condition("x@half != 2"));
+  EXPECT_FALSE(parse_break_condition("d2 * intensity > 200"));
+  EXPECT_FALSE(parse_break_condition("-x > 0"));
+  EXPECT_FALSE(parse_break_condition("length(P) < 1"));
+  EXPECT_FALSE(parse_break_condition("P.w > 0"));
+  EXPECT_FALSE(parse_break_condition("Ci[a] > 0"));
 }
 
 TEST(SlanderDebug, ConditionOverAllPoints) {
