@@ -27,6 +27,7 @@ std::string join(const std::vector<Diagnostic>& ds) {
 
 std::vector<Token> all_tokens(Preprocessor& pp) {
   std::vector<Token> toks;
+  toks.reserve(1024);
   for (;;) {
     Token t = pp.next();
     bool eof = t.kind == TokKind::Eof;

@@ -1,6 +1,7 @@
 // Lexer implementation (see lexer.h).
 #include "lexer.h"
 
+#include <algorithm>
 #include <cctype>
 
 namespace giles {
@@ -31,6 +32,19 @@ void Lexer::advance() {
   ++pos_;
 }
 
+void Lexer::skip_to(size_t end) {
+  // Whole runs at a time (comments, identifiers): one search, not a test per character.
+  std::string_view run = text_.substr(pos_, end - pos_);
+  size_t last_nl = run.rfind('\n');
+  if (last_nl == std::string_view::npos) {
+    col_ += static_cast<uint32_t>(run.size());
+  } else {
+    line_ += static_cast<uint32_t>(std::count(run.begin(), run.end(), '\n'));
+    col_ = static_cast<uint32_t>(run.size() - last_nl);
+  }
+  pos_ = end;
+}
+
 void Lexer::skip_space(bool& bol, bool& space) {
   for (;;) {
     char c = peek();
@@ -47,23 +61,18 @@ void Lexer::skip_space(bool& bol, bool& space) {
       advance();  // a spliced line continues the current logical line
       space = true;
     } else if (c == '/' && peek(1) == '/') {
-      while (pos_ < text_.size() && peek() != '\n') advance();
+      size_t end = text_.find('\n', pos_);  // the newline itself is read next
+      skip_to(end == std::string_view::npos ? text_.size() : end);
       space = true;
     } else if (c == '/' && peek(1) == '*') {
       SourceLoc start{file_, line_, col_};
-      advance();
-      advance();
-      bool closed = false;
-      while (pos_ < text_.size()) {
-        if (peek() == '*' && peek(1) == '/') {
-          advance();
-          advance();
-          closed = true;
-          break;
-        }
-        advance();
+      size_t end = text_.find("*/", pos_ + 2);
+      if (end == std::string_view::npos) {
+        skip_to(text_.size());
+        diags_.error(start, "unterminated /* comment");
+      } else {
+        skip_to(end + 2);
       }
-      if (!closed) diags_.error(start, "unterminated /* comment");
       space = true;
     } else {
       break;
@@ -93,28 +102,24 @@ Token Lexer::next() {
   char c = peek();
   if (ident_start(c)) {
     t.kind = TokKind::Ident;
-    while (ident_char(peek())) {
-      t.text += peek();
-      advance();
-    }
+    size_t end = pos_ + 1;
+    while (end < text_.size() && ident_char(text_[end])) ++end;
+    t.text.assign(text_.substr(pos_, end - pos_));
+    skip_to(end);
     return t;
   }
   if (std::isdigit(static_cast<unsigned char>(c)) ||
       (c == '.' && std::isdigit(static_cast<unsigned char>(peek(1))))) {
     t.kind = TokKind::Number;  // a C pp-number: digits, letters, '.', exponent signs
-    for (;;) {
-      char d = peek();
-      if ((d == '+' || d == '-') && !t.text.empty() &&
-          (t.text.back() == 'e' || t.text.back() == 'E')) {
-        t.text += d;
-        advance();
-      } else if (ident_char(d) || d == '.') {
-        t.text += d;
-        advance();
-      } else {
-        break;
-      }
+    size_t end = pos_;
+    for (; end < text_.size(); ++end) {
+      char d = text_[end];
+      bool sign = (d == '+' || d == '-') && end > pos_ &&
+                  (text_[end - 1] == 'e' || text_[end - 1] == 'E');
+      if (!sign && !ident_char(d) && d != '.') break;
     }
+    t.text.assign(text_.substr(pos_, end - pos_));
+    skip_to(end);
     return t;
   }
   if (c == '"') {

@@ -21,6 +21,7 @@ class Lexer {
  private:
   char peek(size_t k = 0) const { return pos_ + k < text_.size() ? text_[pos_ + k] : '\0'; }
   void advance();
+  void skip_to(size_t end);  // advances to `end`, keeping line and column
   void skip_space(bool& bol, bool& space);
 
   std::string_view text_;

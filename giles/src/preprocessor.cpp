@@ -91,13 +91,13 @@ Preprocessor::Raw Preprocessor::next_raw() {
     if (!f.pending.empty()) {
       Token t = std::move(f.pending.back());
       f.pending.pop_back();
-      return {t, true};
+      return {std::move(t), true};
     }
     if (!f.ended) {
       Token t = f.lexer->next();
-      if (t.kind != TokKind::Eof) return {t, true};
+      if (t.kind != TokKind::Eof) return {std::move(t), true};
       f.ended = true;  // report the end once (it ends a directive line), pop on the next read
-      Raw r{t, true, true};
+      Raw r{std::move(t), true, true};
       return r;
     }
     while (conds_.size() > f.cond_base) {
@@ -143,7 +143,7 @@ Token Preprocessor::next() {
       directive(r.t);
       continue;
     }
-    if (r.t.kind == TokKind::Eof) return r.t;
+    if (r.t.kind == TokKind::Eof) return std::move(r.t);
     if (!active()) continue;
     Token& t = r.t;
     if (t.kind == TokKind::Ident && !t.no_expand) {
@@ -151,22 +151,22 @@ Token Preprocessor::next() {
       if (it != macros_.end()) {
         if (active_macros_.count(t.text)) {
           t.no_expand = true;  // painted: never expands again (stops recursion)
-          return t;
+          return std::move(t);
         }
         if (it->second->function_like) {
           Raw n = next_raw();
           while (n.file_end) n = next_raw();
           bool paren = n.t.punct("(");
           push_back(std::move(n));
-          if (!paren) return t;
+          if (!paren) return std::move(t);
         }
         // Held, not copied: the definition stays alive even if the map changes meanwhile.
         std::shared_ptr<const Macro> m = it->second;
         if (expand_macro(t, *m)) continue;
-        return t;
+        return std::move(t);
       }
     }
-    return t;
+    return std::move(t);
   }
 }
 

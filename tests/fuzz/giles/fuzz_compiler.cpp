@@ -12,9 +12,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string src(reinterpret_cast<const char*>(data), size);
   giles::Options o;
   o.max_errors = 20;
-  // Macro bombs stop at 20k tokens instead of 4M (the default limit has its unit test): the
-  // same code paths at a fraction of the cost per execution.
-  o.max_expanded_tokens = 20'000;
+  // Macro bombs stop at 4k expanded tokens instead of 4M (the default limit has its unit
+  // test): the same code paths at a fraction of the cost per execution. A 4 KB input holds at
+  // most about 2k tokens, so real macro use stays under the limit; at 20k, the bombs the
+  // corpus grew (mutual recursion through arguments) took half of all fuzzing time.
+  o.max_expanded_tokens = 4'000;
   giles::Compiler c(o);
   giles::Result r = c.compile_buffer(src, "fuzz.sl");
   if (r.ok && r.no_shader && !r.slc.empty()) std::abort();  // functions only: no .slc
