@@ -2,8 +2,10 @@
 #include "preprocessor.h"
 
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 
 #include "buffy/read_file.h"
@@ -565,6 +567,16 @@ struct IfParser {
     if (!bad) diags.error(i < t.size() ? t[i].loc : at, m);
     bad = true;
   }
+  // Two's-complement wrap-around, as C's unsigned arithmetic: -LLONG_MIN stays LLONG_MIN.
+  static long long wrap(unsigned long long u) { return static_cast<long long>(u); }
+  // A floating constant (not C, but accepted): truncated, and clamped to the range of the
+  // integer type (the cast itself is undefined outside it); NaN is 0.
+  static long long to_integer(double d) {
+    if (std::isnan(d)) return 0;
+    if (d >= 9.2233720368547758e18) return std::numeric_limits<long long>::max();
+    if (d <= -9.2233720368547758e18) return std::numeric_limits<long long>::min();
+    return static_cast<long long>(d);
+  }
   long long primary() {
     if (++depth > 200) {
       fail("#if expression nested too deeply");
@@ -577,7 +589,7 @@ struct IfParser {
       v = ternary();
       if (!accept(")")) fail("expected ')' in #if expression");
     } else if (accept("-")) {
-      v = -primary();
+      v = wrap(0ULL - static_cast<unsigned long long>(primary()));
     } else if (accept("+")) {
       v = primary();
     } else if (accept("!")) {
@@ -593,7 +605,7 @@ struct IfParser {
       if (*end != '\0') {
         double dv = std::strtod(s.c_str(), &end);
         if (*end != '\0') fail("invalid number '" + t[i].text + "' in #if expression");
-        v = static_cast<long long>(dv);
+        v = to_integer(dv);
       }
       ++i;
     } else if (t[i].kind == TokKind::Ident) {
@@ -635,7 +647,7 @@ struct IfParser {
       else if (o == "-") v = static_cast<long long>(static_cast<unsigned long long>(v) - static_cast<unsigned long long>(r));
       else if (o == "*") v = static_cast<long long>(static_cast<unsigned long long>(v) * static_cast<unsigned long long>(r));
       else if (r == 0) fail("division by zero in #if expression");
-      else if (o == "/") v = (r == -1) ? -v : v / r;
+      else if (o == "/") v = (r == -1) ? wrap(0ULL - static_cast<unsigned long long>(v)) : v / r;
       else v = (r == -1) ? 0 : v % r;
     }
   }

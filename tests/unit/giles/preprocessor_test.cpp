@@ -65,6 +65,16 @@ TEST(GilesPreprocessor, ConditionalsAndDefined) {
   EXPECT_EQ(pp("#if 0\n#if 1\nx\n#endif\n#else\ny\n#endif\n"), "y");
 }
 
+// Found by fuzzing (UBSan): a floating constant beyond long long's range, and negating the
+// smallest value, were undefined behaviour. Now they clamp and wrap as C's unsigned arithmetic.
+TEST(GilesPreprocessor, IfArithmeticAtTheEdgesOfItsRange) {
+  EXPECT_EQ(pp("#if 8.9e86 > 9223372036854775806\nbig\n#endif\n"), "big");
+  EXPECT_EQ(pp("#if -8.9e86 < -9223372036854775807\nsmall\n#endif\n"), "small");
+  EXPECT_EQ(pp("#if -(-9223372036854775807 - 1) < 0\nwraps\n#endif\n"), "wraps");
+  EXPECT_EQ(pp("#if (-9223372036854775807 - 1) / -1 < 0\nwraps\n#endif\n"), "wraps");
+  EXPECT_EQ(pp("#if 2.9 == 2\ntruncated\n#endif\n"), "truncated");
+}
+
 TEST(GilesPreprocessor, CommandLineDefines) {
   giles::Options o;
   o.defines = {{"LEVEL", "3"}, {"FLAG", ""}};
