@@ -100,3 +100,18 @@ if(BUFFY_BUILD_RENDERER)
   add_subdirectory(scenes)
 endif()
 add_subdirectory(tests)
+
+# Unity builds of the libraries: each compiles as a few translation units of up to eight files
+# (its headers, fmt, Imath, TBB and the standard library parsed once per unit, not once per
+# file), which halves their compile time (504 -> 245 CPU-s for the renderer's libraries, -O2).
+# OFF for an edit-compile loop where one changed file should rebuild alone. File-local names
+# must therefore be unique across a library's files (a clash is a compile error, not a bug).
+option(BUFFY_UNITY_BUILD "Compile each library as a few unity translation units" ON)
+if(BUFFY_UNITY_BUILD)
+  foreach(lib buffy_common buffy_oiio buffy_oiio_loader ribparse giles slander slander_tables
+              dice dice_scene dice_output buffy_session buffy_gui)
+    if(TARGET ${lib})
+      set_target_properties(${lib} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    endif()
+  endforeach()
+endif()

@@ -27,16 +27,6 @@ namespace {
 constexpr int kLeafCells = 8;   // a region of at most this many cells a side is polygonised
 constexpr int kMaxCells = 128;  // lattice cells a side at most
 
-Box3 transform_box(const Box3& b, const M44& m) {
-  Box3 out;
-  if (b.isEmpty()) return out;
-  for (int i = 0; i < 8; ++i) {
-    V3 c((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z), r;
-    m.multVecMatrix(c, r);
-    out.extendBy(r);
-  }
-  return out;
-}
 
 struct BlobbyShared {
   std::shared_ptr<const BlobbyField> field;

@@ -49,16 +49,6 @@ M44 matrix_at(const std::vector<float>& f, size_t at) {
   return m;
 }
 
-Box3 transform_box(const Box3& b, const M44& m) {
-  Box3 out;
-  if (b.isEmpty()) return out;
-  for (int i = 0; i < 8; ++i) {
-    V3 c((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z), r;
-    m.multVecMatrix(c, r);
-    out.extendBy(r);
-  }
-  return out;
-}
 
 // Largest singular value bound of the 3×3 part (Frobenius norm): lengths grow by at most this.
 float stretch(const M44& m) {

@@ -15,17 +15,6 @@ namespace dice::detail {
 
 namespace {
 
-Box3 transform_box(const Box3& b, const M44& m) {
-  Box3 out;
-  if (b.isEmpty()) return out;
-  for (int i = 0; i < 8; ++i) {
-    V3 c((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z);
-    V3 r;
-    m.multVecMatrix(c, r);
-    out.extendBy(r);
-  }
-  return out;
-}
 
 int pow2ceil(float x, int limit) {
   if (!(x > 1)) return 1;

@@ -13,17 +13,6 @@ namespace buffy_oiio {
 
 namespace {
 
-bool read_image(const std::string& path, OIIO::ImageBuf& buf, std::string& error) {
-  buf.reset(path);
-  if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
-    std::string msg = buf.geterror();
-    if (msg.empty()) msg = "cannot read the image";
-    error = path + ": " + msg;
-    return false;
-  }
-  return true;
-}
-
 bool write_diff(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, double max_error,
                 const CompareJob& job, std::string& error) {
   OIIO::ImageBuf diff = OIIO::ImageBufAlgo::absdiff(a, b);
@@ -71,7 +60,7 @@ bool write_diff(const OIIO::ImageBuf& a, const OIIO::ImageBuf& b, double max_err
 
 bool oiio_compare(const CompareJob& job, CompareStats& r, std::string& error) {
   OIIO::ImageBuf a, b;
-  if (!read_image(job.a, a, error) || !read_image(job.b, b, error)) return false;
+  if (!read_float_image(job.a, a, error) || !read_float_image(job.b, b, error)) return false;
   const OIIO::ImageSpec& sa = a.spec();
   const OIIO::ImageSpec& sb = b.spec();
   if (sa.width != sb.width || sa.height != sb.height) {

@@ -37,6 +37,17 @@ bool oiio_write_image(const WriteJob& job, std::string& error) {
   return true;
 }
 
+bool read_float_image(const std::string& path, OIIO::ImageBuf& buf, std::string& error) {
+  buf.reset(path);
+  if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+    std::string msg = buf.geterror();
+    if (msg.empty()) msg = "cannot read the image";
+    error = path + ": " + msg;
+    return false;
+  }
+  return true;
+}
+
 bool oiio_read_image(const std::string& path, ReadImage& image, std::string& error) {
   auto in = OIIO::ImageInput::open(path);
   if (!in) {

@@ -17,15 +17,6 @@ namespace {
 
 namespace IBA = OIIO::ImageBufAlgo;
 
-bool read_image(const std::string& file, OIIO::ImageBuf& buf, std::string& error) {
-  buf.reset(file);
-  if (!buf.read(0, 0, true, OIIO::TypeFloat)) {
-    error = "cannot read \"" + file + "\": " + buf.geterror();
-    return false;
-  }
-  return true;
-}
-
 // One cube face: where its image looks (RISpec §7.1.2's orientation table).
 struct Face {
   float forward[3], up[3], right[3];
@@ -46,7 +37,7 @@ bool cube_to_latlong(const std::vector<std::string>& files, float fov, OIIO::Ima
                      std::string& error) {
   OIIO::ImageBuf faces[6];
   for (int f = 0; f < 6; ++f)
-    if (!read_image(files[size_t(f)], faces[f], error)) return false;
+    if (!read_float_image(files[size_t(f)], faces[f], error)) return false;
   const int fw = faces[0].spec().width, fh = faces[0].spec().height;
   const int nch = faces[0].nchannels();
   for (int f = 1; f < 6; ++f) {
@@ -158,11 +149,11 @@ bool oiio_make_map(const MapJob& r, std::string& error) {
   switch (r.kind) {
     case MapJob::Kind::texture:
       config.attribute("wrapmodes", r.wrapmodes);
-      if (!read_image(files[0], src, error)) return false;
+      if (!read_float_image(files[0], src, error)) return false;
       break;
     case MapJob::Kind::latlong:
       mode = IBA::MakeTxEnvLatl;
-      if (!read_image(files[0], src, error)) return false;
+      if (!read_float_image(files[0], src, error)) return false;
       break;
     case MapJob::Kind::cubeface:
       mode = IBA::MakeTxEnvLatl;
@@ -170,7 +161,7 @@ bool oiio_make_map(const MapJob& r, std::string& error) {
       break;
     case MapJob::Kind::shadow: {
       mode = IBA::MakeTxShadow;
-      if (!read_image(files[0], src, error)) return false;
+      if (!read_float_image(files[0], src, error)) return false;
       const OIIO::ParamValue* c = src.spec().find_attribute("worldtocamera", OIIO::TypeMatrix);
       const OIIO::ParamValue* s = src.spec().find_attribute("worldtoscreen", OIIO::TypeMatrix);
       if (!c || !s) {
@@ -187,7 +178,7 @@ bool oiio_make_map(const MapJob& r, std::string& error) {
     case MapJob::Kind::bump:
       mode = IBA::MakeTxBumpWithSlopes;
       config.attribute("wrapmodes", r.wrapmodes);
-      if (!read_image(files[0], src, error)) return false;
+      if (!read_float_image(files[0], src, error)) return false;
       break;
   }
   // Keep the pictures' data type unless told otherwise (they were read as float).

@@ -4,6 +4,8 @@
 #include <memory>
 #include <string>
 
+#include <OpenImageIO/imagebuf.h>
+
 #include "buffy_oiio/plugin.h"
 
 namespace buffy_oiio {
@@ -14,5 +16,7 @@ bool oiio_make_map(const MapJob& job, std::string& error);                      
 bool oiio_compare(const CompareJob& job, CompareStats& stats, std::string& error);  // compare.cpp
 bool oiio_write_image(const WriteJob& job, std::string& error);                  // images.cpp
 bool oiio_read_image(const std::string& path, ReadImage& image, std::string& error);  // images.cpp
+// The whole image as float pixels in `buf`; false and "path: why" in `error` if it cannot be read.
+bool read_float_image(const std::string& path, OIIO::ImageBuf& buf, std::string& error);  // images.cpp
 
 }  // namespace buffy_oiio

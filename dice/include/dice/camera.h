@@ -26,6 +26,19 @@ using V2 = Imath::V2f;
 using Box3 = Imath::Box3f;
 using Box2 = Imath::Box2f;
 
+// The bound of a box's eight corners carried through m (projective matrices too); empty stays
+// empty.
+inline Box3 transform_box(const Box3& b, const M44& m) {
+  Box3 out;
+  if (b.isEmpty()) return out;
+  for (int i = 0; i < 8; ++i) {
+    V3 c((i & 1) ? b.max.x : b.min.x, (i & 2) ? b.max.y : b.min.y, (i & 4) ? b.max.z : b.min.z), r;
+    m.multVecMatrix(c, r);
+    out.extendBy(r);
+  }
+  return out;
+}
+
 enum class ProjectionKind { Orthographic, Perspective };
 
 // A half-space to keep: points p with dot(p - point, normal) > 0 are removed (camera space).
