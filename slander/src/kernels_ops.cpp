@@ -5,6 +5,8 @@
 // storage of its operands (uniform/varying) so that the inner loops are tight and vectorise.
 #include <cstring>
 
+#include <fmt/format.h>
+
 #include "engine_ctx.h"
 #include "kernel_util.h"
 #include "kernels.h"
@@ -247,35 +249,37 @@ void k_build(Exec& x, const Instruction& in) {
 }
 
 // ---- components, elements ----
-int clamp_index(Exec& x, int dst, float fi, int hi) {
+// The fault counts against `dst` (the variable written); the message names `indexed`, the
+// variable the user indexed (for an array read, not the temporary it is read into).
+int clamp_index(Exec& x, int dst, int indexed, float fi, int hi) {
   int k = static_cast<int>(std::floor(fi));
   if (k < 0 || k >= hi || !std::isfinite(fi)) {
     ++x.faults[dst].domain;
     if (x.faults[dst].domain == 1)
-      report_once(x, "index " + std::to_string(fi) + " out of range [0," + std::to_string(hi - 1) + "] for '" + x.sym(dst).name + "'");
+      report_once(x, fmt::format("index {:g} out of range [0,{}] for '{}'", fi, hi - 1, x.sym(indexed).name));
     k = k < 0 || !std::isfinite(fi) ? 0 : hi - 1;
   }
   return k;
 }
 void k_compget(Exec& x, const Instruction& in) {
   View d = view(x, in.args[0]), a = view(x, in.args[1]), i = view(x, in.args[2]);
-  for_points(x, d.vs != 0, [&](int p) { d.fr(p) = a.f(p, clamp_index(x, in.args[0], i.f(p), 3)); });
+  for_points(x, d.vs != 0, [&](int p) { d.fr(p) = a.f(p, clamp_index(x, in.args[0], in.args[1], i.f(p), 3)); });
 }
 void k_compset(Exec& x, const Instruction& in) {
   View d = view(x, in.args[0]), i = view(x, in.args[1]), v = view(x, in.args[2]);
-  for_points(x, d.vs != 0, [&](int p) { d.fr(p, clamp_index(x, in.args[0], i.f(p), 3)) = v.f(p); });
+  for_points(x, d.vs != 0, [&](int p) { d.fr(p, clamp_index(x, in.args[0], in.args[0], i.f(p), 3)) = v.f(p); });
 }
 void k_mxget(Exec& x, const Instruction& in) {
   View d = view(x, in.args[0]), m = view(x, in.args[1]), r = view(x, in.args[2]), c = view(x, in.args[3]);
   for_points(x, d.vs != 0, [&](int p) {
-    int rr = clamp_index(x, in.args[0], r.f(p), 4), cc = clamp_index(x, in.args[0], c.f(p), 4);
+    int rr = clamp_index(x, in.args[0], in.args[1], r.f(p), 4), cc = clamp_index(x, in.args[0], in.args[1], c.f(p), 4);
     d.fr(p) = m.f(p, rr * 4 + cc);
   });
 }
 void k_mxset(Exec& x, const Instruction& in) {
   View m = view(x, in.args[0]), r = view(x, in.args[1]), c = view(x, in.args[2]), v = view(x, in.args[3]);
   for_points(x, m.vs != 0, [&](int p) {
-    int rr = clamp_index(x, in.args[0], r.f(p), 4), cc = clamp_index(x, in.args[0], c.f(p), 4);
+    int rr = clamp_index(x, in.args[0], in.args[0], r.f(p), 4), cc = clamp_index(x, in.args[0], in.args[0], c.f(p), 4);
     m.fr(p, rr * 4 + cc) = v.f(p);
   });
 }
@@ -289,7 +293,7 @@ void k_arrget(Exec& x, const Instruction& in) {
     const auto& a = x.str[as];
     int an = x.v(as) ? x.n : 1;
     for_points(x, dv, [&](int p) {
-      int e = clamp_index(x, ds, i.f(p), arr.type.array_len);
+      int e = clamp_index(x, ds, as, i.f(p), arr.type.array_len);
       d[dv ? p : 0] = a[e * an + (x.v(as) ? p : 0)];
     });
     return;
@@ -297,7 +301,7 @@ void k_arrget(Exec& x, const Instruction& in) {
   View d = view(x, ds), a = view(x, as);
   int nc = arr.type.ncomp();
   for_points(x, dv, [&](int p) {
-    int e = clamp_index(x, ds, i.f(p), arr.type.array_len);
+    int e = clamp_index(x, ds, as, i.f(p), arr.type.array_len);
     for (int c = 0; c < nc; ++c) d.fr(p, c) = a.f(p, e * nc + c);
   });
 }
@@ -311,7 +315,7 @@ void k_arrset(Exec& x, const Instruction& in) {
     const auto& v = x.str[vs];
     int an = av ? x.n : 1;
     for_points(x, av, [&](int p) {
-      int e = clamp_index(x, as, i.f(p), arr.type.array_len);
+      int e = clamp_index(x, as, as, i.f(p), arr.type.array_len);
       a[e * an + (av ? p : 0)] = v[x.v(vs) ? p : 0];
     });
     return;
@@ -320,7 +324,7 @@ void k_arrset(Exec& x, const Instruction& in) {
   int nc = arr.type.ncomp();
   bool vscalar = x.sym(vs).type.base == BaseType::Float && nc == 3;
   for_points(x, av, [&](int p) {
-    int e = clamp_index(x, as, i.f(p), arr.type.array_len);
+    int e = clamp_index(x, as, as, i.f(p), arr.type.array_len);
     for (int c = 0; c < nc; ++c) a.fr(p, e * nc + c) = v.f(p, vscalar ? 0 : c);
   });
 }

@@ -183,14 +183,7 @@ class ImageEngine : public SessionEngine {
 
   StopReason step(Step kind, int target_line, const std::vector<Breakpoint>& breakpoints,
                   std::string& error) override {
-    // Texture warnings of this thread's lookups (a missing map, say) and the VM's messages go to
-    // the session's messages.
-    slander::DiagnosticSink* previous = slander::set_thread_texture_sink(&vm_sink_);
-    const StopReason reason = debugger_.step(kind, target_line, breakpoints, error);
-    slander::set_thread_texture_sink(previous);
-    const std::string messages = vm_sink_.take();
-    if (!messages.empty() && sink_) sink_(messages);
-    return reason;
+    return with_vm_messages(vm_sink_, sink_, [&] { return debugger_.step(kind, target_line, breakpoints, error); });
   }
   SourceLocation location() override { return debugger_.location(); }
   std::vector<std::string> call_stack() override { return debugger_.call_stack(); }

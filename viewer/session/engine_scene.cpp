@@ -265,7 +265,9 @@ class SceneEngine : public SessionEngine {
     }
     // The render's own engine (its services: spaces, textures, rays) and its grids.
     shading_ = renderer_->make_shading_engine(&vm_sink_);
-    auto grids = renderer_->shade_object_grids(id, dice::Stage::Displacement, nullptr, kMaxGrids, shading_.get());
+    auto grids = with_vm_messages(vm_sink_, sink_, [&] {
+      return renderer_->shade_object_grids(id, dice::Stage::Displacement, nullptr, kMaxGrids, shading_.get());
+    });
     const bool surface_found = !grids.empty() && grids.front()->group().surface;
     if (grids.empty() || !surface_found) {
       error = fmt::format("object {} has no visible grids (or no surface shader)", out_name(*info));
@@ -286,7 +288,7 @@ class SceneEngine : public SessionEngine {
 
   StopReason step(Step kind, int target_line, const std::vector<Breakpoint>& breakpoints,
                   std::string& error) override {
-    return debugger_.step(kind, target_line, breakpoints, error);
+    return with_vm_messages(vm_sink_, sink_, [&] { return debugger_.step(kind, target_line, breakpoints, error); });
   }
   SourceLocation location() override { return debugger_.location(); }
   std::vector<std::string> call_stack() override { return debugger_.call_stack(); }
@@ -299,7 +301,8 @@ class SceneEngine : public SessionEngine {
 
   StopReason run_to_range(const std::string& var, float lo, float hi, const std::vector<Breakpoint>& breakpoints,
                           std::string& error) override {
-    return debugger_.run_to_range(var, lo, hi, breakpoints, error);
+    return with_vm_messages(vm_sink_, sink_,
+                            [&] { return debugger_.run_to_range(var, lo, hi, breakpoints, error); });
   }
   std::vector<UninitInfo> uninitialised_reads() override { return debugger_.uninitialised_reads(); }
   std::vector<FrameInfo> frames() override { return debugger_.frames(); }

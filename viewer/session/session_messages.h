@@ -5,6 +5,7 @@
 
 #include <giles/compiler.h>
 #include <slander/diagnostics.h>
+#include <slander/shared_textures.h>
 
 #include <mutex>
 #include <string>
@@ -27,6 +28,19 @@ class MessageCollector : public slander::DiagnosticSink {
   std::mutex mutex_;
   std::vector<std::string> messages_;
 };
+
+// Runs a stretch of the debug run (`run`: a step, a run to a value range) with this thread's
+// texture warnings going to `collector` (which also holds the VM's run-time warnings), then
+// passes what it collected to `sink`. Returns what `run` returns.
+template <class Run>
+auto with_vm_messages(MessageCollector& collector, const MessageSink& sink, Run&& run) {
+  slander::DiagnosticSink* previous = slander::set_thread_texture_sink(&collector);
+  auto result = run();
+  slander::set_thread_texture_sink(previous);
+  const std::string messages = collector.take();
+  if (!messages.empty() && sink) sink(messages);
+  return result;
+}
 
 CompileError compile_error(const giles::Diagnostic& d);
 

@@ -17,7 +17,9 @@ const std::string kData = std::string(VIEWER_TEST_DATA);
 
 struct Scene {
   std::vector<std::string> messages;
-  DebugSession session{make_scene_engine(nullptr), [this](const std::string& m) { messages.push_back(m); }};
+  // The engine's messages (the render's, the debug run's) and the session's, in one log.
+  DebugSession session{make_scene_engine([this](const std::string& m) { messages.push_back(m); }),
+                       [this](const std::string& m) { messages.push_back(m); }};
   explicit Scene(const std::string& shader) {
     EXPECT_TRUE(session.open(kData + "/" + shader)) << log();
     session.wait_render();
@@ -108,6 +110,19 @@ TEST(ViewerScene, BreakpointOnTheFirstLineStopsOnceThenContinueGoesOn) {
   EXPECT_GT(compare(sc.read("a"), sc.read("s"), sc.read("s"), [](float s, float) { return 2 * s; }), 100);
   ASSERT_TRUE(sc.session.continue_());
   EXPECT_EQ(sc.session.stop_reason(), StopReason::Finished);
+}
+
+// The VM's run-time warnings during a debug run (here an index past the end of an array) reach
+// the session's messages, with the line they come from; before, the scene engine collected
+// them and never passed them on.
+TEST(ViewerScene, RunTimeWarningsOfTheDebugRunReachTheSessionMessages) {
+  Scene sc("dbg_index.sl");
+  sc.messages.clear();  // the render's own
+  ASSERT_TRUE(sc.session.run()) << sc.log();
+  EXPECT_EQ(sc.session.stop_reason(), StopReason::Finished);
+  const std::string log = sc.log();
+  EXPECT_NE(log.find("dbg_index.sl:6:"), std::string::npos) << log;
+  EXPECT_NE(log.find("index 5 out of range [0,2] for 'a'"), std::string::npos) << log;
 }
 
 TEST(ViewerScene, FormalsAndLocalsHaveTheirOwnNamesAndScopes) {
