@@ -17,7 +17,7 @@ buffy::CommandRegistration reg{"dap", "Debug Adapter Protocol server on stdin/st
                                  return std::function<int()>([] {
                                    std::ios::sync_with_stdio(false);
                                    buffy::viewer::DapServer server(
-                                       [] { return buffy::viewer::make_scene_engine(nullptr); });
+                                       [](buffy::viewer::MessageSink sink) { return buffy::viewer::make_scene_engine(std::move(sink)); });
                                    return buffy::viewer::run_dap(std::cin, std::cout, server);
                                  });
                                }};

@@ -88,7 +88,7 @@ bool image_options(const json& args, ImageDebugOptions& out, std::string& error)
 
 }  // namespace
 
-DapServer::DapServer(std::function<std::unique_ptr<SessionEngine>()> make_engine)
+DapServer::DapServer(EngineFactory make_engine)
     : make_engine_(std::move(make_engine)) {}
 
 DapServer::~DapServer() = default;
@@ -134,13 +134,16 @@ bool DapServer::launch(const json& args, std::string& error) {
     error = "launch: give \"scene\" (a RIB file), \"shader\" (an .sl file) or \"image\" (an image shader)";
     return false;
   }
-  const MessageSink output = [this](const std::string& m) { pending_output_.push_back(m); };
+  const MessageSink output = [this](const std::string& m) {
+    std::lock_guard<std::mutex> lock(output_mutex_);
+    pending_output_.push_back(m);
+  };
   if (!image.empty()) {
     ImageDebugOptions options;
     if (!image_options(args, options, error)) return false;
     session_ = std::make_unique<DebugSession>(make_image_engine(std::move(options), output), output);
   } else {
-    session_ = std::make_unique<DebugSession>(make_engine_(), output);
+    session_ = std::make_unique<DebugSession>(make_engine_(output), output);
   }
   const std::string document = !scene.empty() ? scene : !shader.empty() ? shader : image;
   if (!session_->open(document)) {
@@ -271,9 +274,13 @@ std::vector<json> DapServer::handle(const json& m) {
   const std::string cmd = m["command"];
   const json args = m.contains("arguments") && m["arguments"].is_object() ? m["arguments"] : json::object();
   auto flush_output = [&] {
-    for (const std::string& text : pending_output_)
+    std::vector<std::string> texts;
+    {
+      std::lock_guard<std::mutex> lock(output_mutex_);
+      texts.swap(pending_output_);
+    }
+    for (const std::string& text : texts)
       out.push_back(event("output", {{"category", "console"}, {"output", text + "\n"}}));
-    pending_output_.clear();
   };
   auto need_session = [&]() -> bool {
     if (session_ && launched_) return true;

@@ -34,7 +34,7 @@ std::vector<json> unframe(const std::string& text) {
 }
 
 struct Client {
-  DapServer server{[] { return make_scene_engine(nullptr); }};
+  DapServer server{[](MessageSink sink) { return make_scene_engine(std::move(sink)); }};
   int seq = 1;
   // Sends one request through the framing layer; returns every message sent back.
   std::vector<json> send(const std::string& command, json args = json::object()) {
@@ -159,4 +159,21 @@ TEST(ViewerDap, BadInputIsAnsweredNotFatal) {
   EXPECT_FALSE(msgs[1]["success"]);  // threads before launch
   auto launch = c.send("launch", {{"scene", kData + "/missing.rib"}, {"object", "x"}});
   EXPECT_FALSE((*Client::find(launch, "response", "launch"))["success"]);
+}
+
+// The engine's messages reach the client as output events: here the debug run's run-time
+// warning (an index past the end of an array), with the line it comes from. Before, `buffy
+// dap` gave its scene engine no sink and they were lost.
+TEST(ViewerDap, TheEnginesWarningsAreOutputEvents) {
+  Client c;
+  c.send("initialize", {{"linesStartAt1", true}, {"adapterID", "buffy"}});
+  auto launch = c.send("launch", {{"shader", kData + "/dbg_index.sl"}});
+  ASSERT_TRUE((*Client::find(launch, "response", "launch"))["success"]) << launch.back().dump();
+  auto done = c.send("configurationDone");
+  std::string output;
+  for (const auto* msgs : {&launch, &done})
+    for (const json& m : *msgs)
+      if (m["type"] == "event" && m["event"] == "output") output += m["body"]["output"].get<std::string>();
+  EXPECT_NE(output.find("dbg_index.sl:6:"), std::string::npos) << output;
+  EXPECT_NE(output.find("index 5 out of range [0,2] for 'a'"), std::string::npos) << output;
 }

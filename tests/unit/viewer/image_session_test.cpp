@@ -342,7 +342,7 @@ TEST(ViewerImage, BadRequestsAreReported) {
 // last line, the value of its right-hand side at the focus point is imgshade's output pixel.
 TEST(ViewerImage, DapLaunchWithImage) {
   using nlohmann::json;
-  DapServer server([] { return make_scene_engine(nullptr); });
+  DapServer server([](MessageSink sink) { return make_scene_engine(std::move(sink)); });
   int seq = 1;
   auto send = [&](const std::string& command, json args = json::object()) {
     return server.handle(

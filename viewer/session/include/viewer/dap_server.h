@@ -17,6 +17,7 @@
 #include <iosfwd>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,11 @@ namespace buffy::viewer {
 
 class DapServer {
  public:
-  // `make_engine` makes the session's engine at launch (make_scene_engine in `buffy dap`).
-  explicit DapServer(std::function<std::unique_ptr<SessionEngine>()> make_engine);
+  // Makes the session's engine at launch (make_scene_engine in `buffy dap`), given the sink
+  // for its messages (the render's warnings, the debug run's): they reach the client as
+  // "output" events. The engine may report from its render thread.
+  using EngineFactory = std::function<std::unique_ptr<SessionEngine>(MessageSink)>;
+  explicit DapServer(EngineFactory make_engine);
   ~DapServer();
   // Handles one message; returns the messages to send (responses and events), in order.
   std::vector<nlohmann::json> handle(const nlohmann::json& message);
@@ -43,8 +47,9 @@ class DapServer {
   std::string value_text(const std::vector<GridValues>& grids) const;
   void choose_focus(int x, int y);
 
-  std::function<std::unique_ptr<SessionEngine>()> make_engine_;
+  EngineFactory make_engine_;
   std::unique_ptr<DebugSession> session_;
+  std::mutex output_mutex_;  // guards pending_output_ (the engine's render thread reports too)
   std::vector<std::string> pending_output_;
   int seq_ = 1;
   bool lines_from_1_ = true;
