@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <fmt/format.h>
+
 #include "slander/pixel_space.h"
 
 namespace dice::detail {
@@ -14,6 +16,9 @@ namespace dice::detail {
 void SharedSink::report(const slander::Diagnostic& d) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (d.severity == slander::Severity::Error) ++errors_;
+  if (d.severity == slander::Severity::Warning &&
+      !warned_.insert(fmt::format("{}:{}:{}: {}", d.loc.file, d.loc.line, d.loc.col, d.message)).second)
+    return;
   constexpr int kLimit = 20;
   if (reported_ > kLimit) return;
   ribparse::Diagnostic r = d;

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <vector>
 
 #include "dice/object_shading.h"
@@ -51,6 +52,9 @@ class SharedSink : public slander::DiagnosticSink {
  private:
   ribparse::DiagnosticSink& to_;
   std::mutex mutex_;
+  // Warnings already passed on: the VM reports a warning once per engine, and every render
+  // thread has its own engine, so the same warning would come once per thread.
+  std::set<std::string> warned_;
   int reported_ = 0;
   int errors_ = 0;
 };

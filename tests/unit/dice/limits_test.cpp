@@ -99,6 +99,24 @@ TEST(DiceLimits, RunawayShaderStopsOnceAndFallsBackToTheDefaultSurface) {
   EXPECT_EQ(runaway->fb->rgba(), plain->fb->rgba());
 }
 
+TEST(DiceLimits, AShadersRunTimeWarningIsReportedOncePerFrameNotOncePerThread) {
+  // Every render thread has its own shading engine, and the VM warns once per engine: the
+  // frame's sink passes the same warning (same place, same text) on once.
+  const fs::path dir = fs::temp_directory_path() / ("buffy_warn_once_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "past_end.sl") << "surface past_end() {\n"
+                                        "  float a[3] = {1, 2, 3};\n"
+                                        "  Ci = a[5 + 0 * s];\n"
+                                        "}\n";
+  auto r = render("Format 48 48 1\nOption \"limits\" \"gridsize\" [16]\nWorldBegin\nTranslate 0 0 4\n"
+                  "Surface \"past_end\"\nSphere 1 -1 1 360\nWorldEnd\n",
+                  dir.string());
+  fs::remove_all(dir);
+  const std::string text = r->sink.text();
+  EXPECT_EQ(occurrences(text, "index 5 out of range [0,2] for 'a'"), 1u) << text;
+  EXPECT_NE(text.find("past_end.sl:3:"), std::string::npos) << text;
+}
+
 TEST(DiceLimits, AbsurdShadingRateIsClampedWithAWarning) {
   // ShadingRate 1e-9 asks for 10^9 micropolygons per pixel. The rate is clamped to 1e-3 (one
   // warning naming the line) and the frame renders without errors.
