@@ -69,7 +69,8 @@ TEST(GilesPreprocessor, ConditionalsAndDefined) {
 // smallest value, were undefined behaviour. Now they clamp and wrap as C's unsigned arithmetic.
 TEST(GilesPreprocessor, IfArithmeticAtTheEdgesOfItsRange) {
   EXPECT_EQ(pp("#if 8.9e86 > 9223372036854775806\nbig\n#endif\n"), "big");
-  EXPECT_EQ(pp("#if -8.9e86 < -9223372036854775807\nsmall\n#endif\n"), "small");
+  // Unary minus applies to the clamped constant: -(LLONG_MAX).
+  EXPECT_EQ(pp("#if -8.9e86 == -9223372036854775807\nsmall\n#endif\n"), "small");
   EXPECT_EQ(pp("#if -(-9223372036854775807 - 1) < 0\nwraps\n#endif\n"), "wraps");
   EXPECT_EQ(pp("#if (-9223372036854775807 - 1) / -1 < 0\nwraps\n#endif\n"), "wraps");
   EXPECT_EQ(pp("#if 2.9 == 2\ntruncated\n#endif\n"), "truncated");
