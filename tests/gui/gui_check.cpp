@@ -1,12 +1,14 @@
 // gui_check: checks what a scripted viewer run left behind.
 //   gui_check --state STATE.json --expect EXPECT.txt    every expectation holds in the JSON
 //   gui_check --nonblank SHOT.png [W H]                  the screenshot is not one flat colour
-// Expectation lines: JSON-POINTER OP VALUE, OP one of == != < <= > >= (VALUE a JSON literal),
-// or `JSON-POINTER exists`. `#` starts a comment. Every failure is printed; exit 1 if any.
+// Expectation lines: JSON-POINTER OP VALUE, OP one of == != < <= > >= (VALUE a JSON literal)
+// or `contains` (VALUE a string: in the string, or in one string of the array), or
+// `JSON-POINTER exists`. `#` starts a comment. Every failure is printed; exit 1 if any.
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -66,7 +68,17 @@ int check_state(const std::string& state_path, const std::string& expect_path) {
     bool ok = false;
     if (op == "==") ok = actual == expected;
     else if (op == "!=") ok = actual != expected;
-    else if (actual.is_number() && expected.is_number()) {
+    else if (op == "contains") {
+      // A string that holds VALUE (a string), or an array with such a string.
+      if (!expected.is_string()) {
+        fail("contains needs a string");
+        continue;
+      }
+      const std::string part = expected.get<std::string>();
+      auto holds = [&](const nlohmann::json& v) { return v.is_string() && v.get<std::string>().find(part) != std::string::npos; };
+      if (actual.is_array()) ok = std::any_of(actual.begin(), actual.end(), holds);
+      else ok = holds(actual);
+    } else if (actual.is_number() && expected.is_number()) {
       const double a = actual.get<double>(), e = expected.get<double>();
       if (op == "<") ok = a < e;
       else if (op == "<=") ok = a <= e;

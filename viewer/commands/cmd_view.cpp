@@ -65,6 +65,12 @@ int run_view(const ViewArgs& args) {
     print_error("buffy view: -i, --param and --res go with --image SHADER");
     return 1;
   }
+  // The engine's messages go to stderr and, through the queue, to the window's log panel.
+  options.engine_messages = std::make_shared<MessageQueue>();
+  auto engine_sink = [queue = options.engine_messages, print_error](const std::string& m) {
+    print_error(m);
+    queue->push(m);
+  };
   std::unique_ptr<SessionEngine> engine;
   if (!args.image.empty()) {
     ImageDebugOptions image;
@@ -76,9 +82,9 @@ int run_view(const ViewArgs& args) {
       print_error(fmt::format("buffy view: --res wants WxH, got '{}'", args.res));
       return 1;
     }
-    engine = make_image_engine(std::move(image), print_error);
+    engine = make_image_engine(std::move(image), engine_sink);
   } else {
-    engine = make_scene_engine(print_error);
+    engine = make_scene_engine(engine_sink);
   }
   if (!engine) {
     print_error("buffy view: this build has no renderer (dice, slander, giles and ribparse are needed)");

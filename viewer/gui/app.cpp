@@ -90,7 +90,7 @@ void draw_status(AppState& app, PanelRect rect) {
   ImGui::Begin("##status", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
                                         ImGuiWindowFlags_NoSavedSettings);
   if (!app.log.empty()) {
-    const std::string& last = app.log.back();
+    const std::string& last = app.log.back().text;
     const std::string first_line = last.substr(0, last.find('\n'));
     ImGui::TextColored(app.last_failed ? gui::colours::kError : gui::colours::kDim, "%s", first_line.c_str());
   }
@@ -176,6 +176,8 @@ int run_viewer(DebugSession& session, const ViewerOptions& options, const Messag
   while (!glfwWindowShouldClose(window)) {
     glfwWaitEventsTimeout(runner && !script_done ? 0.004 : 0.03);
     if (session.update_frame(app->frame)) app->composite_dirty = true;
+    if (options.engine_messages)
+      for (const std::string& m : options.engine_messages->take()) app->engine_message(m);
     if (runner && !script_done) {
       const auto status = runner->tick(*app);
       if (status == gui::ScriptRunner::Status::Failed) {

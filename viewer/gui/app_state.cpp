@@ -26,9 +26,23 @@ const char* action_label(Action action) {
   return "?";
 }
 
-void AppState::message(const std::string& text, bool error) {
-  log.push_back((error ? "error: " : "") + text);
+namespace {
+void append(std::vector<AppState::LogLine>& log, std::string text, bool error) {
+  log.push_back({std::move(text), error});
   if (log.size() > 200) log.erase(log.begin());
+}
+}  // namespace
+
+void AppState::message(const std::string& text, bool error) {
+  append(log, (error ? "error: " : "") + text, error);
+  ++logged;
+  last_failed = error;
+}
+
+void AppState::engine_message(const std::string& text) {
+  const bool error = text.rfind("error: ", 0) == 0 || text.find(": error: ") != std::string::npos;
+  append(log, text, error);
+  ++logged;
   last_failed = error;
 }
 

@@ -79,8 +79,14 @@ struct AppState {
   Texture spectrum_texture;
   std::uint64_t spectrum_version = 0;
 
-  // Messages (errors first in red).
-  std::vector<std::string> log;
+  // The log panel: the session's messages (its errors begin "error: ") and the engine's
+  // (file:line:col: warning/error: ..., possibly several lines). Red when `error`.
+  struct LogLine {
+    std::string text;
+    bool error = false;
+  };
+  std::vector<LogLine> log;        // the newest 200
+  std::size_t logged = 0;          // how many were ever logged
   bool last_failed = false;
 
   // Runs an action on the session; false (and logged) when it fails.
@@ -89,6 +95,7 @@ struct AppState {
   bool recompile(const std::string& text);
   void changed();  // the session moved: refresh everything derived from it
   void message(const std::string& text, bool error);
+  void engine_message(const std::string& text);  // an error when it says ": error: "
   // The grid point nearest raster (x, y) on the selected object, from P's raster positions.
   std::optional<GridPoint> point_at_pixel(float x, float y);
 };

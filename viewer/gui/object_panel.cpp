@@ -106,11 +106,10 @@ void draw_point_tab(AppState& app) {
 }
 
 void draw_log_tab(AppState& app) {
-  for (const std::string& line : app.log) {
-    const bool error = line.rfind("error: ", 0) == 0;
-    if (error) ImGui::PushStyleColor(ImGuiCol_Text, colours::kError);
-    ImGui::TextWrapped("%s", line.c_str());
-    if (error) ImGui::PopStyleColor();
+  for (const AppState::LogLine& line : app.log) {
+    if (line.error) ImGui::PushStyleColor(ImGuiCol_Text, colours::kError);
+    ImGui::TextWrapped("%s", line.text.c_str());
+    if (line.error) ImGui::PopStyleColor();
   }
   if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
 }

@@ -6,8 +6,12 @@
 #include "panels.h"
 
 #include <fmt/format.h>
-#include <filesystem>
+
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 namespace buffy::viewer::gui {
 
@@ -45,14 +49,16 @@ ScriptRunner::Status ScriptRunner::tick(AppState& app) {
   }
   if (next_ >= commands_.size()) return Status::Done;
   const ScriptCommand& cmd = commands_[next_++];
-  const std::size_t log_before = app.log.size();
+  const std::size_t logged_before = app.logged;
   if (!execute(app, cmd)) {
     if (error_.empty() || !failed_) {
-      // The session's own message says why; take the newest error from the log.
+      // The session's own message says why; take the newest error it logged.
       std::string why = "see above";
-      for (std::size_t i = app.log.size(); i > log_before; --i)
-        if (app.log[i - 1].rfind("error: ", 0) == 0) {
-          why = app.log[i - 1].substr(7);
+      const std::size_t fresh = std::min(app.logged - logged_before, app.log.size());
+      for (std::size_t i = app.log.size(); i > app.log.size() - fresh; --i)
+        if (app.log[i - 1].error) {
+          const std::string& text = app.log[i - 1].text;
+          why = text.rfind("error: ", 0) == 0 ? text.substr(7) : text;
           break;
         }
       fail(cmd, why);
@@ -189,9 +195,17 @@ bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
       if (!save_image(grid_image(in->grids[g], in->shown()), cmd.path, error)) return fail(cmd, error);
       return true;
     }
-    case ScriptOp::State:
-      if (!s.write_state(cmd.path)) return fail(cmd, "cannot write " + cmd.path);
+    case ScriptOp::State: {
+      // The session's state, and the window's log panel as "log".
+      nlohmann::json state = nlohmann::json::parse(s.state_json());
+      nlohmann::json log = nlohmann::json::array();
+      for (const AppState::LogLine& line : app.log) log.push_back(line.text);
+      state["log"] = std::move(log);
+      std::ofstream out(cmd.path, std::ios::binary);
+      out << state.dump(2) << "\n";
+      if (!out) return fail(cmd, "cannot write " + cmd.path);
       return true;
+    }
     case ScriptOp::Quit:
       quit_ = true;
       return true;

@@ -13,13 +13,14 @@ void MessageCollector::report(const slander::Diagnostic& d) {
   std::string text = slander::format_diagnostic(d);
   trim_newlines(text);
   std::lock_guard lock(mutex_);
-  messages_.push_back(std::move(text));
+  if (seen_.insert(text).second) messages_.push_back(std::move(text));
 }
 
 std::string MessageCollector::take() {
   std::lock_guard lock(mutex_);
   std::string out = fmt::format("{}", fmt::join(messages_, "\n"));
   messages_.clear();
+  seen_.clear();
   return out;
 }
 

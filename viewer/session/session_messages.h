@@ -9,6 +9,7 @@
 
 #include <mutex>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "viewer/debug_session.h"
@@ -18,15 +19,18 @@ namespace buffy::viewer {
 void trim_newlines(std::string& text);
 
 // Thread-safe: an image job's tiles report from its worker while the session takes.
+// Each grid's (or tile's) VM warns once, so a run over many grids repeats its warnings: a
+// message identical to one since the last take is dropped.
 class MessageCollector : public slander::DiagnosticSink {
  public:
   void report(const slander::Diagnostic& d) override;
-  // The messages so far, one a line; they are forgotten.
+  // The distinct messages since the last take, one a line, in the order they came.
   std::string take();
 
  private:
   std::mutex mutex_;
   std::vector<std::string> messages_;
+  std::unordered_set<std::string> seen_;
 };
 
 // Runs a stretch of the debug run (`run`: a step, a run to a value range) with this thread's

@@ -43,3 +43,7 @@ gui_test(NAME image_grade
 gui_test(NAME scene_step_into_light
   COMMAND $<TARGET_FILE:buffy> view ${PROJECT_SOURCE_DIR}/tests/unit/viewer/data/dbg_stages.rib --script ${S}/step_into_light.script
   EXPECT ${S}/step_into_light.expect SHOTS light.png)
+# The engine's warnings (render thread and debug run) reach the window's log panel.
+gui_test(NAME engine_log
+  COMMAND $<TARGET_FILE:buffy> view ${CMAKE_SOURCE_DIR}/tests/unit/viewer/data/dbg_index.sl --script ${S}/engine_log.script
+  EXPECT ${S}/engine_log.expect SHOTS log.png)

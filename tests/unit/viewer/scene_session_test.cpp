@@ -114,15 +114,20 @@ TEST(ViewerScene, BreakpointOnTheFirstLineStopsOnceThenContinueGoesOn) {
 
 // The VM's run-time warnings during a debug run (here an index past the end of an array) reach
 // the session's messages, with the line they come from; before, the scene engine collected
-// them and never passed them on.
+// them and never passed them on. The run covers every grid of the sphere, and each grid's VM
+// warns once: the warning is passed on once, not once per grid.
 TEST(ViewerScene, RunTimeWarningsOfTheDebugRunReachTheSessionMessages) {
   Scene sc("dbg_index.sl");
   sc.messages.clear();  // the render's own
   ASSERT_TRUE(sc.session.run()) << sc.log();
   EXPECT_EQ(sc.session.stop_reason(), StopReason::Finished);
+  EXPECT_GT(sc.session.grid_count(), 1);
   const std::string log = sc.log();
   EXPECT_NE(log.find("dbg_index.sl:6:"), std::string::npos) << log;
-  EXPECT_NE(log.find("index 5 out of range [0,2] for 'a'"), std::string::npos) << log;
+  const std::string warning = "index 5 out of range [0,2] for 'a'";
+  std::size_t count = 0;
+  for (auto at = log.find(warning); at != std::string::npos; at = log.find(warning, at + 1)) ++count;
+  EXPECT_EQ(count, 1u) << log.substr(0, 2000);
 }
 
 TEST(ViewerScene, FormalsAndLocalsHaveTheirOwnNamesAndScopes) {

@@ -3,13 +3,34 @@
 // by script commands, one per frame (see script.h), for GUI tests and batch screenshots.
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "viewer/debug_session.h"
 #include "viewer/script.h"
 
 namespace buffy::viewer {
+
+// Messages the engine reports from any thread (the render worker's warnings, a debug run's
+// run-time warnings); the window's frame loop takes them into its log panel.
+class MessageQueue {
+ public:
+  void push(std::string message) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    messages_.push_back(std::move(message));
+  }
+  std::vector<std::string> take() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return std::exchange(messages_, {});
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::string> messages_;
+};
 
 struct ViewerOptions {
   int width = 1280;
@@ -19,6 +40,8 @@ struct ViewerOptions {
   std::vector<ScriptCommand> script;
   bool has_script = false;
   bool exit_after_script = false;   // close the window when the script ends without `quit`
+  // The engine's messages, shown in the log panel (the engine's sink pushes them here).
+  std::shared_ptr<MessageQueue> engine_messages;
 };
 
 // Runs the window until it is closed (or the script quits). Returns the exit code: 0, or 1 when
