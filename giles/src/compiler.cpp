@@ -37,7 +37,7 @@ std::vector<Token> all_tokens(Preprocessor& pp) {
   return toks;
 }
 
-Result compile_from(Preprocessor& pp, SourceManager& sm, DiagEngine& diags) {
+Result compile_from(Preprocessor& pp, SourceManager& sm, DiagEngine& diags, const Options& options) {
   Result r;
   std::vector<Token> toks = all_tokens(pp);
   TranslationUnit tu = parse(std::move(toks), diags);
@@ -45,7 +45,7 @@ Result compile_from(Preprocessor& pp, SourceManager& sm, DiagEngine& diags) {
     if (item->is_shader && r.shader_name.empty()) r.shader_name = item->name;
   if (diags.error_count() == 0) {
     Program prog;
-    if (lower_shader(tu, diags, prog) && diags.error_count() == 0) {
+    if (lower_shader(tu, diags, prog, options.max_instructions) && diags.error_count() == 0) {
       std::string text;
       if (prog.shader_kind.empty()) r.no_shader = true;
       else if (write_slc(prog, sm, diags, text)) r.slc = std::move(text);
@@ -108,7 +108,7 @@ Result Compiler::compile(const std::string& path) const {
     r.diagnostics = std::move(diags.diagnostics());
     return r;
   }
-  return compile_from(pp, sm, diags);
+  return compile_from(pp, sm, diags, options_);
 }
 
 Result Compiler::compile_buffer(std::string_view source, std::string_view name) const {
@@ -116,7 +116,7 @@ Result Compiler::compile_buffer(std::string_view source, std::string_view name) 
   DiagEngine diags(sm, options_);
   Preprocessor pp(sm, diags, options_);
   pp.enter_buffer(std::string(source), std::string(name));
-  return compile_from(pp, sm, diags);
+  return compile_from(pp, sm, diags, options_);
 }
 
 Result Compiler::preprocess(const std::string& path) const {

@@ -43,7 +43,9 @@ void Lowerer::check_functions_only(const TranslationUnit& tu) {
     defined_.push_back(FuncEntry{item, nullptr});
   }
   scopes_.push_back(std::make_shared<Scope>());
-  for (size_t k = 0; k < defined_.size() && !fatal_; ++k) check_function_body(defined_[k]);
+  // defined_ grows as bodies are checked (their nested definitions); each is checked once.
+  for (size_t k = 0; k < defined_.size() && !fatal_; ++k)
+    if (!inlined_.count(defined_[k].def.get())) check_function_body(defined_[k]);
 }
 
 void Lowerer::run_shader(const TranslationUnit& tu, const FuncDef& shader) {
@@ -285,8 +287,8 @@ void Lowerer::apply_storage() {
 
 using lowering::Lowerer;
 
-bool lower_shader(const TranslationUnit& tu, DiagEngine& diags, Program& out) {
-  Lowerer l(diags);
+bool lower_shader(const TranslationUnit& tu, DiagEngine& diags, Program& out, size_t max_instructions) {
+  Lowerer l(diags, max_instructions);
   return l.lower(tu, out);
 }
 

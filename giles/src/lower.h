@@ -19,7 +19,8 @@ namespace giles {
 
 // Lowers the (single) shader of `tu`. Returns false after any error (diagnostics in `diags`).
 // A file of functions only is checked and leaves `out` empty (no shader kind), with a note.
-bool lower_shader(const TranslationUnit& tu, DiagEngine& diags, Program& out);
+// At most `max_instructions` after inlining (Options::max_instructions).
+bool lower_shader(const TranslationUnit& tu, DiagEngine& diags, Program& out, size_t max_instructions);
 
 // A symbol the debugger's condition expression may read (from the shader's .slc symbol table).
 struct ExternalSymbol {

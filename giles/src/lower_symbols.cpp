@@ -69,10 +69,10 @@ int Lowerer::konst_string(const std::string& s) {
 }
 
 size_t Lowerer::emit(std::string op, std::vector<Operand> ops) {
-  if (prog_.code.size() >= kMaxInstructions) {
-    if (!fatal_) error(loc_, "shader too large: more than 2000000 instructions after inlining");
+  if (prog_.code.size() >= max_instructions_) {
+    if (!fatal_) error(loc_, "shader too large: more than " + std::to_string(max_instructions_) + " instructions after inlining");
     fatal_ = true;
-    return prog_.code.size() ? prog_.code.size() - 1 : 0;
+    return kNoInstr;
   }
   Instr in;
   in.op = std::move(op);

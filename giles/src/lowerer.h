@@ -24,7 +24,7 @@ namespace giles::lowering {
 
 
 inline constexpr int kInf = 1 << 28;
-inline constexpr size_t kMaxInstructions = 2'000'000;
+inline constexpr size_t kMaxInstructions = 2'000'000;  // the default of Options::max_instructions
 inline constexpr size_t kMaxInlineDepth = 64;
 
 inline std::string fmt_num(double v) {
@@ -115,7 +115,8 @@ struct UserLocal {
 
 class Lowerer {
  public:
-  Lowerer(DiagEngine& d) : diags_(d) {}
+  explicit Lowerer(DiagEngine& d, size_t max_instructions = kMaxInstructions)
+      : diags_(d), max_instructions_(max_instructions) {}
 
   bool lower(const TranslationUnit& tu, Program& out);
   bool condition(const Expr& e, const std::string& kind, const std::vector<ExternalSymbol>& ext,
@@ -143,6 +144,9 @@ class Lowerer {
 
   // ---- emission ----
   size_t pc() const { return prog_.code.size(); }
+  // Appends an instruction and returns its index, or kNoInstr once the program is full (the
+  // "shader too large" error): every patch of an emitted instruction checks `at < code.size()`.
+  static constexpr size_t kNoInstr = static_cast<size_t>(-1);
   size_t emit(std::string op, std::vector<Operand> ops);
   static Operand S(int s) { return Operand{Operand::Sym, s, {}}; }
   static Operand Lb(size_t pc) { return Operand{Operand::Label, static_cast<int>(pc), {}}; }
@@ -198,6 +202,7 @@ class Lowerer {
   void check_function_body(const FuncEntry& f);
 
   DiagEngine& diags_;
+  size_t max_instructions_;
   Program prog_;
   std::string kind_;  // shader kind
   std::vector<std::shared_ptr<Scope>> scopes_;

@@ -26,6 +26,9 @@ struct Options {
   int max_errors = 50;             // stop after this many errors
   // Tokens all macro expansions of one compilation may produce (then an error, not a hang).
   size_t max_expanded_tokens = 4'000'000;
+  // Instructions the shader may have after inlining its function calls (then "shader too
+  // large", an error, not an exhausted machine: inlining a chain of two calls a level doubles).
+  size_t max_instructions = 2'000'000;
   DiagnosticSink* sink = nullptr;  // optional: gets each diagnostic as it is found (not owned)
   // After include_paths: the folders of $BUFFY_SHADER_INCLUDE (':'-separated), then the standard
   // headers (noises.h, patterns.h, filterwidth.h, rmannotes.sl, ...; standard_include_dir()).

@@ -6,7 +6,7 @@ add_executable(giles_tests
   checker_test.cpp
   classic_test.cpp
   api_test.cpp)
-target_link_libraries(giles_tests PRIVATE giles buffy_warnings GTest::gtest_main)
+target_link_libraries(giles_tests PRIVATE giles buffy_warnings fmt::fmt GTest::gtest_main)
 target_include_directories(giles_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../../slander/include)
 target_compile_definitions(giles_tests PRIVATE
   GILES_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

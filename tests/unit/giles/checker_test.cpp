@@ -1,6 +1,8 @@
 // Checking and lowering: storage inference, the errors of the language, robustness limits.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include "test_util.h"
 
 namespace {
@@ -87,6 +89,41 @@ TEST(GilesChecker, RecursionIsAnError) {
                             "surface t() { Ci = a(s); }");
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.diagnostics_text().find("cannot be recursive"), std::string::npos) << r.diagnostics_text();
+}
+
+// Inlining a chain of two calls a level doubles the code at each level: the instruction limit
+// ends it with an error. The limit was once met with a bogus instruction index that the call's
+// fnenter patch then wrote past (a crash found by building this chain); both parities of the
+// limit are tried, as the last instruction before it is an fnenter or an fnexit.
+TEST(GilesChecker, InliningPastTheInstructionLimitIsAnErrorNotACrash) {
+  std::string chain = "void f40() { }\n";
+  for (int i = 39; i >= 0; --i) chain += fmt::format("void f{}() {{ f{}(); f{}(); }}\n", i, i + 1, i + 1);
+  for (size_t limit : {1000, 1001}) {
+    giles::Options o;
+    o.max_instructions = limit;
+    for (const std::string& src : {chain + "surface t() { f0(); }\n", chain}) {  // a shader; functions only
+      giles::Result r = compile(src, o);
+      EXPECT_FALSE(r.ok);
+      EXPECT_NE(r.diagnostics_text().find(fmt::format("shader too large: more than {} instructions after inlining", limit)),
+                std::string::npos) << r.diagnostics_text();
+    }
+  }
+}
+
+// A nested function that calls the function it is nested in: checking its body inlines the
+// enclosing function, which defines the nested one again. Each definition is checked once;
+// before, a file of functions only queued the nested body again at every check, for ever (a
+// hang found by the fuzzer; the input is in its seed corpus as timeout_nested_calls_enclosing.sl).
+TEST(GilesChecker, ANestedFunctionCallingItsEnclosingOneIsCheckedOnce) {
+  const std::string src =
+      "float outer(float x)\n{\n    void inner() {\n        void innermost() { }\n"
+      "        float c = outer(1);\n    }\n    return x;\n}\n";
+  giles::Result r = compile(src);
+  EXPECT_TRUE(r.ok) << r.diagnostics_text();
+  EXPECT_TRUE(r.no_shader);
+  EXPECT_TRUE(giles_test::has_line(r.diagnostics_text(), "test.sl:5:15: warning: unused variable 'c'")) << r.diagnostics_text();
+  r = compile("surface t()\n{\n" + src + "    Ci = outer(s);\n}\n");  // the same inside a shader
+  EXPECT_TRUE(r.ok) << r.diagnostics_text();
 }
 
 TEST(GilesChecker, DeepNestingIsAnErrorNotACrash) {
