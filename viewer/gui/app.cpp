@@ -92,7 +92,7 @@ void draw_status(AppState& app, PanelRect rect) {
   if (!app.log.empty()) {
     const std::string& last = app.log.back().text;
     const std::string first_line = last.substr(0, last.find('\n'));
-    ImGui::TextColored(app.last_failed ? gui::colours::kError : gui::colours::kDim, "%s", first_line.c_str());
+    ImGui::TextColored(gui::severity_colour(app.log.back().severity, gui::colours::kDim), "%s", first_line.c_str());
   }
   ImGui::End();
 }

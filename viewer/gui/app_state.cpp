@@ -27,23 +27,37 @@ const char* action_label(Action action) {
 }
 
 namespace {
-void append(std::vector<AppState::LogLine>& log, std::string text, bool error) {
-  log.push_back({std::move(text), error});
-  if (log.size() > 200) log.erase(log.begin());
+void append(AppState& app, std::string text, AppState::Severity severity) {
+  app.log.push_back({std::move(text), severity});
+  if (app.log.size() > 200) app.log.erase(app.log.begin());
+  ++app.logged;
+}
+
+bool says(const std::string& text, const char* kind) {
+  // "kind: ..." at the start, or "file:line:col: kind: ..." on any of its lines.
+  const std::string tag = std::string(kind) + ": ";
+  return text.rfind(tag, 0) == 0 || text.find(": " + tag) != std::string::npos ||
+         text.find("\n" + tag) != std::string::npos;
 }
 }  // namespace
 
+const char* severity_name(AppState::Severity severity) {
+  switch (severity) {
+    case AppState::Severity::Info: return "info";
+    case AppState::Severity::Warning: return "warning";
+    case AppState::Severity::Error: return "error";
+  }
+  return "?";
+}
+
 void AppState::message(const std::string& text, bool error) {
-  append(log, (error ? "error: " : "") + text, error);
-  ++logged;
-  last_failed = error;
+  append(*this, (error ? "error: " : "") + text, error ? Severity::Error : Severity::Info);
 }
 
 void AppState::engine_message(const std::string& text) {
-  const bool error = text.rfind("error: ", 0) == 0 || text.find(": error: ") != std::string::npos;
-  append(log, text, error);
-  ++logged;
-  last_failed = error;
+  const Severity severity =
+      says(text, "error") ? Severity::Error : says(text, "warning") ? Severity::Warning : Severity::Info;
+  append(*this, text, severity);
 }
 
 void AppState::changed() {

@@ -80,14 +80,14 @@ struct AppState {
   std::uint64_t spectrum_version = 0;
 
   // The log panel: the session's messages (its errors begin "error: ") and the engine's
-  // (file:line:col: warning/error: ..., possibly several lines). Red when `error`.
+  // (file:line:col: warning/error: ..., possibly several lines), coloured by severity.
+  enum class Severity { Info, Warning, Error };
   struct LogLine {
     std::string text;
-    bool error = false;
+    Severity severity = Severity::Info;
   };
   std::vector<LogLine> log;        // the newest 200
   std::size_t logged = 0;          // how many were ever logged
-  bool last_failed = false;
 
   // Runs an action on the session; false (and logged) when it fails.
   bool perform(Action action);
@@ -95,9 +95,11 @@ struct AppState {
   bool recompile(const std::string& text);
   void changed();  // the session moved: refresh everything derived from it
   void message(const std::string& text, bool error);
-  void engine_message(const std::string& text);  // an error when it says ": error: "
+  // Its severity from the compiler's "file:line:col: error: " / "warning: " form.
+  void engine_message(const std::string& text);
   // The grid point nearest raster (x, y) on the selected object, from P's raster positions.
   std::optional<GridPoint> point_at_pixel(float x, float y);
 };
+const char* severity_name(AppState::Severity severity);  // "info", "warning", "error"
 
 }  // namespace buffy::viewer::gui

@@ -107,9 +107,9 @@ void draw_point_tab(AppState& app) {
 
 void draw_log_tab(AppState& app) {
   for (const AppState::LogLine& line : app.log) {
-    if (line.error) ImGui::PushStyleColor(ImGuiCol_Text, colours::kError);
+    ImGui::PushStyleColor(ImGuiCol_Text, severity_colour(line.severity, ImGui::GetStyleColorVec4(ImGuiCol_Text)));
     ImGui::TextWrapped("%s", line.text.c_str());
-    if (line.error) ImGui::PopStyleColor();
+    ImGui::PopStyleColor();
   }
   if (ImGui::GetScrollY() >= ImGui::GetScrollMaxY()) ImGui::SetScrollHereY(1.0f);
 }

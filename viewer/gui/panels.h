@@ -5,6 +5,7 @@
 #include <imgui.h>
 
 #include "app_state.h"
+#include "theme.h"
 
 namespace buffy::viewer::gui {
 
@@ -32,6 +33,16 @@ void draw_range_controls(AppState& app, Inspector& inspector);
 void splat_alias_overlay(AppState& app, RgbaImage& image);
 // Runs to the next write of `var` outside its range check, logs where it stopped.
 bool run_to_range(AppState& app, const std::string& var);
+
+// The log's colour for a message: red errors, amber warnings, `info` for the rest.
+inline ImVec4 severity_colour(AppState::Severity severity, ImVec4 info) {
+  switch (severity) {
+    case AppState::Severity::Error: return colours::kError;
+    case AppState::Severity::Warning: return colours::kWarning;
+    case AppState::Severity::Info: break;
+  }
+  return info;
+}
 
 // Selected object, its shaders, the call stack, variables, numbers at the clicked point, log.
 void draw_object_panel(AppState& app, PanelRect rect);

@@ -56,7 +56,7 @@ ScriptRunner::Status ScriptRunner::tick(AppState& app) {
       std::string why = "see above";
       const std::size_t fresh = std::min(app.logged - logged_before, app.log.size());
       for (std::size_t i = app.log.size(); i > app.log.size() - fresh; --i)
-        if (app.log[i - 1].error) {
+        if (app.log[i - 1].severity == AppState::Severity::Error) {
           const std::string& text = app.log[i - 1].text;
           why = text.rfind("error: ", 0) == 0 ? text.substr(7) : text;
           break;
@@ -196,10 +196,11 @@ bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
       return true;
     }
     case ScriptOp::State: {
-      // The session's state, and the window's log panel as "log".
+      // The session's state, and the window's log panel as "log" ({text, severity}, oldest first).
       nlohmann::json state = nlohmann::json::parse(s.state_json());
       nlohmann::json log = nlohmann::json::array();
-      for (const AppState::LogLine& line : app.log) log.push_back(line.text);
+      for (const AppState::LogLine& line : app.log)
+        log.push_back({{"text", line.text}, {"severity", severity_name(line.severity)}});
       state["log"] = std::move(log);
       std::ofstream out(cmd.path, std::ios::binary);
       out << state.dump(2) << "\n";

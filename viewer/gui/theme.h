@@ -25,6 +25,7 @@ inline constexpr ImU32 kOutline = IM_COL32(255, 200, 40, 255);
 inline const ImVec4 kAccent = {0.98f, 0.70f, 0.22f, 1.0f};
 inline const ImVec4 kDim = {0.60f, 0.63f, 0.70f, 1.0f};
 inline const ImVec4 kError = {1.0f, 0.42f, 0.38f, 1.0f};
+inline const ImVec4 kWarning = {0.95f, 0.75f, 0.30f, 1.0f};
 inline const ImVec4 kOk = {0.55f, 0.85f, 0.45f, 1.0f};
 }  // namespace colours
 
