@@ -278,8 +278,16 @@ struct Execution::State : detail::DebugHook {
   // Runs a compiled condition program over the current mask.
   bool compiled_condition_holds(const BreakCondition& c) const {
     const detail::Exec& e = cur();
-    const Program& cp = *c.program;
-    int res = cp.find_symbol(c.result);
+    const BreakCondition::Compiled* k = nullptr;
+    for (const BreakCondition::Compiled& candidate : c.compiled)
+      if (candidate.program && (!candidate.shader || candidate.shader == e.prog) &&
+          (candidate.pcs.empty() || std::find(candidate.pcs.begin(), candidate.pcs.end(), e.pc) != candidate.pcs.end())) {
+        k = &candidate;
+        break;
+      }
+    if (!k) return false;  // compiled for other shaders (or other calls) only
+    const Program& cp = *k->program;
+    int res = cp.find_symbol(k->result);
     if (res < 0 || cp.symbols()[res].type.base != BaseType::Float) return false;
     std::string why;
     if (!run_bound(cp, why)) return false;
@@ -297,7 +305,7 @@ struct Execution::State : detail::DebugHook {
   }
 
   bool condition_holds(const BreakCondition& c) const {
-    if (c.program) return compiled_condition_holds(c);
+    if (!c.compiled.empty()) return compiled_condition_holds(c);
     const detail::Exec& e = cur();
     std::string name = c.symbol;
     int comp = 0;
@@ -632,7 +640,44 @@ int owning_function(const Program& p, int pc) {
   return best;
 }
 
+// The variables visible at `pc` in the body of the function whose fnenter is at `owner` (-1:
+// the shader body): params, globals, the body's unscoped locals, then its scoped names.
+std::vector<ScopeVariable> variables_in(const Program& p, int pc, int owner) {
+  std::vector<ScopeVariable> out;
+  std::vector<char> scoped(p.symbols().size(), 0);
+  for (const VarScope& v : p.var_scopes()) scoped[v.symbol] = 1;
+  for (const Symbol& s : p.symbols())
+    if (s.kind == SymKind::Param) out.push_back({s.name, s.name, SymKind::Param});
+  for (const Symbol& s : p.symbols())
+    if (s.kind == SymKind::Global) out.push_back({s.name, s.name, SymKind::Global});
+  auto add = [&](const std::string& name, const std::string& symbol) {
+    for (auto& o : out)
+      if (o.name == name) {
+        o.symbol = symbol;  // an inner declaration shadows
+        o.kind = SymKind::Local;
+        return;
+      }
+    out.push_back({name, symbol, SymKind::Local});
+  };
+  if (owner < 0)
+    for (std::size_t i = 0; i < p.symbols().size(); ++i) {
+      const Symbol& s = p.symbols()[i];
+      if (s.kind == SymKind::Local && !scoped[i] && s.name.find('@') == std::string::npos) add(s.name, s.name);
+    }
+  // Scopes sorted by start: a later (inner) declaration of a name wins.
+  std::vector<const VarScope*> in;
+  for (const VarScope& v : p.var_scopes())
+    if (v.begin <= pc && pc < v.end && owning_function(p, v.begin) == owner) in.push_back(&v);
+  std::stable_sort(in.begin(), in.end(), [](const VarScope* a, const VarScope* b) { return a->begin < b->begin; });
+  for (const VarScope* v : in) add(v->name, p.symbols()[v->symbol].name);
+  return out;
+}
+
 }  // namespace
+
+std::vector<ScopeVariable> variables_at(const Program& program, int pc) {
+  return variables_in(program, pc, owning_function(program, pc));
+}
 
 std::vector<ScopeVariable> Execution::visible_variables(int frame) const {
   std::vector<ScopeVariable> out;
@@ -665,33 +710,7 @@ std::vector<ScopeVariable> Execution::visible_variables(int frame) const {
     owner = k > 0 ? fns[k - 1]->op_pc : -1;
   }
   if (frame > static_cast<int>(fns.size())) return out;
-  std::vector<char> scoped(p.symbols().size(), 0);
-  for (const VarScope& v : p.var_scopes()) scoped[v.symbol] = 1;
-  for (const Symbol& s : p.symbols())
-    if (s.kind == SymKind::Param) out.push_back({s.name, s.name, SymKind::Param});
-  for (const Symbol& s : p.symbols())
-    if (s.kind == SymKind::Global) out.push_back({s.name, s.name, SymKind::Global});
-  auto add = [&](const std::string& name, const std::string& symbol) {
-    for (auto& o : out)
-      if (o.name == name) {
-        o.symbol = symbol;  // an inner declaration shadows
-        o.kind = SymKind::Local;
-        return;
-      }
-    out.push_back({name, symbol, SymKind::Local});
-  };
-  if (owner < 0)
-    for (std::size_t i = 0; i < p.symbols().size(); ++i) {
-      const Symbol& s = p.symbols()[i];
-      if (s.kind == SymKind::Local && !scoped[i] && s.name.find('@') == std::string::npos) add(s.name, s.name);
-    }
-  // Scopes sorted by start: a later (inner) declaration of a name wins.
-  std::vector<const VarScope*> in;
-  for (const VarScope& v : p.var_scopes())
-    if (v.begin <= pc && pc < v.end && owning_function(p, v.begin) == owner) in.push_back(&v);
-  std::stable_sort(in.begin(), in.end(), [](const VarScope* a, const VarScope* b) { return a->begin < b->begin; });
-  for (const VarScope* v : in) add(v->name, p.symbols()[v->symbol].name);
-  return out;
+  return variables_in(p, pc, owner);
 }
 
 std::string Execution::resolve(std::string_view name, int frame) const {

@@ -557,29 +557,49 @@ bool GridDebugger::to_grid(const slander::SymbolValues& values, const SymbolRef&
   return true;
 }
 
-// The shader a breakpoint at `file`:`line` is in (its condition compiles against that shader's
-// symbols): the debugged shader, or another one its grids run (a light, the displacement, the
-// atmosphere) whose code has the line, else whose source files include `file`; else the debugged.
-const slander::Program* GridDebugger::program_for(const std::string& file, int line) const {
-  if (!program_) return nullptr;
-  std::vector<const slander::Program*> progs{program_};
-  auto add = [&](const slander::ShaderInstance* s) {
-    if (s && s->program) progs.push_back(s->program.get());
+// Every shader the debugged grids run, once each: the debugged one first, then the others (a
+// light, the displacement, the atmosphere).
+std::vector<const slander::Program*> GridDebugger::shaders() const {
+  std::vector<const slander::Program*> progs;
+  auto add = [&](const slander::Program* p) {
+    if (p && std::find(progs.begin(), progs.end(), p) == progs.end()) progs.push_back(p);
   };
+  add(program_);
   for (const DebuggedGrid& g : grids_) {
-    progs.push_back(&g.exec->program());
+    add(&g.exec->program());
     if (const slander::ShaderGroup* gr = g.exec->group()) {
-      for (const slander::ShaderInstance* s : {gr->displacement, gr->surface, gr->atmosphere}) add(s);
-      for (const slander::ShaderInstance* s : gr->lights) add(s);
+      for (const slander::ShaderInstance* s : {gr->displacement, gr->surface, gr->atmosphere})
+        if (s) add(s->program.get());
+      for (const slander::ShaderInstance* s : gr->lights)
+        if (s) add(s->program.get());
     }
   }
+  return progs;
+}
+
+// Some shader the grids run has the symbol `name`.
+bool GridDebugger::a_shader_has(const std::string& name) const {
+  const std::vector<const slander::Program*> progs = shaders();
+  return std::any_of(progs.begin(), progs.end(), [&](const slander::Program* p) { return p->find_symbol(name) >= 0; });
+}
+
+// The shaders a breakpoint's condition at `file`:`line` compiles against: each whose code has
+// the line (a header several shaders include has several), each condition binding to its own
+// shader's symbols. Where none has, the one whose source files include `file`, else the
+// debugged shader, bound by name to whichever shader runs (`exact` false).
+std::vector<const slander::Program*> GridDebugger::condition_shaders(const std::string& file, int line,
+                                                                     bool& exact) const {
+  const std::vector<const slander::Program*> progs = shaders();
+  std::vector<const slander::Program*> at_line;
   for (const slander::Program* p : progs)
-    if (!p->pcs_for_line(file, line).empty()) return p;
+    if (!p->pcs_for_line(file, line).empty()) at_line.push_back(p);
+  exact = !at_line.empty();
+  if (exact || progs.empty()) return at_line;
   const std::string base = std::filesystem::path(file).filename().string();
   for (const slander::Program* p : progs)
     for (const std::string& f : p->files())
-      if (f == file || std::filesystem::path(f).filename() == base) return p;
-  return program_;
+      if (f == file || std::filesystem::path(f).filename() == base) return {p};
+  return {program_};
 }
 
 std::string GridDebugger::main_file() const {
@@ -607,8 +627,16 @@ bool GridDebugger::install_breakpoints(const std::vector<Breakpoint>& breakpoint
         all = true, text = text.substr(4);
       else if (text.rfind("any ", 0) == 0)
         text = text.substr(4);
-      condition = slander::parse_break_condition(text);
-      if (!condition) condition = compile_condition(program_for(b.file.empty() ? file : b.file, b.line), text, error);
+      // An SL expression (giles), else "SYMBOL OP NUMBER" (P.z, Ci[1]) over a symbol some
+      // shader has; giles' error otherwise.
+      condition = compile_condition(b.file.empty() ? file : b.file, b.line, text, error);
+      if (!condition) {
+        auto simple = slander::parse_break_condition(text);
+        if (simple && a_shader_has(simple->symbol.substr(0, simple->symbol.find_first_of("[.")))) {
+          condition = std::move(simple);
+          error.clear();
+        }
+      }
       if (!condition) {
         error = fmt::format("breakpoint at line {}: cannot use the condition '{}': {}", b.line,
                             b.condition, error);
@@ -654,29 +682,63 @@ std::string GridDebugger::resolve_symbol(const std::string& name, int frame) con
   return fallback.empty() ? name : fallback;
 }
 
-// A full SL expression: compiled by giles against the shader's symbols, loaded by slander.
-std::optional<slander::BreakCondition> GridDebugger::compile_condition(const slander::Program* prog,
+// A full SL expression: compiled by giles against each shader of condition_shaders, loaded by
+// slander. Where the shader has code on the line, once per set of names in scope there (the
+// formals and locals of the function the line is in, as a watch at a stop there sees them; a
+// function inlined twice binds them to other symbols at each call). It fails only when it
+// compiles for none (the first error): a condition naming a light's parameter at a line of a
+// header the surface shares stops in the light only.
+std::optional<slander::BreakCondition> GridDebugger::compile_condition(const std::string& file, int line,
                                                                        const std::string& text,
-                                                                       std::string& error) {
-  if (!prog) {
+                                                                       std::string& error) const {
+  bool exact = false;
+  const std::vector<const slander::Program*> progs = condition_shaders(file, line, exact);
+  if (progs.empty()) {
     error = "no shader is being debugged";
     return std::nullopt;
   }
-  const giles::ExpressionResult r = giles::Compiler().compile_expression(*prog, text);
-  if (!r.ok) {
-    error = r.diagnostics_text();
-    trim_newlines(error);
-    return std::nullopt;
-  }
-  MessageCollector load_sink;
-  auto program = slander::load_slc_text(r.slc, "<condition>", load_sink);
-  if (!program) {
-    error = load_sink.take();
-    return std::nullopt;
-  }
   slander::BreakCondition condition;
-  condition.program = std::move(program);
-  condition.result = r.result;
+  std::string first_error;
+  auto compile = [&](const slander::Program* prog, const std::vector<std::pair<std::string, std::string>>& names,
+                     std::vector<int> pcs) {
+    const giles::ExpressionResult r = giles::Compiler().compile_expression(*prog, text, names);
+    std::string why;
+    std::shared_ptr<const slander::Program> program;
+    if (r.ok) {
+      MessageCollector load_sink;
+      program = slander::load_slc_text(r.slc, "<condition>", load_sink);
+      if (!program) why = load_sink.take();
+    } else {
+      why = r.diagnostics_text();
+    }
+    if (!program) {
+      trim_newlines(why);
+      if (first_error.empty()) first_error = why;
+      return;
+    }
+    condition.compiled.push_back({exact ? prog : nullptr, std::move(program), r.result, std::move(pcs)});
+  };
+  for (const slander::Program* prog : progs) {
+    if (!exact) {
+      compile(prog, {}, {});
+      continue;
+    }
+    // The line's pcs grouped by the local names in scope at each.
+    std::vector<std::pair<std::vector<std::pair<std::string, std::string>>, std::vector<int>>> scopes;
+    for (int pc : prog->pcs_for_line(file, line)) {
+      std::vector<std::pair<std::string, std::string>> names;
+      for (const slander::ScopeVariable& v : slander::variables_at(*prog, pc))
+        if (v.kind == slander::SymKind::Local && v.name != v.symbol) names.emplace_back(v.name, v.symbol);
+      auto same = std::find_if(scopes.begin(), scopes.end(), [&](const auto& s) { return s.first == names; });
+      if (same == scopes.end()) scopes.push_back({std::move(names), {pc}});
+      else same->second.push_back(pc);
+    }
+    for (auto& [names, pcs] : scopes) compile(prog, names, std::move(pcs));
+  }
+  if (condition.compiled.empty()) {
+    error = first_error;
+    return std::nullopt;
+  }
   return condition;
 }
 

@@ -46,7 +46,8 @@ class GridDebugger {
 
   // Takes grids whose `exec` is made (each is prepared here: budget, fault tracking, reset).
   // `program` is the shader being debugged (breakpoints without a file are in its main file).
-  // Conditions and watches compile (giles) against the loaded Program of the shader they are in.
+  // Conditions compile (giles) against each shader with code at their line, watches against the
+  // shader they are in.
   void start(std::vector<DebuggedGrid> grids, const slander::Program& program, std::string shader_name);
   void clear();
   bool empty() const { return grids_.empty(); }
@@ -120,10 +121,13 @@ class GridDebugger {
   void apply_breakpoints(slander::Execution& x) const;
   bool install_breakpoints(const std::vector<Breakpoint>& breakpoints, std::string& error);
   std::string resolve_symbol(const std::string& name, int frame) const;
-  const slander::Program* program_for(const std::string& file, int line) const;
-  std::optional<slander::BreakCondition> compile_condition(const slander::Program* prog,
+  std::vector<const slander::Program*> shaders() const;
+  bool a_shader_has(const std::string& name) const;
+  std::vector<const slander::Program*> condition_shaders(const std::string& file, int line,
+                                                         bool& exact) const;
+  std::optional<slander::BreakCondition> compile_condition(const std::string& file, int line,
                                                            const std::string& text,
-                                                           std::string& error);
+                                                           std::string& error) const;
   bool all_finished() const;
   const DebuggedGrid* current_grid() const;
   const slander::Execution* current() const;

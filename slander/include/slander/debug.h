@@ -9,7 +9,7 @@
 // float symbol (a triple compares its component .x/.y/.z or [0..2] if written NAME[i]), true at
 // ANY active point or at ALL active points; or a full SL boolean expression compiled by giles'
 // in-process API (giles::Compiler::compile_expression(program, "s > 0.5 && Ci[0] < 0.1")):
-// load its .slc with load_slc_text and set BreakCondition::program and ::result. Its param,
+// load its .slc with load_slc_text and add it to BreakCondition::compiled. Its param,
 // global and local symbols are bound to the running shader's symbols of the same name, and it
 // runs over the current mask each time the breakpoint's line is reached.
 #pragma once
@@ -67,6 +67,10 @@ struct ScopeVariable {
   SymKind kind = SymKind::Local;  // Param (the shader's), Global, or Local (incl. formals)
 };
 
+// The variables visible at instruction `pc` of `program`, in the function whose body holds it:
+// what Execution::visible_variables(0) returns when stopped there.
+std::vector<ScopeVariable> variables_at(const Program& program, int pc);
+
 struct VarStats {
   double min = 0, max = 0, mean = 0, stddev = 0;
   int count = 0;  // finite values counted (active points × components)
@@ -117,9 +121,18 @@ struct BreakCondition {
   enum class Cmp { Lt, Le, Gt, Ge, Eq, Ne } cmp = Cmp::Gt;
   float value = 0;
   bool all_points = false;  // false: any active point
-  // A compiled condition (see above); when set, symbol/cmp/value are ignored.
-  std::shared_ptr<const Program> program;
-  std::string result;  // the float symbol of `program` holding the condition
+  // A compiled condition (see above), against the Program `shader` (null: any shader, its names
+  // bound to the running shader's). When set, symbol/cmp/value are ignored.
+  struct Compiled {
+    const Program* shader = nullptr;
+    std::shared_ptr<const Program> program;
+    std::string result;  // the float symbol of `program` holding the condition
+    std::vector<int> pcs;  // the pcs of `shader` it is for (empty: all)
+  };
+  // One per shader for a line several shaders share (a header they all include), and per set of
+  // names in scope there (a function inlined twice binds its formals to other symbols at each
+  // call): the one for the running shader and pc is used; where none is, it does not hold.
+  std::vector<Compiled> compiled;
 };
 // Parses "x > 0.5", "Ci[0] <= 1"; nullopt if malformed.
 std::optional<BreakCondition> parse_break_condition(std::string_view text);

@@ -109,8 +109,7 @@ TEST(SlanderCompiled, ConditionalBreakpointWithCompiledExpression) {
   ShaderInstance inst(p);
   Execution ex(e, *g, inst);
   BreakCondition cond;
-  cond.program = cp;
-  cond.result = er.result;
+  cond.compiled.push_back({nullptr, cp, er.result, {}});
   ex.add_breakpoint("turb.sl", 8, 0, cond);
   ASSERT_EQ(ex.run(), StopReason::Breakpoint);
   auto mag = *ex.values("mag");
@@ -128,10 +127,39 @@ TEST(SlanderCompiled, ConditionalBreakpointWithCompiledExpression) {
   ex.reset();
   ex.clear_breakpoints();
   BreakCondition nc;
-  nc.program = np;
-  nc.result = never.result;
+  nc.compiled.push_back({nullptr, np, never.result, {}});
   ex.add_breakpoint("turb.sl", 8, 0, nc);
   EXPECT_EQ(ex.run(), StopReason::Finished);
+}
+
+// A compiled condition for a named shader runs only while that shader runs: compiled for another
+// Program (another shader with the same line, as in a shared header) it never holds here; once a
+// compilation for this Program is added, that one is used.
+TEST(SlanderCompiled, CompiledConditionForAnotherShaderDoesNotHold) {
+  giles::Compiler c;
+  giles::Result r = c.compile_buffer(kTurbulence, "turb.sl");
+  ASSERT_TRUE(r.ok) << r.diagnostics_text();
+  CollectingSink sink;
+  auto p = load_slc_text(r.slc, "turb.sl", sink);
+  auto other = load_slc_text(r.slc, "turb.sl", sink);
+  ASSERT_TRUE(p && other) << sink.text();
+  giles::ExpressionResult er = c.compile_expression(r.slc, "mag > 0.15");
+  ASSERT_TRUE(er.ok) << er.diagnostics_text();
+  auto cp = load_slc_text(er.slc, "<condition>", sink);
+  ASSERT_TRUE(cp) << sink.text();
+  auto g = plane_grid(8, 8);
+  ShadingEngine e;
+  ShaderInstance inst(p);
+  Execution ex(e, *g, inst);
+  BreakCondition cond;
+  cond.compiled.push_back({other.get(), cp, er.result, {}});
+  ex.add_breakpoint("turb.sl", 8, 0, cond);
+  EXPECT_EQ(ex.run(), StopReason::Finished);
+  ex.reset();
+  ex.clear_breakpoints();
+  cond.compiled.push_back({p.get(), cp, er.result, {}});
+  ex.add_breakpoint("turb.sl", 8, 0, cond);
+  EXPECT_EQ(ex.run(), StopReason::Breakpoint);
 }
 
 // Ns in a light shader is the shading normal of the lit surface point (Aqsis, PRMan): a light

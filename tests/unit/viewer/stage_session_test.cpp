@@ -2,7 +2,8 @@
 // with an illuminance loop and output varyings, two lights (one the named handle "key") and an
 // atmosphere. Stepping into the light from illuminance, into the displacement and the
 // atmosphere, breakpoints in the light's source, and the debugger's values against the render:
-// `lit` read at the end of the surface equals the AOV `buffy render` writes.
+// `lit` read at the end of the surface equals the AOV `buffy render` writes. And conditions in a
+// header a surface and its light share (data/dbg_shared.rib).
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
@@ -28,12 +29,13 @@ constexpr int kLitEnd = 12;         // dbg_lit.sl: Oi = Os;
 constexpr int kKeyD2 = 4;           // dbg_key.sl: float d2 = L . L;
 constexpr int kKeyCl = 5;           // dbg_key.sl: Cl = intensity * lightcolor / d2;
 constexpr int kHazeK = 4;           // dbg_haze.sl: float k = 1 - exp(-density * d);
+constexpr int kSharedF = 4;         // dbg_shared.h: float f = 1 / (1 + d * d);
 
 struct Stages {
   std::vector<std::string> messages;
   DebugSession session{make_scene_engine(nullptr), [this](const std::string& m) { messages.push_back(m); }};
-  Stages() {
-    EXPECT_TRUE(session.open(kScene)) << log();
+  explicit Stages(const std::string& scene = kScene) {
+    EXPECT_TRUE(session.open(scene)) << log();
     session.wait_render();
     EXPECT_TRUE(session.select_named("ball")) << log();
   }
@@ -305,4 +307,54 @@ TEST(ViewerStages, OutputReadAtTheEndEqualsTheRenderedAov) {
   EXPECT_GT(hi - lo, 0.2f) << "the key light must light the ball unevenly for the comparison to mean something";
   RecordProperty("pixels_compared", compared);
   RecordProperty("worst_difference", std::to_string(worst));
+}
+
+// A breakpoint at a line of a header the surface and its light both include (dbg_shared.h): its
+// condition compiles against each shader that has code there and binds to that shader's own
+// variables. A condition on the light's parameter stops in the light, one on the surface's in
+// the surface (the light ran the line first, but has no Kd); one that neither has is an error.
+TEST(ViewerStages, ConditionAtALineOfAHeaderTwoShadersShare) {
+  Stages sc(kData + "/dbg_shared.rib");
+  sc.session.set_breakpoint(kSharedF, "intensity > 1 && d > 0", 0, "dbg_shared.h");
+  ASSERT_TRUE(sc.session.run()) << sc.log();
+  ASSERT_EQ(sc.session.stop_reason(), StopReason::Breakpoint) << sc.log();
+  EXPECT_EQ(sc.file(), "dbg_shared.h");
+  EXPECT_EQ(sc.session.location().line, kSharedF);
+  EXPECT_EQ(sc.session.stack_shaders().front(), "dbg_shared_light light 'key'");
+  // d is the function's parameter as the light called it: the distance to the light.
+  const auto d = sc.read("d"), L = sc.read("L");
+  ASSERT_FALSE(d.empty());
+  int checked = 0;
+  for (int i = 0; i < d[0].npoints(); ++i)
+    if (d[0].is_active(i)) {
+      const float x = L[0].value(i, 0), y = L[0].value(i, 1), z = L[0].value(i, 2);
+      EXPECT_NEAR(d[0].value(i, 0), std::sqrt(x * x + y * y + z * z), 1e-4f) << i;
+      ++checked;
+    }
+  EXPECT_GT(checked, 0);
+
+  sc.session.clear_breakpoints();
+  sc.session.set_breakpoint(kSharedF, "Kd > 0.5", 0, "dbg_shared.h");
+  ASSERT_TRUE(sc.session.run()) << sc.log();
+  ASSERT_EQ(sc.session.stop_reason(), StopReason::Breakpoint) << sc.log();
+  EXPECT_EQ(sc.file(), "dbg_shared.h");
+  EXPECT_EQ(sc.session.stack_shaders().front(), "dbg_shared_surf surface");
+
+  sc.session.clear_breakpoints();
+  sc.session.set_breakpoint(kSharedF, "intensity > 100", 0, "dbg_shared.h");
+  ASSERT_TRUE(sc.session.run()) << sc.log();
+  EXPECT_EQ(sc.session.stop_reason(), StopReason::Finished) << sc.log();
+
+  sc.session.clear_breakpoints();
+  sc.session.set_breakpoint(kSharedF, "no_such_name > 1", 0, "dbg_shared.h");
+  EXPECT_FALSE(sc.session.run());
+  EXPECT_NE(sc.log().find("undeclared variable 'no_such_name'"), std::string::npos) << sc.log();
+
+  // A condition on the formal `d` alone holds in both: the first stop is in the light.
+  sc.messages.clear();
+  sc.session.clear_breakpoints();
+  sc.session.set_breakpoint(kSharedF, "d >= 0", 0, "dbg_shared.h");
+  ASSERT_TRUE(sc.session.run()) << sc.log();
+  ASSERT_EQ(sc.session.stop_reason(), StopReason::Breakpoint) << sc.log();
+  EXPECT_EQ(sc.session.stack_shaders().front(), "dbg_shared_light light 'key'");
 }
