@@ -629,13 +629,21 @@ std::optional<SymbolValues> Execution::evaluate(const Program& cp, std::string_v
 
 namespace {
 
-// The pc of the innermost fnenter whose body holds `pc` (-1: the shader body).
-int owning_function(const Program& p, int pc) {
-  int best = -1;
+// The inlined function bodies: each fnenter's pc and the end of its body, in code order.
+std::vector<std::pair<int, int>> function_bodies(const Program& p) {
+  std::vector<std::pair<int, int>> bodies;
   const auto& code = p.code();
-  for (int k = 0; k < static_cast<int>(code.size()) && k < pc; ++k) {
-    if (code[k].op != Op::op_fnenter || code[k].args.empty()) continue;
-    if (pc > k && pc < code[k].args[0]) best = k;  // nested bodies start later: the last one wins
+  for (int k = 0; k < static_cast<int>(code.size()); ++k)
+    if (code[k].op == Op::op_fnenter && !code[k].args.empty()) bodies.emplace_back(k, code[k].args[0]);
+  return bodies;
+}
+
+// The pc of the innermost fnenter whose body holds `pc` (-1: the shader body).
+int owning_function(const std::vector<std::pair<int, int>>& bodies, int pc) {
+  int best = -1;
+  for (const auto& [k, end] : bodies) {
+    if (k >= pc) break;
+    if (pc < end) best = k;  // nested bodies start later: the last one wins
   }
   return best;
 }
@@ -666,8 +674,9 @@ std::vector<ScopeVariable> variables_in(const Program& p, int pc, int owner) {
     }
   // Scopes sorted by start: a later (inner) declaration of a name wins.
   std::vector<const VarScope*> in;
+  const std::vector<std::pair<int, int>> bodies = function_bodies(p);
   for (const VarScope& v : p.var_scopes())
-    if (v.begin <= pc && pc < v.end && owning_function(p, v.begin) == owner) in.push_back(&v);
+    if (v.begin <= pc && pc < v.end && owning_function(bodies, v.begin) == owner) in.push_back(&v);
   std::stable_sort(in.begin(), in.end(), [](const VarScope* a, const VarScope* b) { return a->begin < b->begin; });
   for (const VarScope* v : in) add(v->name, p.symbols()[v->symbol].name);
   return out;
@@ -676,7 +685,7 @@ std::vector<ScopeVariable> variables_in(const Program& p, int pc, int owner) {
 }  // namespace
 
 std::vector<ScopeVariable> variables_at(const Program& program, int pc) {
-  return variables_in(program, pc, owning_function(program, pc));
+  return variables_in(program, pc, owning_function(function_bodies(program), pc));
 }
 
 std::vector<ScopeVariable> Execution::visible_variables(int frame) const {
