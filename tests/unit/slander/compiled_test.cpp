@@ -39,6 +39,18 @@ std::shared_ptr<const Program> compile(const std::string& src, const std::string
   return p;
 }
 
+// A breakpoint condition compiled (giles) against `shader` and loaded, for the running shader
+// `for_shader` (null: any).
+BreakCondition::Compiled compiled_condition(const Program& shader, const std::string& expression,
+                                            const Program* for_shader = nullptr) {
+  giles::ExpressionResult er = giles::Compiler().compile_expression(shader, expression);
+  EXPECT_TRUE(er.ok) << er.diagnostics_text();
+  CollectingSink sink;
+  auto cp = er.ok ? load_slc_text(er.slc, "<condition>", sink) : nullptr;
+  EXPECT_TRUE(cp) << sink.text() << er.slc;
+  return {for_shader, cp, er.result, {}};
+}
+
 }  // namespace
 
 TEST(SlanderCompiled, TurbulenceStepsMatchGoldenSequence) {
@@ -94,22 +106,14 @@ TEST(SlanderCompiled, StandardShadersLoadAndRun) {
 }
 
 TEST(SlanderCompiled, ConditionalBreakpointWithCompiledExpression) {
-  giles::Compiler c;
-  giles::Result r = c.compile_buffer(kTurbulence, "turb.sl");
-  ASSERT_TRUE(r.ok) << r.diagnostics_text();
-  CollectingSink sink;
-  auto p = load_slc_text(r.slc, "turb.sl", sink);
-  ASSERT_TRUE(p) << sink.text();
-  giles::ExpressionResult er = c.compile_expression(r.slc, "mag > 0.15 && s > 0.5");
-  ASSERT_TRUE(er.ok) << er.diagnostics_text();
-  auto cp = load_slc_text(er.slc, "<condition>", sink);
-  ASSERT_TRUE(cp) << sink.text() << er.slc;
+  auto p = compile(kTurbulence, "turb.sl");
+  ASSERT_TRUE(p);
   auto g = plane_grid(8, 8);
   ShadingEngine e;
   ShaderInstance inst(p);
   Execution ex(e, *g, inst);
   BreakCondition cond;
-  cond.compiled.push_back({nullptr, cp, er.result, {}});
+  cond.compiled.push_back(compiled_condition(*p, "mag > 0.15 && s > 0.5"));
   ex.add_breakpoint("turb.sl", 8, 0, cond);
   ASSERT_EQ(ex.run(), StopReason::Breakpoint);
   auto mag = *ex.values("mag");
@@ -120,14 +124,10 @@ TEST(SlanderCompiled, ConditionalBreakpointWithCompiledExpression) {
   }
   EXPECT_TRUE(any);
   // a condition that never holds never stops
-  giles::ExpressionResult never = c.compile_expression(r.slc, "mag > 100");
-  ASSERT_TRUE(never.ok) << never.diagnostics_text();
-  auto np = load_slc_text(never.slc, "<condition>", sink);
-  ASSERT_TRUE(np) << sink.text();
   ex.reset();
   ex.clear_breakpoints();
   BreakCondition nc;
-  nc.compiled.push_back({nullptr, np, never.result, {}});
+  nc.compiled.push_back(compiled_condition(*p, "mag > 100"));
   ex.add_breakpoint("turb.sl", 8, 0, nc);
   EXPECT_EQ(ex.run(), StopReason::Finished);
 }
@@ -136,28 +136,20 @@ TEST(SlanderCompiled, ConditionalBreakpointWithCompiledExpression) {
 // Program (another shader with the same line, as in a shared header) it never holds here; once a
 // compilation for this Program is added, that one is used.
 TEST(SlanderCompiled, CompiledConditionForAnotherShaderDoesNotHold) {
-  giles::Compiler c;
-  giles::Result r = c.compile_buffer(kTurbulence, "turb.sl");
-  ASSERT_TRUE(r.ok) << r.diagnostics_text();
-  CollectingSink sink;
-  auto p = load_slc_text(r.slc, "turb.sl", sink);
-  auto other = load_slc_text(r.slc, "turb.sl", sink);
-  ASSERT_TRUE(p && other) << sink.text();
-  giles::ExpressionResult er = c.compile_expression(r.slc, "mag > 0.15");
-  ASSERT_TRUE(er.ok) << er.diagnostics_text();
-  auto cp = load_slc_text(er.slc, "<condition>", sink);
-  ASSERT_TRUE(cp) << sink.text();
+  auto p = compile(kTurbulence, "turb.sl");
+  auto other = compile(kTurbulence, "turb.sl");
+  ASSERT_TRUE(p && other);
   auto g = plane_grid(8, 8);
   ShadingEngine e;
   ShaderInstance inst(p);
   Execution ex(e, *g, inst);
   BreakCondition cond;
-  cond.compiled.push_back({other.get(), cp, er.result, {}});
+  cond.compiled.push_back(compiled_condition(*p, "mag > 0.15", other.get()));
   ex.add_breakpoint("turb.sl", 8, 0, cond);
   EXPECT_EQ(ex.run(), StopReason::Finished);
   ex.reset();
   ex.clear_breakpoints();
-  cond.compiled.push_back({p.get(), cp, er.result, {}});
+  cond.compiled.push_back(compiled_condition(*p, "mag > 0.15", p.get()));
   ex.add_breakpoint("turb.sl", 8, 0, cond);
   EXPECT_EQ(ex.run(), StopReason::Breakpoint);
 }
