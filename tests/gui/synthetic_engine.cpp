@@ -74,7 +74,7 @@ class SyntheticEngine : public SessionEngine {
   }
   std::optional<ObjectInfo> object(std::uint32_t id) override {
     if (id < 1 || id > 2) return std::nullopt;
-    return ObjectInfo{id, id == 1 ? "left" : "right", {{"surface", "synthetic", "synthetic.sl"}}};
+    return ObjectInfo{id, id == 1 ? "left" : "right", {{"surface", "synthetic", "synthetic.sl", {"synthetic.sl"}}}};
   }
   bool begin_debug(std::uint32_t id, const std::string& source, std::vector<CompileError>& errors,
                    std::string& error) override {

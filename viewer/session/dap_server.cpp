@@ -320,11 +320,14 @@ std::vector<json> DapServer::handle(const json& m) {
   if (cmd == "setBreakpoints") {
     const std::string path = args.contains("source") ? args["source"].value("path", std::string()) : std::string();
     const bool surface = file_name(path) == file_name(session_->source_path());
-    // Another shader of the object (a light, the displacement, the atmosphere): its own file.
+    // Another shader of the object (a light, the displacement, the atmosphere), or a header one
+    // of them includes: its own file.
     bool other = false;
     if (!surface && session_->selected())
-      for (const ShaderRef& sh : session_->selected()->shaders)
+      for (const ShaderRef& sh : session_->selected()->shaders) {
         other |= !sh.source_path.empty() && file_name(sh.source_path) == file_name(path);
+        for (const std::string& f : sh.files) other |= file_name(f) == file_name(path);
+      }
     const bool ours = surface || other;
     const std::string bp_file = surface ? std::string() : path;
     json list = json::array();

@@ -121,7 +121,7 @@ class ImageEngine : public SessionEngine {
     out.id = id;
     out.name = "image";
     const char* kind = program_->type() == slander::ShaderType::Imager ? "imager" : "surface";
-    out.shaders.push_back({kind, program_->name(), source_path_});
+    out.shaders.push_back({kind, program_->name(), source_path_, program_->files()});
     return out;
   }
 

@@ -231,7 +231,9 @@ class SceneEngine : public SessionEngine {
     out.name = info->name.empty() ? fmt::format("{}_{}", info->request, id) : info->name;
     const auto dirs = library_->search_dirs(scene_->options.shader_path, scene_->rib_path);
     auto add = [&](const char* kind, const std::string& name) {
-      if (!name.empty()) out.shaders.push_back({kind, name, source_for(name, dirs)});
+      if (name.empty()) return;
+      const auto program = library_->load(name, dirs, ribparse::SourceLoc{});
+      out.shaders.push_back({kind, name, source_for(name, dirs), program ? program->files() : std::vector<std::string>{}});
     };
     add("displacement", info->displacement);
     add("surface", info->surface);

@@ -177,3 +177,32 @@ TEST(ViewerDap, TheEnginesWarningsAreOutputEvents) {
   EXPECT_NE(output.find("dbg_index.sl:6:"), std::string::npos) << output;
   EXPECT_NE(output.find("index 5 out of range [0,2] for 'a'"), std::string::npos) << output;
 }
+
+// A breakpoint in a header that the object's surface and light include (data/dbg_shared.h) is a
+// source of the object's shaders: verified, and its condition on the light's parameter stops in
+// the light's call of the header's function.
+TEST(ViewerDap, BreakpointInAnIncludedHeader) {
+  Client c;
+  c.send("initialize", {{"linesStartAt1", true}, {"adapterID", "buffy"}});
+  auto launch = c.send("launch", {{"scene", kData + "/dbg_shared.rib"}, {"object", "ball"}});
+  ASSERT_TRUE((*Client::find(launch, "response", "launch"))["success"]) << launch.back().dump();
+  auto bps = c.send("setBreakpoints", {{"source", {{"path", kData + "/dbg_shared.h"}}},
+                                       {"breakpoints", {{{"line", 4}, {"condition", "intensity > 1 && d > 0"}}}}});
+  const json& bpr = *Client::find(bps, "response", "setBreakpoints");
+  ASSERT_EQ(bpr["body"]["breakpoints"].size(), 1u);
+  EXPECT_TRUE(bpr["body"]["breakpoints"][0]["verified"]) << bpr.dump();
+  auto elsewhere = c.send("setBreakpoints", {{"source", {{"path", kData + "/dbg_index.sl"}}},
+                                             {"breakpoints", {{{"line", 4}}}}});
+  EXPECT_FALSE((*Client::find(elsewhere, "response", "setBreakpoints"))["body"]["breakpoints"][0]["verified"]);
+
+  auto done = c.send("configurationDone");
+  const json* stopped = Client::find(done, "event", "stopped");
+  ASSERT_TRUE(stopped) << done.back().dump();
+  EXPECT_EQ((*stopped)["body"]["reason"], "breakpoint");
+  auto st = c.send("stackTrace", {{"threadId", (*stopped)["body"]["threadId"]}});
+  const json& frames = (*Client::find(st, "response", "stackTrace"))["body"]["stackFrames"];
+  ASSERT_GE(frames.size(), 2u);
+  EXPECT_EQ(frames[0]["source"]["name"], "dbg_shared.h");
+  EXPECT_EQ(frames[0]["line"], 4);
+  EXPECT_EQ(frames[0]["source"]["origin"], "dbg_shared_light light 'key'");
+}

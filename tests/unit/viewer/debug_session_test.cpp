@@ -33,7 +33,7 @@ class FakeEngine : public SessionEngine {
   }
   std::optional<ObjectInfo> object(std::uint32_t id) override {
     if (id != 5) return std::nullopt;
-    return ObjectInfo{5, "ball", {{"surface", "plastic", "plastic.sl"}}};
+    return ObjectInfo{5, "ball", {{"surface", "plastic", "plastic.sl", {"plastic.sl"}}}};
   }
   bool begin_debug(std::uint32_t, const std::string& source, std::vector<CompileError>& errors,
                    std::string&) override {

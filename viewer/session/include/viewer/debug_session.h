@@ -32,6 +32,7 @@ struct ShaderRef {
   std::string kind;         // "surface", "displacement", "light", "atmosphere", ...
   std::string name;         // shader name as in the RIB
   std::string source_path;  // its .sl file, empty when not found
+  std::vector<std::string> files;  // every source file of its compiled code (the .sl, its headers)
 };
 
 struct ObjectInfo {
