@@ -27,7 +27,7 @@ const char* action_label(Action action) {
 }
 
 namespace {
-void append(AppState& app, std::string text, AppState::Severity severity) {
+void append(AppState& app, std::string text, buffy::Severity severity) {
   app.log.push_back({std::move(text), severity});
   if (app.log.size() > 200) app.log.erase(app.log.begin());
   ++app.logged;
@@ -41,20 +41,13 @@ bool says(const std::string& text, const char* kind) {
 }
 }  // namespace
 
-const char* severity_name(AppState::Severity severity) {
-  switch (severity) {
-    case AppState::Severity::Info: return "info";
-    case AppState::Severity::Warning: return "warning";
-    case AppState::Severity::Error: return "error";
-  }
-  return "?";
-}
-
 void AppState::message(const std::string& text, bool error) {
-  append(*this, (error ? "error: " : "") + text, error ? Severity::Error : Severity::Info);
+  append(*this, (error ? "error: " : "") + text, error ? buffy::Severity::Error : buffy::Severity::Info);
 }
 
 void AppState::engine_message(const std::string& text) {
+  // The engine's sink passes text (MessageSink), formatted by buffy::format_diagnostic.
+  using buffy::Severity;
   const Severity severity =
       says(text, "error") ? Severity::Error : says(text, "warning") ? Severity::Warning : Severity::Info;
   append(*this, text, severity);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "buffy/diagnostics.h"
 #include "texture.h"
 #include "theme.h"
 #include "viewer/debug_session.h"
@@ -81,10 +82,9 @@ struct AppState {
 
   // The log panel: the session's messages (its errors begin "error: ") and the engine's
   // (file:line:col: warning/error: ..., possibly several lines), coloured by severity.
-  enum class Severity { Info, Warning, Error };
   struct LogLine {
     std::string text;
-    Severity severity = Severity::Info;
+    buffy::Severity severity = buffy::Severity::Info;  // Info, Warning or Error
   };
   std::vector<LogLine> log;        // the newest 200
   std::size_t logged = 0;          // how many were ever logged
@@ -100,6 +100,5 @@ struct AppState {
   // The grid point nearest raster (x, y) on the selected object, from P's raster positions.
   std::optional<GridPoint> point_at_pixel(float x, float y);
 };
-const char* severity_name(AppState::Severity severity);  // "info", "warning", "error"
 
 }  // namespace buffy::viewer::gui

@@ -35,11 +35,13 @@ void splat_alias_overlay(AppState& app, RgbaImage& image);
 bool run_to_range(AppState& app, const std::string& var);
 
 // The log's colour for a message: red errors, amber warnings, `info` for the rest.
-inline ImVec4 severity_colour(AppState::Severity severity, ImVec4 info) {
+inline ImVec4 severity_colour(buffy::Severity severity, ImVec4 info) {
   switch (severity) {
-    case AppState::Severity::Error: return colours::kError;
-    case AppState::Severity::Warning: return colours::kWarning;
-    case AppState::Severity::Info: break;
+    case buffy::Severity::Error:
+    case buffy::Severity::Severe: return colours::kError;
+    case buffy::Severity::Warning: return colours::kWarning;
+    case buffy::Severity::Note:
+    case buffy::Severity::Info: break;
   }
   return info;
 }

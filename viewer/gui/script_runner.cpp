@@ -56,7 +56,7 @@ ScriptRunner::Status ScriptRunner::tick(AppState& app) {
       std::string why = "see above";
       const std::size_t fresh = std::min(app.logged - logged_before, app.log.size());
       for (std::size_t i = app.log.size(); i > app.log.size() - fresh; --i)
-        if (app.log[i - 1].severity == AppState::Severity::Error) {
+        if (app.log[i - 1].severity == buffy::Severity::Error) {
           const std::string& text = app.log[i - 1].text;
           why = text.rfind("error: ", 0) == 0 ? text.substr(7) : text;
           break;
@@ -200,7 +200,7 @@ bool ScriptRunner::execute(AppState& app, const ScriptCommand& cmd) {
       nlohmann::json state = nlohmann::json::parse(s.state_json());
       nlohmann::json log = nlohmann::json::array();
       for (const AppState::LogLine& line : app.log)
-        log.push_back({{"text", line.text}, {"severity", severity_name(line.severity)}});
+        log.push_back({{"text", line.text}, {"severity", std::string(buffy::severity_name(line.severity))}});
       state["log"] = std::move(log);
       std::ofstream out(cmd.path, std::ios::binary);
       out << state.dump(2) << "\n";

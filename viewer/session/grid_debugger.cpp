@@ -14,6 +14,24 @@
 
 namespace buffy::viewer {
 
+namespace {
+// The program of a debugger expression giles compiled (a watch, a condition), loaded by slander;
+// null, and why (giles' or the loader's messages), when either refuses it.
+std::shared_ptr<const slander::Program> load_expression(const giles::ExpressionResult& r, const char* name,
+                                                        std::string& why) {
+  std::shared_ptr<const slander::Program> program;
+  if (r.ok) {
+    MessageCollector load_sink;
+    program = slander::load_slc_text(r.slc, name, load_sink);
+    if (!program) why = load_sink.take();
+  } else {
+    why = r.diagnostics_text();
+  }
+  trim_newlines(why);
+  return program;
+}
+}  // namespace
+
 void GridDebugger::start(std::vector<DebuggedGrid> grids, const slander::Program& program,
                          std::string shader_name) {
   clear();
@@ -330,16 +348,8 @@ bool GridDebugger::evaluate(const std::string& expression, std::vector<GridValue
   if (it == watch_cache_.end()) {
     CompiledWatch compiled;
     const giles::ExpressionResult r = giles::Compiler().compile_watch(*prog, expression, names);
-    if (!r.ok) {
-      compiled.error = r.diagnostics_text();
-      trim_newlines(compiled.error);
-    } else {
-      MessageCollector load_sink;
-      compiled.program = slander::load_slc_text(r.slc, "<watch>", load_sink);
-      compiled.result = r.result;
-      if (!compiled.program)
-        compiled.error = load_sink.take();
-    }
+    compiled.program = load_expression(r, "<watch>", compiled.error);
+    compiled.result = r.result;
     it = watch_cache_.emplace(key, std::move(compiled)).first;
   }
   const CompiledWatch& w = it->second;
@@ -703,16 +713,8 @@ std::optional<slander::BreakCondition> GridDebugger::compile_condition(const std
                      std::vector<int> pcs) {
     const giles::ExpressionResult r = giles::Compiler().compile_expression(*prog, text, names);
     std::string why;
-    std::shared_ptr<const slander::Program> program;
-    if (r.ok) {
-      MessageCollector load_sink;
-      program = slander::load_slc_text(r.slc, "<condition>", load_sink);
-      if (!program) why = load_sink.take();
-    } else {
-      why = r.diagnostics_text();
-    }
+    std::shared_ptr<const slander::Program> program = load_expression(r, "<condition>", why);
     if (!program) {
-      trim_newlines(why);
       if (first_error.empty()) first_error = why;
       return;
     }
